@@ -1,0 +1,212 @@
+"""`roughdog`: a thin command line over the library.
+
+Exit codes: 0 ok (crossed / behaviour finished), 1 behaviour failed, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from roughdog import RoughdogError
+
+DEFAULT_COURSE = ("rocks", 6.4)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(2)
+
+
+def _write_atomic(path: str | Path, text: str) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
+    nargs = "?" if optional else None
+    p.add_argument("terrain", nargs=nargs, default=DEFAULT_COURSE[0] if optional else None,
+                   help="a terrain class (see `roughdog terrain list`) or a .npz course file")
+    p.add_argument("--height-cm", type=float, default=DEFAULT_COURSE[1],
+                   help="max obstacle height of a generated course (cm)")
+    p.add_argument("--seed", type=int, default=0, help="board seed (generated) / trial seed")
+    p.add_argument("--family", default="A", choices=("A", "B"),
+                   help="board family: A for development, B for evaluation")
+
+
+def _course(args):
+    from roughdog.experiments.courses import CourseSpec, load_course
+
+    if not args.terrain.endswith(".npz") and os.path.exists(args.terrain):
+        raise RoughdogError(f"{args.terrain}: course files must end in .npz")
+    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family)
+    return spec, load_course(spec)
+
+
+# ----- terrain -----
+def cmd_terrain_list(args) -> int:
+    from roughdog.terrain import TERRAIN_CLASSES
+
+    print("\n".join(TERRAIN_CLASSES))
+    return 0
+
+
+def cmd_terrain_make(args) -> int:
+    from roughdog.terrain import save_npz
+
+    if not args.output.endswith(".npz"):
+        raise RoughdogError(f"-o {args.output}: the output must end in .npz")
+    _, course = _course(args)
+    save_npz(course, args.output)
+    print(f"wrote {args.output}: {course.name}, {course.nx}x{course.ny} cells at "
+          f"{100 * course.resolution:g} cm, max obstacle {100 * course.max_height_m:.1f} cm")
+    return 0
+
+
+def cmd_terrain_show(args) -> int:
+    from roughdog.experiments.plots import plot_course
+
+    if not args.output.lower().endswith(".png"):
+        raise RoughdogError(f"-o {args.output}: the output must end in .png")
+    _, course = _course(args)
+    plot_course(course, args.output)
+    print(f"wrote {args.output}")
+    return 0
+
+
+# ----- behaviours -----
+def _finish_trial(args, result, rollout, course) -> int:
+    from roughdog.sim.video import RenderUnavailable, render_rollout
+
+    state = "crossed" if (result.success and result.distance_m > 0 and args.cmd != "stand") \
+        else ("done" if result.success else ("fell" if result.fell else "timeout"))
+    print(f"{state}: {result.time_s:.1f} s, {result.speed_cm_s:.2f} cm/s, "
+          f"{result.recoveries} recoveries, realtime x{result.realtime_factor:.1f}"
+          + (f" ({rollout.fall_reason})" if rollout.fall_reason else ""))
+    if args.json:
+        _write_atomic(args.json, result.to_json() + "\n")
+    if args.video:
+        try:
+            n = render_rollout(course, rollout.qpos, args.video)
+            print(f"wrote {args.video} ({n} frames)")
+        except RenderUnavailable as exc:
+            print(f"no video: {exc}", file=sys.stderr)
+    return 0 if result.success else 1
+
+
+def cmd_stand(args) -> int:
+    from roughdog.experiments.trial import TrialConfig, run_trial
+
+    spec, course = _course(args)
+    config = TrialConfig(name="stand", behaviour="stand", profile=args.profile)
+    config.validate()
+    result, rollout = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
+    return _finish_trial(args, result, rollout, course)
+
+
+# ----- campaigns -----
+def cmd_campaign(args) -> int:
+    from roughdog.experiments.campaign import load_spec, run_campaign, trial_key
+    from roughdog.experiments.report import campaign_report, summarize, text_table
+
+    spec = load_spec(args.spec)
+    if args.workers < 1:
+        raise RoughdogError("--workers must be at least 1")
+    out = Path(args.out or Path("out") / "campaigns" / spec.name)
+    results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
+    wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
+    rows = summarize([r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted])
+    print(text_table(rows))
+    _write_atomic(out / "report.md", campaign_report(
+        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}"))
+    print(f"wrote {out / 'report.md'}")
+    return 0
+
+
+# ----- demo -----
+def cmd_demo(args) -> int:
+    from roughdog.experiments.courses import CourseSpec, load_course
+    from roughdog.experiments.plots import plot_course
+    from roughdog.experiments.report import markdown_table, summarize
+    from roughdog.experiments.trial import TrialConfig, run_trial
+    from roughdog.sim.video import RenderUnavailable, render_rollout
+
+    out = Path(args.out)
+    spec = CourseSpec(*DEFAULT_COURSE)
+    course = load_course(spec)
+    plot_course(course, out / "course.png")
+    print(f"wrote {out / 'course.png'}")
+    result, rollout = run_trial(course, seed=0, config=TrialConfig("stand", "stand", "hw"),
+                                terrain_label=spec.label)
+    print(f"stand on {spec.label} (hw profile): {'done' if result.success else 'FAILED'} "
+          f"in {result.time_s:.1f} s, realtime x{result.realtime_factor:.1f}")
+    _write_atomic(out / "stand.json", result.to_json() + "\n")
+    try:
+        n = render_rollout(course, rollout.qpos, out / "stand.mp4")
+        print(f"wrote {out / 'stand.mp4'} ({n} frames)")
+    except RenderUnavailable as exc:
+        print(f"no video: {exc}", file=sys.stderr)
+    _write_atomic(out / "report.md", "# roughdog demo\n\nToday's behaviour is `stand` on the "
+                  f"default course `{spec.label}`.\n\n" + markdown_table(summarize([result])) + "\n")
+    print(f"wrote {out / 'report.md'}")
+    return 0 if result.success else 1
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="roughdog", description="LittleDog rough-terrain locomotion on MuJoCo.")
+    sub = parser.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
+
+    terrain = sub.add_parser("terrain", help="list, make and show terrain courses")
+    tsub = terrain.add_subparsers(dest="terrain_cmd", required=True, parser_class=_Parser)
+    tsub.add_parser("list", help="the terrain classes").set_defaults(func=cmd_terrain_list)
+    make = tsub.add_parser("make", help="generate a course and save it as .npz")
+    _course_args(make, optional=False)
+    make.add_argument("-o", "--output", required=True, help="FILE.npz")
+    make.set_defaults(func=cmd_terrain_make)
+    show = tsub.add_parser("show", help="draw a course (class or .npz) to a PNG")
+    _course_args(show, optional=False)
+    show.add_argument("-o", "--output", required=True, help="FILE.png")
+    show.set_defaults(func=cmd_terrain_show)
+
+    stand = sub.add_parser("stand", help="hold the home pose, shift the COG, lift each foot")
+    _course_args(stand, optional=True)
+    stand.add_argument("--profile", default="ideal", help="disturbance profile: ideal or hw")
+    stand.add_argument("--video", help="write an MP4 of the run")
+    stand.add_argument("--json", help="write the TrialResult as JSON")
+    stand.set_defaults(func=cmd_stand)
+
+    camp = sub.add_parser("campaign", help="run a TOML campaign of trials, resumably")
+    camp.add_argument("spec", help="SPEC.toml")
+    camp.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 2)),
+                      help="parallel worker processes")
+    camp.add_argument("--out", help="output folder (default out/campaigns/NAME)")
+    camp.add_argument("--quiet", action="store_true", help="no progress bar")
+    camp.set_defaults(func=cmd_campaign)
+
+    demo = sub.add_parser("demo", help="the main job on the default course, into out/demo/")
+    demo.add_argument("--out", default="out/demo", help="output folder")
+    demo.set_defaults(func=cmd_demo)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except RoughdogError as exc:
+        print(f"roughdog: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("roughdog: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Controllers: joint set-points from state estimates (no simulator imports)."""

@@ -1,0 +1,44 @@
+"""Gravity feed-forward: joint torques that carry the robot's weight on the stance feet.
+
+The PD servos sag by a few hundredths of a radian under load; adding the static torques
+tau = -J^T f for the stance feet's share f of the weight removes most of that sag.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from roughdog.conventions import GRAVITY_M_S2, LEGS
+from roughdog.robot.kinematics import foot_jacobian_B
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+
+
+def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.ndarray,
+                          weight_N: float) -> np.ndarray:
+    """Least-norm vertical forces (4,) on the stance feet that balance the weight at the COG."""
+    idx = np.flatnonzero(stance)
+    f = np.zeros(4)
+    if idx.size == 0:
+        return f
+    # Rows: total force, moment about x, moment about y (relative to the COG).
+    A = np.vstack([np.ones(idx.size), (p_xy_feet[idx] - cog_xy).T])
+    b = np.array([weight_N, 0.0, 0.0])
+    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
+    f[idx] = np.clip(sol, 0.0, None)
+    if f.sum() > 0:
+        f *= weight_N / f.sum()
+    return f
+
+
+def gravity_torques(q: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray, stance: np.ndarray,
+                    cog_W: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+    """Feed-forward joint torques (4, 3) Nm for the stance legs."""
+    weight = params.total_mass_kg * GRAVITY_M_S2
+    fz = vertical_force_shares(p_W_feet[:, :2], stance, cog_W[:2], weight)
+    tau = np.zeros((4, 3))
+    for leg in LEGS:
+        if fz[leg] <= 0:
+            continue
+        f_B = R_WB.T @ np.array([0.0, 0.0, fz[leg]])  # ground reaction on the foot, in B
+        tau[leg] = -foot_jacobian_B(q[leg], leg, params).T @ f_B
+    return tau

@@ -1,0 +1,1 @@
+"""Experiments: trials, campaigns, metrics, reports and plots."""

@@ -1,0 +1,169 @@
+"""Campaigns: a TOML spec of courses x seeds x configurations, run in parallel, resumable.
+
+Each finished trial is appended to `trials.jsonl` as one line with a single write, so a kill
+loses at most the trials still running; a torn last line is dropped on resume. The spec:
+
+    name = "stand-smoke"
+    seeds = [0, 1, 2]          # or an integer n for seeds 0..n-1
+    [[courses]]
+    terrain = "rocks"          # a terrain class, or a path to a .npz course
+    height_cm = 6.4
+    board_seed = 0             # optional, default 0
+    family = "A"               # optional, "A" (development) or "B" (evaluation)
+    [configs.ideal]
+    behaviour = "stand"
+    profile = "ideal"          # any other key is an option of the behaviour's config
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import multiprocessing as mp
+import os
+import tomllib
+from pathlib import Path
+from typing import Any, Iterable
+
+from roughdog import RoughdogError
+from roughdog.experiments.courses import CourseSpec, load_course
+from roughdog.experiments.trial import TrialConfig, TrialResult, run_trial
+
+TRIALS_FILE = "trials.jsonl"
+
+
+@dataclasses.dataclass(frozen=True)
+class CampaignSpec:
+    name: str
+    courses: tuple[CourseSpec, ...]
+    seeds: tuple[int, ...]
+    configs: tuple[TrialConfig, ...]
+
+    def trials(self) -> list[tuple[CourseSpec, int, TrialConfig]]:
+        return [(c, s, k) for c in self.courses for k in self.configs for s in self.seeds]
+
+
+def _need(table: dict, key: str, where: str):
+    if key not in table:
+        raise RoughdogError(f"campaign spec: {where} is missing {key!r}")
+    return table[key]
+
+
+def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None) -> CampaignSpec:
+    """Parse and validate a campaign spec; every problem is a one-line RoughdogError."""
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise RoughdogError(f"{source}: not valid TOML ({exc})") from None
+    seeds_raw = _need(raw, "seeds", source)
+    if isinstance(seeds_raw, int) and not isinstance(seeds_raw, bool) and seeds_raw > 0:
+        seeds = tuple(range(seeds_raw))
+    elif isinstance(seeds_raw, list) and seeds_raw and all(
+            isinstance(s, int) and not isinstance(s, bool) for s in seeds_raw):
+        seeds = tuple(seeds_raw)
+    else:
+        raise RoughdogError(f"{source}: 'seeds' must be a positive integer or a list of integers")
+    courses = []
+    for i, table in enumerate(_need(raw, "courses", source)):
+        where = f"{source} courses[{i}]"
+        unknown = set(table) - {"terrain", "height_cm", "board_seed", "family"}
+        if unknown:
+            raise RoughdogError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
+        terrain = str(_need(table, "terrain", where))
+        if terrain.endswith(".npz") and base_dir is not None and not Path(terrain).is_absolute():
+            terrain = str(base_dir / terrain)
+        spec = CourseSpec(terrain, float(table.get("height_cm", 6.4)),
+                          int(table.get("board_seed", 0)), str(table.get("family", "A")))
+        load_course(spec)  # fail now, not in a worker
+        courses.append(spec)
+    configs_raw = _need(raw, "configs", source)
+    if not isinstance(configs_raw, dict) or not configs_raw:
+        raise RoughdogError(f"{source}: 'configs' must hold at least one [configs.NAME] table")
+    configs = tuple(TrialConfig.from_dict(n, t) for n, t in configs_raw.items())
+    if not courses:
+        raise RoughdogError(f"{source}: 'courses' is empty")
+    return CampaignSpec(str(raw.get("name", "campaign")), tuple(courses), seeds, configs)
+
+
+def load_spec(path: str | Path) -> CampaignSpec:
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise RoughdogError(f"cannot read campaign spec {path}: {exc.strerror}") from None
+    return parse_spec(text, source=str(path), base_dir=path.parent)
+
+
+def trial_key(terrain: str, seed: int, config: str) -> tuple[str, int, str]:
+    return (terrain, int(seed), config)
+
+
+def read_results(path: Path) -> list[TrialResult]:
+    """Finished trials in a jsonl file; a torn last line (from a kill) is cut off the file."""
+    if not path.exists():
+        return []
+    raw = path.read_bytes()
+    if raw and not raw.endswith(b"\n"):
+        keep = raw.rfind(b"\n") + 1
+        with open(path, "r+b") as f:
+            f.truncate(keep)
+        raw = raw[:keep]
+    results = []
+    for n, line in enumerate(raw.decode().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            results.append(TrialResult.from_dict(json.loads(line)))
+        except (json.JSONDecodeError, KeyError, TypeError):
+            raise RoughdogError(f"{path}: line {n} is not a trial result") from None
+    return results
+
+
+def _append_line(fd: int, line: str) -> None:
+    os.write(fd, (line + "\n").encode())
+    os.fsync(fd)
+
+
+def _run_one(job: tuple[CourseSpec, int, TrialConfig]) -> str:
+    course_spec, seed, config = job
+    result, _ = run_trial(load_course(course_spec), seed=seed, config=config,
+                          terrain_label=course_spec.label)
+    return result.to_json()
+
+
+def run_campaign(spec: CampaignSpec, out_dir: str | Path, *, workers: int = 1,
+                 progress: bool = True) -> list[TrialResult]:
+    """Run every trial not already in `out_dir/trials.jsonl`; return all results."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / TRIALS_FILE
+    done = read_results(path)
+    have = {trial_key(r.terrain, r.seed, r.config) for r in done}
+    todo = [j for j in spec.trials() if trial_key(j[0].label, j[1], j[2].name) not in have]
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        for line in _map(todo, workers, progress, total=len(spec.trials()), initial=len(have)):
+            _append_line(fd, line)
+    finally:
+        os.close(fd)
+    return read_results(path)
+
+
+def _map(jobs: list, workers: int, progress: bool, *, total: int, initial: int) -> Iterable[str]:
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, initial=initial, disable=not progress, unit="trial",
+               desc="campaign", dynamic_ncols=True)
+    try:
+        if workers <= 1 or len(jobs) <= 1:
+            for job in jobs:
+                yield _run_one(job)
+                bar.update()
+            return
+        ctx = mp.get_context("spawn")
+        with ctx.Pool(min(workers, len(jobs))) as pool:
+            for line in pool.imap_unordered(_run_one, jobs):
+                yield line
+                bar.update()
+    finally:
+        bar.close()

@@ -1,0 +1,40 @@
+"""Courses named as users name them: a terrain class (generated) or a `.npz` file."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+
+from roughdog.terrain import HeightMap, load_npz, make_course
+
+DEFAULT_HEIGHT_CM = 6.4
+
+
+@dataclasses.dataclass(frozen=True)
+class CourseSpec:
+    """A generated board (`terrain` is a class name) or a file (`terrain` ends in .npz)."""
+
+    terrain: str
+    height_cm: float = DEFAULT_HEIGHT_CM
+    board_seed: int = 0
+    family: str = "A"
+
+    @property
+    def is_file(self) -> bool:
+        return self.terrain.endswith(".npz")
+
+    @property
+    def label(self) -> str:
+        if self.is_file:
+            return Path(self.terrain).stem
+        return f"{self.terrain}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
+
+
+@functools.lru_cache(maxsize=32)
+def load_course(spec: CourseSpec) -> HeightMap:
+    """The course a spec names; bad names or files raise RoughdogError."""
+    if spec.is_file:
+        return load_npz(spec.terrain)
+    return make_course(spec.terrain, height_m=spec.height_cm / 100.0, seed=spec.board_seed,
+                       family=spec.family)

@@ -1,0 +1,30 @@
+"""Pure metric functions over trial results (no simulator)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from scipy import stats
+
+
+def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
+    """(mean, half-width of the two-sided 95 % Student-t interval); NaN when empty."""
+    x = np.asarray([v for v in values if v is not None and math.isfinite(v)], dtype=float)
+    if x.size == 0:
+        return float("nan"), float("nan")
+    if x.size == 1:
+        return float(x[0]), float("nan")
+    half = stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
+    return float(x.mean()), float(half)
+
+
+def rate(flags: Sequence[bool]) -> float:
+    """Fraction true, in percent; NaN when empty."""
+    return 100.0 * float(np.mean(flags)) if len(flags) else float("nan")
+
+
+def progress_m(p_start_xy: np.ndarray, p_end_xy: np.ndarray, direction_xy: np.ndarray) -> float:
+    """Distance travelled along the course direction (m)."""
+    return float(np.dot(np.asarray(p_end_xy) - np.asarray(p_start_xy), direction_xy))

@@ -1,0 +1,67 @@
+"""Pictures of courses and runs (matplotlib, headless)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from roughdog.terrain import HeightMap
+
+
+def _figure(course: HeightMap):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x0, x1, y0, y1 = course.extent_m
+    h = 0.5 * course.resolution
+    aspect = (y1 - y0) / (x1 - x0)
+    fig, ax = plt.subplots(figsize=(10, max(2.5, 10 * aspect + 1.0)), dpi=110)
+    im = ax.imshow(100.0 * np.asarray(course.heights), origin="lower", cmap="terrain",
+                   extent=(x0 - h, x1 + h, y0 - h, y1 + h), interpolation="nearest")
+    fig.colorbar(im, ax=ax, label="height (cm)", fraction=0.025, pad=0.01)
+    sx, sy, yaw = course.start
+    ax.plot(sx, sy, "o", color="tab:green", ms=8, label="start")
+    ax.arrow(sx, sy, 0.12 * np.cos(yaw), 0.12 * np.sin(yaw), width=0.008, color="tab:green")
+    d = course.direction
+    n = np.array([-d[1], d[0]])
+    g = np.asarray(course.goal)
+    half = 0.5 * (y1 - y0)
+    ax.plot(*np.stack([g - half * n, g + half * n]).T, "--", color="tab:red", label="goal line")
+    ax.plot(*g, "x", color="tab:red", ms=9)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_xlim(x0 - h, x1 + h)
+    ax.set_ylim(y0 - h, y1 + h)
+    title = course.name or course.terrain_id or "course"
+    ax.set_title(f"{title}: max obstacle {100 * course.max_height_m:.1f} cm")
+    return fig, ax
+
+
+def save_figure(fig, path: str | Path) -> None:
+    """Write atomically: a failure leaves any existing file untouched."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".part" + path.suffix)
+    fig.savefig(tmp, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def plot_course(course: HeightMap, path: str | Path, *,
+                body_path_xy: np.ndarray | None = None,
+                footholds_xy: np.ndarray | None = None) -> None:
+    """Height map with start, goal line and optional executed body path / footholds."""
+    fig, ax = _figure(course)
+    if body_path_xy is not None and len(body_path_xy):
+        ax.plot(body_path_xy[:, 0], body_path_xy[:, 1], "-", color="k", lw=1.5, label="body")
+    if footholds_xy is not None and len(footholds_xy):
+        ax.plot(footholds_xy[:, 0], footholds_xy[:, 1], ".", color="tab:blue", ms=5,
+                label="footholds")
+    ax.legend(loc="upper right", fontsize=8)
+    save_figure(fig, path)

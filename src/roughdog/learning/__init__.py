@@ -1,0 +1,1 @@
+"""Learning: hierarchical apprenticeship learning of costs, policy search for maneuvers."""

@@ -1,0 +1,1 @@
+"""Planning: route, footsteps, cubic splines and motion QPs."""

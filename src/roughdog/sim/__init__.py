@@ -1,0 +1,1 @@
+"""Simulation: the only package that imports mujoco (world, physics adapter, loop, video)."""

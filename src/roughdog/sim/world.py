@@ -1,0 +1,69 @@
+"""A world is the LittleDog plus a course: the MJCF scene and its compiled MjModel.
+
+The course's height map becomes a MuJoCo heightfield whose vertices are the map's cell centres,
+so a ray cast at a cell centre returns the map's height there.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from roughdog.conventions import PHYSICS_DT_S
+from roughdog.robot import mjcf
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.terrain import HeightMap
+
+HFIELD_BASE_M = 0.05  # solid depth below the lowest terrain point
+MIN_ELEVATION_M = 1e-4  # MuJoCo needs a positive elevation range, even for flat ground
+
+
+def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG, *,
+              visual: bool = False) -> str:
+    """The whole scene as MJCF; heightfield data is filled in after compilation."""
+    z_min = float(course.heights.min())
+    span = max(float(course.heights.max()) - z_min, MIN_ELEVATION_M)
+    rx = 0.5 * (course.nx - 1) * course.resolution
+    ry = 0.5 * (course.ny - 1) * course.resolution
+    cx = course.origin[0] + rx
+    cy = course.origin[1] + ry
+    shadows = "" if visual else ""
+    return f"""
+<mujoco model="littledog">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="{PHYSICS_DT_S}" integrator="implicitfast" cone="pyramidal"/>
+  <size memory="64M"/>
+  {mjcf.robot_defaults_xml(params)}
+  <visual>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+    <quality shadowsize="0"/>
+    <global offwidth="640" offheight="480"/>
+  </visual>
+  <asset>
+    <hfield name="terrain" nrow="{course.ny}" ncol="{course.nx}"
+            size="{rx:.10g} {ry:.10g} {span:.10g} {HFIELD_BASE_M}"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.5 0.45" rgb2="0.5 0.45 0.4"
+             width="64" height="64"/>
+    <material name="ground" texture="grid" texrepeat="20 20" texuniform="true"/>
+  </asset>
+  <worldbody>{shadows}
+    <geom name="terrain" type="hfield" hfield="terrain" pos="{cx:.10g} {cy:.10g} {z_min:.10g}"
+          contype="{mjcf.TERRAIN_CONTYPE}" conaffinity="{mjcf.TERRAIN_CONAFFINITY}"
+          friction="0.0 0.005 0.0001" material="ground"/>
+    {mjcf.robot_body_xml(params)}
+  </worldbody>
+  <actuator>
+    {mjcf.robot_actuator_xml(params)}
+  </actuator>
+</mujoco>
+"""
+
+
+def build_model(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> mujoco.MjModel:
+    """Compile the scene and load the course's heights into the heightfield."""
+    model = mujoco.MjModel.from_xml_string(scene_xml(course, params))
+    z_min = float(course.heights.min())
+    span = float(model.hfield_size[0, 2])
+    data = (np.asarray(course.heights, dtype=np.float64) - z_min) / span
+    model.hfield_data[:] = np.clip(data, 0.0, 1.0).ravel().astype(np.float32)
+    return model
