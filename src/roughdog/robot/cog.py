@@ -60,6 +60,8 @@ def _constants(params: LittleDogParams) -> _MassConstants:
         k2=m_l * c_low,
         const=(m_h + m_u + m_l) * p_B_hip.sum(axis=0) + params.body.mass_kg * body_com,
     )
+    if len(_CONSTS) >= 32:  # params variants come and go; keep the cache small
+        _CONSTS.clear()
     _CONSTS[id(params)] = (params, m)
     return m
 

@@ -81,6 +81,8 @@ def leg_constants(params: LittleDogParams = LITTLEDOG) -> LegConstants:
     consts = LegConstants(*cols)
     for arr in cols:
         arr.setflags(write=False)
+    if len(_CONSTS) >= 32:  # params variants come and go; keep the cache small
+        _CONSTS.clear()
     _CONSTS[id(params)] = (params, consts)
     return consts
 

@@ -12,8 +12,8 @@ pose. The hip_ry range is wide enough not to bind in the region used here (the t
     below the hip);
   * planes tangent to a sphere about the hip, sized by bisection so that every vertex lies
     within `r_max - reach_margin_m` (the ball is convex, so the whole polytope then does);
-  * a walking box about the home foot position (`fore_aft_half_m`, `lateral_half_m`), which
-    keeps the four regions apart and away from the body.
+  * a walking box about the home foot position (`fore_aft_out_m` / `fore_aft_in_m`,
+    `lateral_half_m`), which keeps the four regions disjoint.
 It is built once per params (cached) from FL and mirrored to the other legs. `sq_distance`
 projects exactly onto the polytope (nearest of the facet-plane projections that are feasible
 and the nearest points of the boundary edges), vectorised over the faces and edges.
@@ -39,7 +39,8 @@ class WorkspaceSpec:
     roll_margin_rad: float = 0.05
     reach_margin_m: float = 0.004
     z_top_below_hip_m: float = 0.08
-    fore_aft_half_m: float = 0.08  # about the home foot x
+    fore_aft_out_m: float = 0.08  # away from the body centre, from the home foot x
+    fore_aft_in_m: float = 0.065  # toward the body centre (keeps front and hind regions apart)
     lateral_half_m: float = 0.06  # about the home foot y
     # Sphere-face normals: (polar angle from straight down in deg, count, azimuth phase).
     rings: tuple[tuple[float, int, float], ...] = (
@@ -120,8 +121,8 @@ def _fl_polytope(params: LittleDogParams, spec: WorkspaceSpec) -> tuple[np.ndarr
     # Roll wedge: (ry, rz) = Rx(q0) (dy, wz), wz << 0, so q0 <= hi  <=>  r . (0, cos hi, sin hi) <= dy.
     fixed = [((0.0, np.cos(hi), np.sin(hi)), dy), ((0.0, -np.cos(lo), -np.sin(lo)), -dy),
              ((0.0, 0.0, 1.0), -spec.z_top_below_hip_m),
-             ((1.0, 0.0, 0.0), home[0] + spec.fore_aft_half_m),
-             ((-1.0, 0.0, 0.0), -(home[0] - spec.fore_aft_half_m)),
+             ((1.0, 0.0, 0.0), home[0] + spec.fore_aft_out_m),
+             ((-1.0, 0.0, 0.0), -(home[0] - spec.fore_aft_in_m)),
              ((0.0, 1.0, 0.0), home[1] + spec.lateral_half_m),
              ((0.0, -1.0, 0.0), -(home[1] - spec.lateral_half_m))]
     A_fix = np.array([a for a, _ in fixed])

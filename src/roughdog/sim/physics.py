@@ -31,8 +31,8 @@ class Physics:
         self.trunk_geom = gid("trunk_geom")
         self.terrain_geom = gid("terrain")
         self.trunk_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
-        self._geom_to_foot = {int(g): i for i, g in enumerate(self.foot_geoms)}
-        self._wrench = np.zeros(6)
+        self._foot_of_geom = np.full(model.ngeom, -1, dtype=int)
+        self._foot_of_geom[self.foot_geoms] = np.arange(4)
 
     # ----- time and stepping -----
     @property
@@ -93,6 +93,10 @@ class Physics:
         """Total actuator torque on each joint after the torque limit (Nm), (4, 3)."""
         return self.data.qfrc_actuator[self.qvel_adr].copy()
 
+    def cog_W(self) -> np.ndarray:
+        """Whole-robot centre of mass from MuJoCo (m), (3,)."""
+        return self.data.subtree_com[self.trunk_body].copy()
+
     def foot_positions_W(self) -> np.ndarray:
         """Foot sphere centres from MuJoCo's kinematics (m), (4, 3)."""
         return self.data.geom_xpos[self.foot_geoms].copy()
@@ -101,25 +105,42 @@ class Physics:
         """(touching (4,) bool, force on each foot from the terrain in W (4, 3) N)."""
         touching = np.zeros(4, dtype=bool)
         force_W = np.zeros((4, 3))
-        d = self.data
-        for k in range(d.ncon):
-            c = d.contact[k]
-            g1, g2 = int(c.geom1), int(c.geom2)
-            leg = self._geom_to_foot.get(g1, self._geom_to_foot.get(g2))
-            if leg is None or self.terrain_geom not in (g1, g2):
-                continue
-            mujoco.mj_contactForce(self.model, d, k, self._wrench)
-            frame = c.frame.reshape(3, 3)  # rows: normal, tangent1, tangent2 (contact frame)
-            f = frame.T @ self._wrench[:3]  # force on geom2 from geom1, in W... sign below
-            sign = 1.0 if g2 == int(self.foot_geoms[leg]) else -1.0
-            force_W[leg] += sign * f
-            touching[leg] = True
+        if self.data.ncon == 0:
+            return touching, force_W
+        con = self.data.contact
+        g1, g2 = con.geom1, con.geom2
+        leg1, leg2 = self._foot_of_geom[g1], self._foot_of_geom[g2]
+        foot_is_2 = (leg2 >= 0) & (g1 == self.terrain_geom)
+        foot_is_1 = (leg1 >= 0) & (g2 == self.terrain_geom)
+        idx = np.flatnonzero(foot_is_1 | foot_is_2)
+        if idx.size == 0:
+            return touching, force_W
+        legs = np.where(foot_is_2[idx], leg2[idx], leg1[idx])
+        f_C = self._contact_forces(idx)  # force on geom2 from geom1, contact frame
+        frames = con.frame[idx].reshape(-1, 3, 3)  # rows: normal, tangent1, tangent2
+        f_W = np.einsum("kji,kj->ki", frames, f_C) * np.where(foot_is_2[idx], 1.0, -1.0)[:, None]
+        np.add.at(force_W, legs, f_W)
+        touching[legs] = True
         return touching, force_W
 
+    def _contact_forces(self, idx: np.ndarray) -> np.ndarray:
+        """Contact-frame forces (k, 3) of condim-3 contacts, decoded from the pyramid rows."""
+        con = self.data.contact
+        adr = con.efc_address[idx]
+        out = np.zeros((idx.size, 3))
+        ok = adr >= 0
+        if self.model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL:
+            p = self.data.efc_force[adr[ok, None] + np.arange(4)]
+            mu = con.friction[idx[ok], :2]
+            out[ok] = np.column_stack([p.sum(axis=1), (p[:, 0] - p[:, 1]) * mu[:, 0],
+                                       (p[:, 2] - p[:, 3]) * mu[:, 1]])
+        else:
+            out[ok] = self.data.efc_force[adr[ok, None] + np.arange(3)]
+        return out
+
     def trunk_touches_terrain(self) -> bool:
-        d = self.data
-        for k in range(d.ncon):
-            c = d.contact[k]
-            if {int(c.geom1), int(c.geom2)} == {self.trunk_geom, self.terrain_geom}:
-                return True
-        return False
+        if self.data.ncon == 0:
+            return False
+        g1, g2 = self.data.contact.geom1, self.data.contact.geom2
+        t, r = self.trunk_geom, self.terrain_geom
+        return bool(np.any(((g1 == t) & (g2 == r)) | ((g1 == r) & (g2 == t))))

@@ -48,6 +48,7 @@ class Rollout:
     t_s: np.ndarray  # (T,)
     p_WB: np.ndarray  # (T, 3) true body position
     rpy: np.ndarray  # (T, 3) true roll, pitch, yaw
+    cog_W: np.ndarray  # (T, 3) true whole-robot centre of mass
     p_W_feet: np.ndarray  # (T, 4, 3) true foot centres
     contact: np.ndarray  # (T, 4) foot contacts
     q_des: np.ndarray  # (T, 4, 3) commanded set-points
@@ -163,7 +164,7 @@ class Simulator:
         for _ in range(n_cycles):
             command = controller(est)
             est = self.cycle(command)
-            self._log(logs, command)
+            self._log(logs, command, est)
             reason = self.fall_reason()
             if reason:
                 outcome = Outcome.FELL
@@ -179,14 +180,15 @@ class Simulator:
         return Rollout(outcome=outcome, time_s=self.physics.time_s - t_start, wall_s=wall,
                        fall_reason=reason, **arr)
 
-    def _log(self, logs: dict[str, list], command: JointCommand) -> None:
+    def _log(self, logs: dict[str, list], command: JointCommand, est: StateEstimate) -> None:
         ph = self.physics
         R = ph.body_rotation()
         logs["t_s"].append(ph.time_s)
         logs["p_WB"].append(ph.body_position())
         logs["rpy"].append([np.arctan2(R[2, 1], R[2, 2]), np.arcsin(np.clip(-R[2, 0], -1, 1)),
                             np.arctan2(R[1, 0], R[0, 0])])
+        logs["cog_W"].append(ph.cog_W())
         logs["p_W_feet"].append(ph.foot_positions_W())
-        logs["contact"].append(ph.foot_contacts()[0])
+        logs["contact"].append(est.contact)
         logs["q_des"].append(np.asarray(command.q_des, dtype=float))
         logs["qpos"].append(ph.data.qpos.copy())

@@ -1,0 +1,117 @@
+"""Campaigns: spec validation, parallel runs, atomic lines, resume after a kill."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from roughdog import RoughdogError
+from roughdog.experiments.campaign import TRIALS_FILE, parse_spec, read_results, run_campaign
+from roughdog.experiments.metrics import mean_ci95
+from roughdog.experiments.report import summarize, text_table
+from roughdog.experiments.trial import TrialResult
+
+SPEC = """
+name = "t"
+seeds = [0, 1]
+[[courses]]
+terrain = "flat"
+height_cm = 5
+[configs.quick]
+behaviour = "stand"
+profile = "ideal"
+time_limit_s = 8.0
+hold_s = 0.2
+shift_s = 0.6
+"""
+
+KEYS = ["terrain", "terrain_id", "max_height_cm", "seed", "config", "success", "fell",
+        "timeout", "time_s", "distance_m", "speed_cm_s", "recoveries", "foot_tracking_error_cm",
+        "steps", "wall_s", "realtime_factor"]
+
+
+def test_trial_json_has_exactly_the_documented_keys(tmp_path):
+    results = run_campaign(parse_spec(SPEC), tmp_path, workers=1, progress=False)
+    assert len(results) == 2
+    line = (tmp_path / TRIALS_FILE).read_text().splitlines()[0]
+    assert list(json.loads(line)) == KEYS
+    assert all(r.success and not r.fell for r in results)
+
+
+def test_parallel_campaign_equals_serial(tmp_path):
+    serial = run_campaign(parse_spec(SPEC), tmp_path / "a", workers=1, progress=False)
+    parallel = run_campaign(parse_spec(SPEC), tmp_path / "b", workers=2, progress=False)
+    strip = lambda rs: sorted((r.seed, r.time_s, r.distance_m, r.success) for r in rs)  # noqa
+    assert strip(serial) == strip(parallel)
+
+
+def test_resume_skips_finished_trials_and_drops_a_torn_line(tmp_path):
+    spec = parse_spec(SPEC)
+    first = run_campaign(spec, tmp_path, workers=1, progress=False)
+    path = tmp_path / TRIALS_FILE
+    lines = path.read_text().splitlines()
+    # As if killed while writing the second line.
+    path.write_text(lines[0] + "\n" + lines[1][: len(lines[1]) // 2])
+    again = run_campaign(spec, tmp_path, workers=1, progress=False)
+    assert len(again) == 2
+    assert sorted(r.seed for r in again) == [0, 1]
+    assert path.read_text().count("\n") == 2
+    assert again[0] == first[0]  # the finished trial was kept, not redone
+
+
+def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
+    spec_path = tmp_path / "spec.toml"
+    spec_path.write_text(SPEC.replace("seeds = [0, 1]", "seeds = 6"))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "roughdog.cli", "campaign", str(spec_path), "--out", str(out),
+           "--workers", "1", "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    path = out / TRIALS_FILE
+    deadline = time.time() + 60
+    while time.time() < deadline and (not path.exists() or path.read_text().count("\n") < 2):
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    n_before = path.read_text().count("\n")
+    assert 2 <= n_before < 6
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    results = read_results(path)
+    assert sorted(r.seed for r in results) == list(range(6))
+    assert (out / "report.md").exists()
+
+
+@pytest.mark.parametrize("bad, message", [
+    ("seeds = [0]\n[configs.a]\nbehaviour='stand'", "missing 'courses'"),
+    ("seeds = 'x'\n[[courses]]\nterrain='flat'\n[configs.a]", "'seeds' must be"),
+    ("seeds = 1\n[[courses]]\nterrain='lava'\n[configs.a]", "unknown 'lava'"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='fly'", "unknown behaviour"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile='moon'", "unknown profile"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nwobble=1", "unknown option"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nhold_s='long'", "must be float"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\ncolour='red'\n[configs.a]", "unknown key"),
+    ("seeds = [0\n", "not valid TOML"),
+])
+def test_bad_specs_are_refused_with_a_reason(bad, message):
+    with pytest.raises(RoughdogError, match=message):
+        parse_spec(bad)
+
+
+def test_summary_reports_success_and_speed_with_a_t_interval():
+    base = dict(terrain="x", terrain_id="rocks", max_height_cm=6.4, config="c", fell=False,
+                timeout=False, time_s=10.0, distance_m=0.7, recoveries=0,
+                foot_tracking_error_cm=None, steps=10, wall_s=1.0, realtime_factor=10.0)
+    rs = [TrialResult(seed=i, success=i < 3, speed_cm_s=s, **base)
+          for i, s in enumerate([6.0, 7.0, 8.0, 1.0])]
+    (row,) = summarize(rs)
+    assert row.n == 4 and row.success_pct == 75.0
+    mean, half = row.speed_cm_s
+    assert mean == pytest.approx(7.0)
+    assert half == pytest.approx(4.302653 * 1.0 / 3 ** 0.5, rel=1e-5)  # t(0.975, 2) s/sqrt(n)
+    assert "75" in text_table([row])
+    assert mean_ci95([]) != mean_ci95([])  # NaN for no data
