@@ -28,6 +28,8 @@ class CourseSpec:
     def label(self) -> str:
         if self.is_file:
             return Path(self.terrain).stem
+        if self.terrain == "flat":  # height means nothing on flat ground
+            return f"flat-{self.family}{self.board_seed}"
         return f"{self.terrain}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
 
 

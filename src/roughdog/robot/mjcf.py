@@ -51,6 +51,8 @@ def _leg_xml(p: LittleDogParams, leg: Leg) -> str:
       <body name="{leg.name}_upper" pos="{_v(p.hip_ry_offset(leg))}">
         {_inertial(p.upper_link, leg)}
         {joint(1, "0 1 0")}
+        <geom name="{leg.name}_thigh" type="capsule" size="0.009" fromto="0 0 0 {_v(p.knee_offset())}"
+              contype="0" conaffinity="0" group="{ROBOT_GEOM_GROUP}" mass="0" rgba="0.55 0.55 0.6 1"/>
         <body name="{leg.name}_lower" pos="{_v(p.knee_offset())}">
           {_inertial(p.lower_link, leg)}
           {joint(2, "0 1 0")}

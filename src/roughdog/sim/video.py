@@ -28,7 +28,6 @@ class RenderUnavailable(RuntimeError):
 def render_rollout(course: HeightMap, qpos: np.ndarray, path: str | Path, *, fps: int = 20,
                    width: int = 480, height: int = 320) -> int:
     """Write an MP4 of the logged states (T, nq) at `fps`; returns the number of frames."""
-    os.environ.setdefault("MUJOCO_GL", "egl")
     import imageio.v2 as imageio
 
     factor = max(1, int(round(VIDEO_CELL_M / course.resolution)))

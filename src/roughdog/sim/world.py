@@ -18,8 +18,7 @@ HFIELD_BASE_M = 0.05  # solid depth below the lowest terrain point
 MIN_ELEVATION_M = 1e-4  # MuJoCo needs a positive elevation range, even for flat ground
 
 
-def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG, *,
-              visual: bool = False) -> str:
+def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> str:
     """The whole scene as MJCF; heightfield data is filled in after compilation."""
     z_min = float(course.heights.min())
     span = max(float(course.heights.max()) - z_min, MIN_ELEVATION_M)
@@ -27,7 +26,6 @@ def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG, *,
     ry = 0.5 * (course.ny - 1) * course.resolution
     cx = course.origin[0] + rx
     cy = course.origin[1] + ry
-    shadows = "" if visual else ""
     return f"""
 <mujoco model="littledog">
   <compiler angle="radian" autolimits="true"/>
@@ -42,11 +40,13 @@ def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG, *,
   <asset>
     <hfield name="terrain" nrow="{course.ny}" ncol="{course.nx}"
             size="{rx:.10g} {ry:.10g} {span:.10g} {HFIELD_BASE_M}"/>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.75 0.85 0.95" rgb2="0.3 0.4 0.5"
+             width="64" height="64"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.5 0.45" rgb2="0.5 0.45 0.4"
              width="64" height="64"/>
     <material name="ground" texture="grid" texrepeat="20 20" texuniform="true"/>
   </asset>
-  <worldbody>{shadows}
+  <worldbody>
     <geom name="terrain" type="hfield" hfield="terrain" pos="{cx:.10g} {cy:.10g} {z_min:.10g}"
           contype="{mjcf.TERRAIN_CONTYPE}" conaffinity="{mjcf.TERRAIN_CONAFFINITY}"
           friction="0.0 0.005 0.0001" material="ground"/>

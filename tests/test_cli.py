@@ -1,0 +1,96 @@
+"""The CLI as a user runs it: a subprocess, exit codes 0 / 1 / 2, one-line errors."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from roughdog.terrain import TERRAIN_CLASSES, load_npz
+
+
+def roughdog(*args, cwd=None):
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    return subprocess.run([sys.executable, "-m", "roughdog.cli", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
+
+
+def test_help_for_every_command():
+    for args in ([], ["terrain"], ["terrain", "make"], ["terrain", "show"], ["stand"],
+                 ["campaign"], ["demo"]):
+        r = roughdog(*args, "--help")
+        assert r.returncode == 0 and "usage" in r.stdout
+
+
+def test_terrain_list_names_every_class():
+    r = roughdog("terrain", "list")
+    assert r.returncode == 0
+    assert r.stdout.split() == list(TERRAIN_CLASSES)
+
+
+def test_terrain_make_writes_a_loadable_course_and_show_draws_it(tmp_path):
+    out = tmp_path / "steps.npz"
+    r = roughdog("terrain", "make", "steps", "--height-cm", 8, "--seed", 2, "-o", out)
+    assert r.returncode == 0, r.stderr
+    course = load_npz(out)
+    assert course.terrain_id == "steps"
+    assert 100 * course.max_height_m == pytest.approx(8.0, abs=0.1)
+    png = tmp_path / "steps.png"
+    r = roughdog("terrain", "show", out, "-o", png)
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    r = roughdog("terrain", "show", "barrier", "--height-cm", 5, "-o", tmp_path / "b.png")
+    assert r.returncode == 0 and (tmp_path / "b.png").exists()
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["terrain", "make", "lava", "-o", "x.npz"], "lava"),
+    (["terrain", "make", "rocks", "--height-cm", "-3", "-o", "x.npz"], "height"),
+    (["terrain", "make", "rocks", "-o", "x.txt"], ".npz"),
+    (["terrain", "show", "missing.npz", "-o", "x.png"], "missing.npz"),
+    (["stand", "--profile", "moon"], "moon"),
+    (["stand", "--height-cm", "abc"], "abc"),
+    (["campaign", "nope.toml"], "nope.toml"),
+    (["frobnicate"], "frobnicate"),
+])
+def test_bad_input_exits_2_with_one_line_and_no_traceback(tmp_path, args, needle):
+    r = roughdog(*args, cwd=tmp_path)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert needle in r.stderr
+
+
+def test_a_malformed_course_file_is_refused_and_an_existing_output_survives(tmp_path):
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, heights=np.full((10, 10), np.nan), resolution=0.005, origin=[0, 0],
+             start=[0.01, 0.01, 0], goal=[0.04, 0.01])
+    keep = tmp_path / "keep.png"
+    keep.write_bytes(b"precious")
+    r = roughdog("terrain", "show", bad, "-o", keep)
+    assert r.returncode == 2 and "heights" in r.stderr
+    assert keep.read_bytes() == b"precious"
+
+
+def test_stand_runs_and_writes_its_trial_result(tmp_path):
+    out = tmp_path / "stand.json"
+    r = roughdog("stand", "flat", "--json", out)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("done:")
+    result = json.loads(out.read_text())
+    assert result["success"] is True and result["fell"] is False
+    assert result["config"] == "stand"
+
+
+def test_campaign_cli_prints_a_summary_and_writes_a_report(tmp_path):
+    spec = tmp_path / "s.toml"
+    spec.write_text('name = "c"\nseeds = 2\n[[courses]]\nterrain = "flat"\n'
+                    '[configs.fast]\nbehaviour = "stand"\nhold_s = 0.2\n')
+    r = roughdog("campaign", spec, "--workers", 2, "--out", tmp_path / "o", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "success %" in r.stdout and "flat-A0" in r.stdout
+    report = (tmp_path / "o" / "report.md").read_text()
+    assert "| flat-A0 | fast | 2 | 100 |" in report
