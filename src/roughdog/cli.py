@@ -14,6 +14,7 @@ from pathlib import Path
 from roughdog import RoughdogError
 
 DEFAULT_COURSE = ("rocks", 6.4)
+WALK_ELEMENTS = ("recovery", "stabilization", "foot_feedback")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -85,8 +86,10 @@ def cmd_terrain_show(args) -> int:
 def _finish_trial(args, result, rollout, course) -> int:
     from roughdog.sim.video import RenderUnavailable, render_rollout
 
-    state = "crossed" if (result.success and result.distance_m > 0 and args.cmd != "stand") \
-        else ("done" if result.success else ("fell" if result.fell else "timeout"))
+    if result.success:
+        state = "done" if args.cmd == "stand" else "crossed"
+    else:
+        state = "fell" if result.fell else "timeout"
     print(f"{state}: {result.time_s:.1f} s, {result.speed_cm_s:.2f} cm/s, "
           f"{result.recoveries} recoveries, realtime x{result.realtime_factor:.1f}"
           + (f" ({rollout.fall_reason})" if rollout.fall_reason else ""))
@@ -107,8 +110,31 @@ def cmd_stand(args) -> int:
     spec, course = _course(args)
     config = TrialConfig(name="stand", behaviour="stand", profile=args.profile)
     config.validate()
-    result, rollout = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
+    result, rollout, _ = run_trial(course, seed=args.seed, config=config,
+                                   terrain_label=spec.label)
     return _finish_trial(args, result, rollout, course)
+
+
+def cmd_cross(args) -> int:
+    from roughdog.experiments.plots import plot_crossing
+    from roughdog.experiments.trial import TrialConfig, run_trial
+
+    spec, course = _course(args)
+    options = {"motion_planner": args.motion_planner}
+    for name in filter(None, (w.strip() for w in (args.without or "").split(","))):
+        if name not in WALK_ELEMENTS:
+            raise RoughdogError(f"--without {name!r}: known elements are {', '.join(WALK_ELEMENTS)}")
+        options[name] = False
+    if args.costs:
+        options["costs"] = args.costs
+    config = TrialConfig(name="walk", behaviour="walk", profile=args.profile,
+                         time_limit_s=args.time_limit, options=tuple(sorted(options.items())))
+    config.validate()
+    run = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
+    if args.plot:
+        plot_crossing(course, run.rollout, run.controller, args.plot)
+        print(f"wrote {args.plot}")
+    return _finish_trial(args, run.result, run.rollout, course)
 
 
 # ----- campaigns -----
@@ -143,7 +169,7 @@ def cmd_demo(args) -> int:
     course = load_course(spec)
     plot_course(course, out / "course.png")
     print(f"wrote {out / 'course.png'}")
-    result, rollout = run_trial(course, seed=0, config=TrialConfig("stand", "stand", "hw"),
+    result, rollout, _ = run_trial(course, seed=0, config=TrialConfig("stand", "stand", "hw"),
                                 terrain_label=spec.label)
     print(f"stand on {spec.label} (hw profile): {'done' if result.success else 'FAILED'} "
           f"in {result.time_s:.1f} s, realtime x{result.realtime_factor:.1f}")
@@ -181,6 +207,20 @@ def build_parser() -> argparse.ArgumentParser:
     stand.add_argument("--video", help="write an MP4 of the run")
     stand.add_argument("--json", help="write the TrialResult as JSON")
     stand.set_defaults(func=cmd_stand)
+
+    cross = sub.add_parser("cross", help="walk across a course with the static walk")
+    _course_args(cross, optional=True)
+    cross.add_argument("--profile", default="ideal", help="disturbance profile: ideal or hw")
+    cross.add_argument("--motion-planner", default="cso", choices=("cso", "box"),
+                       help="cubic spline optimisation (cso) or the older box steps")
+    cross.add_argument("--without", default="",
+                       help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS))
+    cross.add_argument("--costs", help="footstep cost weights (JSON) instead of the defaults")
+    cross.add_argument("--time-limit", type=float, default=120.0, help="seconds of simulated time")
+    cross.add_argument("--video", help="write an MP4 of the run")
+    cross.add_argument("--json", help="write the TrialResult as JSON")
+    cross.add_argument("--plot", help="write a PNG: height map, footsteps, body path")
+    cross.set_defaults(func=cmd_cross)
 
     camp = sub.add_parser("campaign", help="run a TOML campaign of trials, resumably")
     camp.add_argument("spec", help="SPEC.toml")

@@ -11,16 +11,22 @@ from typing import Any, Callable, NamedTuple
 from roughdog import RoughdogError
 from roughdog.control.base import Controller
 from roughdog.control.stand import StandConfig, StandController
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.controller import WalkController
+from roughdog.terrain import HeightMap
 
 
 class Behaviour(NamedTuple):
     config_cls: type
-    make: Callable[[Any], Controller]
+    make: Callable[[Any, HeightMap], Controller]  # (config, course) -> controller
     crosses: bool  # success is crossing the goal line (else: finishing without a fall)
 
 
 BEHAVIOURS: dict[str, Behaviour] = {
-    "stand": Behaviour(StandConfig, StandController, crosses=False),
+    "stand": Behaviour(StandConfig, lambda config, course: StandController(config),
+                       crosses=False),
+    "walk": Behaviour(WalkConfig, lambda config, course: WalkController(config, course),
+                      crosses=True),
 }
 
 

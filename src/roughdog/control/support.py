@@ -29,3 +29,77 @@ def incenter(tri_xy: np.ndarray) -> np.ndarray:
     a, b, c = tri_xy
     la, lb, lc = np.linalg.norm(b - c), np.linalg.norm(c - a), np.linalg.norm(a - b)
     return (la * a + lb * b + lc * c) / (la + lb + lc)
+
+
+def convex_polygon(points_xy: np.ndarray) -> np.ndarray:
+    """The convex hull of a few points (k, 2), counter-clockwise."""
+    pts = np.asarray(points_xy, dtype=float)
+    if len(pts) <= 2:
+        return pts
+    c = pts.mean(axis=0)
+    order = np.argsort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
+    hull: list[np.ndarray] = []
+    for p in pts[order]:  # a few points: drop any reflex vertex
+        while len(hull) >= 2 and _cross(hull[-2], hull[-1], p) <= 0:
+            hull.pop()
+        hull.append(p)
+    while len(hull) >= 3 and _cross(hull[-2], hull[-1], hull[0]) <= 0:
+        hull.pop()
+    return np.array(hull)
+
+
+def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+
+
+def _edges(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Inward unit normals (k, 2) and offsets (k,) with n . p >= c inside."""
+    e = np.roll(poly, -1, axis=0) - poly
+    n = np.column_stack([-e[:, 1], e[:, 0]])
+    n /= np.linalg.norm(n, axis=1, keepdims=True) + 1e-12
+    return n, np.einsum("ij,ij->i", n, poly)
+
+
+def polygon_margin_m(p_xy: np.ndarray, points_xy: np.ndarray) -> float:
+    """Signed distance (m) from a point to the edges of the support polygon: > 0 inside."""
+    poly = convex_polygon(points_xy)
+    if len(poly) < 3:
+        return -float("inf")
+    n, c = _edges(poly)
+    return float(np.min(n @ np.asarray(p_xy) - c))
+
+
+def project_into_polygon(p_xy: np.ndarray, points_xy: np.ndarray, *,
+                         inset_m: float = 0.0) -> np.ndarray:
+    """The nearest point to p inside the support polygon shrunk by `inset_m`."""
+    p = np.asarray(p_xy, dtype=float)
+    poly = convex_polygon(points_xy)
+    if len(poly) < 3:
+        return poly.mean(axis=0) if len(poly) else p
+    n, c = _edges(poly)
+    c = c + inset_m
+    if np.all(n @ p - c >= -1e-12):
+        return p
+    # Vertices of the inset polygon: intersections of consecutive shifted edges.
+    k = len(poly)
+    verts = []
+    for i in range(k):
+        j = (i + 1) % k
+        A = np.vstack([n[i], n[j]])
+        if abs(np.linalg.det(A)) < 1e-12:
+            continue
+        verts.append(np.linalg.solve(A, np.array([c[i], c[j]])))
+    verts = [v for v in verts if np.all(n @ v - c >= -1e-9)]
+    if len(verts) == 0:  # the polygon is thinner than twice the inset
+        return poly.mean(axis=0)
+    best, best_d = verts[0], np.inf
+    cands = list(verts)
+    for i in range(k):  # projections onto each shifted edge line
+        q = p - (n[i] @ p - c[i]) * n[i]
+        cands.append(q)
+    for q in cands:
+        if np.all(n @ q - c >= -1e-9):
+            d = float(np.linalg.norm(q - p))
+            if d < best_d:
+                best, best_d = q, d
+    return np.asarray(best)

@@ -126,7 +126,7 @@ def _append_line(fd: int, line: str) -> None:
 
 def _run_one(job: tuple[CourseSpec, int, TrialConfig]) -> str:
     course_spec, seed, config = job
-    result, _ = run_trial(load_course(course_spec), seed=seed, config=config,
+    result, _, _ = run_trial(load_course(course_spec), seed=seed, config=config,
                           terrain_label=course_spec.label)
     return result.to_json()
 

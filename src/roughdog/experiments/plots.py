@@ -65,3 +65,19 @@ def plot_course(course: HeightMap, path: str | Path, *,
                 label="footholds")
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
+
+
+def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> None:
+    """Paper Fig. 14: height map with planned and executed footholds and the body path."""
+    fig, ax = _figure(course)
+    planned = np.array(getattr(controller, "footholds_W", []) or np.zeros((0, 3)))
+    executed = np.array(getattr(controller, "touchdowns_W", []) or np.zeros((0, 3)))
+    if len(planned):
+        ax.plot(planned[:, 0], planned[:, 1], "o", mfc="none", mec="tab:blue", ms=6,
+                label="planned footholds")
+    if len(executed):
+        ax.plot(executed[:, 0], executed[:, 1], "+", color="tab:orange", ms=6,
+                label="executed footholds")
+    ax.plot(rollout.p_WB[:, 0], rollout.p_WB[:, 1], "-", color="k", lw=1.5, label="body")
+    ax.legend(loc="upper right", fontsize=8)
+    save_figure(fig, path)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -68,11 +68,18 @@ class TrialResult:
         return cls(**{f.name: d[f.name] for f in dataclasses.fields(cls)})
 
 
+class TrialRun(NamedTuple):
+    result: TrialResult
+    rollout: Rollout
+    controller: Any  # the behaviour's controller, for plots of its plans
+
+
 def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
-              terrain_label: str | None = None) -> tuple[TrialResult, Rollout]:
+              terrain_label: str | None = None) -> TrialRun:
     """Run one crossing (or behaviour) and measure it."""
     behaviour = get_behaviour(config.behaviour)
-    controller = behaviour.make(make_behaviour_config(config.behaviour, dict(config.options)))
+    controller = behaviour.make(make_behaviour_config(config.behaviour, dict(config.options)),
+                                course)
     sim = Simulator(course, profile=config.profile, seed=seed)
     p0 = sim.physics.body_position()
     rollout = sim.run(controller, time_limit_s=config.time_limit_s,
@@ -101,4 +108,4 @@ def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
         wall_s=round(rollout.wall_s, 3),
         realtime_factor=round(rollout.realtime_factor, 2),
     )
-    return result, rollout
+    return TrialRun(result, rollout, controller)

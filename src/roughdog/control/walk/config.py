@@ -1,0 +1,47 @@
+"""Configuration of the static walk: one frozen dataclass, variants by `dataclasses.replace`."""
+
+from __future__ import annotations
+
+import dataclasses
+
+MOTION_PLANNERS = ("cso", "box")
+
+
+@dataclasses.dataclass(frozen=True)
+class WalkConfig:
+    """Switches and gains of the walking controller (paper section 4) and its planners."""
+
+    # The three closed-loop elements of the paper, each can be switched off for ablations.
+    recovery: bool = True  # stability detection and recovery
+    stabilization: bool = True  # body stabilisation, alpha-blended T_des^-1 T_cur
+    foot_feedback: bool = True  # closed-loop foot placement (IK from the current body pose)
+    alpha: float = 0.1  # body stabilisation blend
+    motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
+    feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
+    # Footstep planning.
+    horizon: int = 3
+    branching: int = 3
+    d_body_m: float = 0.07
+    # Timing.
+    shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
+    # Touchdown.
+    touchdown_force_n: float = 1.0  # contact force that counts as touchdown
+    early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
+    late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
+    late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
+    # Recovery.
+    recovery_margin_m: float = 0.0  # COG this far outside the support polygon triggers recovery
+    recovery_lower_s: float = 0.25  # time to put a swinging foot down
+    replan_tolerance_m: float = 0.015  # a background plan is reused if feet are within this
+    costs: str = ""  # a JSON file of footstep cost weights; empty: the hand-set defaults
+
+    def validate(self) -> None:
+        from roughdog import RoughdogError
+
+        if self.motion_planner not in MOTION_PLANNERS:
+            raise RoughdogError(f"motion_planner {self.motion_planner!r} unknown; "
+                                f"known: {', '.join(MOTION_PLANNERS)}")
+        if not 0.0 <= self.alpha <= 1.0:
+            raise RoughdogError(f"alpha must be in [0, 1], got {self.alpha}")
+        if self.horizon < 1 or self.branching < 1:
+            raise RoughdogError("horizon and branching must be at least 1")

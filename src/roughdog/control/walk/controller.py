@@ -1,0 +1,208 @@
+"""The walking controller's 100 Hz tick (paper section 4).
+
+Each cycle: check stability (COG over the support polygon of the estimated feet) and recover
+by replanning if it has left; take the desired body pose from the plan; stabilise the body by
+blending the stance feet toward T_des^-1 T_cur; place the moving foot by IK from the current
+body pose; solve IK for all legs; handle touchdowns; advance the plan.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from roughdog.control.feedforward import gravity_torques
+from roughdog.control.support import polygon_margin_m, project_into_polygon
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.plan import MinJerkLine, StepPlan
+from roughdog.control.walk.planner import WalkPlanner
+from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE, Leg
+from roughdog.robot.cog import cog_B
+from roughdog.robot.kinematics import feet_ik_B
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.terrain import HeightMap
+
+
+def _to_body(p_WB: np.ndarray, R_WB: np.ndarray, p_W: np.ndarray) -> np.ndarray:
+    return (np.asarray(p_W) - p_WB) @ R_WB
+
+
+def _to_world(p_WB: np.ndarray, R_WB: np.ndarray, p_B: np.ndarray) -> np.ndarray:
+    return np.asarray(p_B) @ R_WB.T + p_WB
+
+
+class WalkController:
+    """Static walk over a known height map, two steps per plan (back leg, then front leg)."""
+
+    def __init__(self, config: WalkConfig, course: HeightMap, *,
+                 params: LittleDogParams = LITTLEDOG, planner: WalkPlanner | None = None):
+        config.validate()
+        self.config = config
+        self.course = course
+        self.params = params
+        self.planner = planner or WalkPlanner(course, config, params=params)
+        self.done = False
+        self.recoveries = 0
+        self.steps = 0
+        self._err_sum = 0.0
+        self._err_n = 0
+        self.footholds_W: list[np.ndarray] = []  # every planned foothold, for plots
+        self.touchdowns_W: list[np.ndarray] = []  # where the feet actually came down
+        self.events: list[tuple[float, str]] = []
+
+    # ----- metrics -----
+    @property
+    def foot_tracking_error_m(self) -> float | None:
+        return self._err_sum / self._err_n if self._err_n else None
+
+    # ----- lifecycle -----
+    def reset(self, estimate: StateEstimate) -> None:
+        self.t_s = 0.0
+        self.stance_W = estimate.p_W_feet.copy()
+        self._cycle_index = 0  # position in WALK_CYCLE of the next leg to move
+        self._q_prev = estimate.q.copy()
+        self._late_drop_m = 0.0
+        self._touched = set()
+        p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
+        self.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
+
+    def _next_legs(self) -> tuple[int, ...]:
+        """The next one or two legs: a back leg and the front leg after it, else one."""
+        a = WALK_CYCLE[self._cycle_index % 4]
+        b = WALK_CYCLE[(self._cycle_index + 1) % 4]
+        return (int(a), int(b)) if not Leg(a).is_front else (int(a),)
+
+    def _new_plan(self, estimate: StateEstimate, p_WB: np.ndarray, R_WB: np.ndarray,
+                  v_xy: np.ndarray, *, horizon: int | None) -> StepPlan:
+        legs = self._next_legs()
+        plan = self.planner.plan(self.stance_W, legs, p_WB=p_WB, R_WB=R_WB, v_body_xy=v_xy,
+                                 q=estimate.q, horizon=horizon)
+        self._touched = set()
+        self._late_drop_m = 0.0
+        self.t_plan = 0.0
+        if plan is None:  # no feasible step: stand still for a moment, then try again
+            self.events.append((estimate.t_s, "no feasible plan"))
+            return self.planner.hold(self.stance_W, p_WB, R_WB)
+        self.footholds_W.extend(plan.targets_W)
+        if plan.kind == "walk":
+            self.planner.prefetch(plan)  # plan the next steps in the background
+        return plan
+
+    # ----- the tick -----
+    def __call__(self, est: StateEstimate) -> JointCommand:
+        return self._tick(est, check_stability=self.config.recovery)
+
+    def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
+        cfg = self.config
+        plan = self.plan
+        k, tau = plan.swing_at(self.t_plan)
+        moving = plan.legs[k] if k is not None and plan.legs[k] not in self._touched else None
+        stance = np.ones(4, dtype=bool)
+        if moving is not None:
+            stance[moving] = False
+
+        # 1. Stability detection and recovery: the COG over the support triangle of a swing.
+        cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
+        if check_stability and plan.kind == "walk" and moving is not None:
+            support = est.p_W_feet[stance, :2]
+            if polygon_margin_m(cog_W[:2], support) < -cfg.recovery_margin_m:
+                self._recover(est, moving)
+                return self._tick(est, check_stability=False)
+
+        # 2. Desired body pose; stabilisation projects it into the support polygon.
+        p_des, R_des = plan.body_pose(self.t_plan)
+        if cfg.stabilization:
+            cog_des = p_des + R_des @ cog_B(self._q_prev, self.params)
+            support = self.stance_W[stance, :2]
+            shifted = project_into_polygon(cog_des[:2], support, inset_m=0.005)
+            p_des = p_des + np.r_[shifted - cog_des[:2], 0.0]
+
+        # 3. Stance feet in the body frame, blended toward T_des^-1 T_cur (paper eq. 2).
+        feet_B = _to_body(p_des, R_des, self.stance_W)
+        if cfg.stabilization:
+            moved = _to_body(p_des, R_des, _to_world(est.p_WB, est.R_WB, feet_B))
+            feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
+
+        # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
+        if moving is not None:
+            swing = plan.swings[k]
+            p_swing = np.asarray(swing.position(tau), dtype=float)
+            if self._late_drop_m > 0:
+                p_swing = p_swing - np.array([0.0, 0.0, self._late_drop_m])
+            pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
+            feet_B[moving] = _to_body(*pose, p_swing)
+            self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_swing))
+            self._err_n += 1
+
+        q, _ = feet_ik_B(feet_B, self.params)
+        tau_ff = None
+        if cfg.feedforward:
+            tau_ff = gravity_torques(q, R_des, _to_world(p_des, R_des, feet_B), stance & _loaded(est),
+                                     p_des + R_des @ cog_B(q, self.params), self.params)
+        self._q_prev = q
+
+        # 5. Touchdowns, then advance the plan clock.
+        self._advance(est, plan, k, tau, moving)
+        return JointCommand(q_des=q, tau_ff=tau_ff)
+
+    def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
+                 moving: int | None) -> None:
+        cfg = self.config
+        dt = CONTROL_DT_S
+        if moving is not None:
+            swing = plan.swings[k]
+            force = float(est.f_W_feet[moving, 2])
+            down = est.contact[moving] and force > cfg.touchdown_force_n
+            if down and tau >= cfg.early_touchdown_after * swing.duration:
+                self._touchdown(est, moving)
+            elif tau + dt >= swing.duration:  # the swing ends without contact: keep lowering
+                if self._late_drop_m < cfg.late_touchdown_depth_m:
+                    self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
+                    return  # hold the plan clock until the foot is down
+                self._touchdown(est, moving)
+        self.t_plan += dt
+        if self.t_plan >= plan.duration_s - 1e-9:
+            for leg in plan.legs:  # any foot not yet down is taken as planned
+                if leg not in self._touched:
+                    self._touchdown(est, leg)
+            self._finish_plan(est)
+
+    def _touchdown(self, est: StateEstimate, leg: int) -> None:
+        self._touched.add(leg)
+        self._late_drop_m = 0.0
+        if est.contact[leg]:
+            self.stance_W[leg] = est.p_W_feet[leg]
+        elif leg in self.plan.legs:  # never touched: take the plan's foothold
+            self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
+        self.touchdowns_W.append(self.stance_W[leg].copy())
+        if self.plan.kind == "walk":
+            self.steps += 1
+            self._cycle_index += 1
+
+    def _finish_plan(self, est: StateEstimate) -> None:
+        p_WB, R_WB = self.plan.body_pose(self.plan.duration_s)
+        v_xy = self.plan.body.velocity_xy(self.plan.duration_s)
+        self.plan = self._new_plan(est, p_WB, R_WB, v_xy, horizon=None)
+
+    def _recover(self, est: StateEstimate, moving: int | None) -> None:
+        """Put the swinging foot down where it is, then re-shift the COG (paper section 4.1)."""
+        self.recoveries += 1
+        self.events.append((est.t_s, "recovery"))
+        if moving is None:  # all feet down already: replan the same steps from here
+            self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
+            self.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
+            return
+        p_now = est.p_W_feet[moving].copy()
+        ground = float(self.course.height(p_now[0], p_now[1])) + self.params.foot_radius_m
+        lower = MinJerkLine(p_now, np.array([p_now[0], p_now[1], ground - 0.005]),
+                            self.config.recovery_lower_s)
+        self.plan = self.planner.recovery(self.stance_W, moving, lower, est.p_WB, est.R_WB,
+                                          est.q)
+        self._touched = set()
+        self._late_drop_m = 0.0
+        self.t_plan = 0.0
+
+
+def _loaded(est: StateEstimate) -> np.ndarray:
+    """Feet that bear weight now; a foot not yet touching carries no feed-forward load."""
+    return est.contact.copy()

@@ -1,0 +1,142 @@
+"""The walker's planning front: footsteps (in the background), swing QPs, the COG QP.
+
+It turns "the next legs from this stance" into an executable `StepPlan`. The footstep search
+for the next plan runs in a background thread while the current one executes, from the stance
+that plan is expected to reach; if the feet end up elsewhere the search is redone at once with
+a one-step horizon (paper section 3.3.1).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import dataclasses
+
+import numpy as np
+
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.plan import CogBody, ShiftedBody, StepPlan, Trajectory
+from roughdog.control.support import project_into_polygon
+from roughdog.conventions import Leg
+from roughdog.planning.footstep_cost import CostWeights, load_weights
+from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
+from roughdog.planning.motion import CogConfig, CogProblem, SwingConfig, motion_planner
+from roughdog.planning.route import Route
+from roughdog.robot.cog import cog_B
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.terrain import HeightMap
+
+HOLD_S = 0.2  # stand still this long before retrying after a failed plan
+
+
+class WalkPlanner:
+    def __init__(self, course: HeightMap, config: WalkConfig, *, route: Route | None = None,
+                 weights: CostWeights | None = None, params: LittleDogParams = LITTLEDOG):
+        self.course = course
+        self.config = config
+        self.params = params
+        self.route = route or Route.straight(course)
+        if weights is None:
+            weights = load_weights(config.costs) if config.costs else CostWeights()
+        fcfg = dataclasses.replace(FootstepConfig(), d_body_m=config.d_body_m,
+                                   horizon=config.horizon, branching=config.branching)
+        self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
+                                         params=params)
+        self.motion = motion_planner(config.motion_planner)
+        self.swing_config = SwingConfig()
+        self.cog_config = CogConfig()
+        self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
+        self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
+        self.plan_times_s: list[float] = []
+
+    # ----- footsteps -----
+    def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
+        feet = feet.copy()
+        targets = []
+        for leg in legs:
+            res = self.footsteps.plan(feet, Leg(leg), horizon=horizon)
+            if not res.ok:
+                break
+            targets.append(res.p_W_target)
+            feet[leg] = res.p_W_target
+        return targets
+
+    def prefetch(self, plan: StepPlan) -> None:
+        """Start the footstep search for the plan after `plan`, assuming it succeeds."""
+        from roughdog.conventions import WALK_CYCLE
+
+        last = plan.legs[-1]
+        i = WALK_CYCLE.index(Leg(last))
+        a, b = int(WALK_CYCLE[(i + 1) % 4]), int(WALK_CYCLE[(i + 2) % 4])
+        legs = (a, b) if not Leg(a).is_front else (a,)
+        feet = plan.feet_end_W
+        self._pending = (feet, legs, self._pool.submit(self._search, feet, legs, None))
+
+    def _footholds(self, stance_W: np.ndarray, legs: tuple[int, ...],
+                   horizon: int | None) -> list:
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            feet, plegs, future = pending
+            if plegs == legs and np.abs(feet - stance_W).max() <= self.config.replan_tolerance_m:
+                return future.result()
+            future.cancel()
+            horizon = 1  # the step did not go as assumed: replan now, one step deep
+        return self._search(stance_W, legs, horizon)
+
+    # ----- a plan -----
+    def plan(self, stance_W: np.ndarray, legs: tuple[int, ...], *, p_WB: np.ndarray,
+             R_WB: np.ndarray, v_body_xy: np.ndarray, q: np.ndarray,
+             horizon: int | None) -> StepPlan | None:
+        """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible."""
+        targets = self._footholds(stance_W, legs, horizon)
+        legs = legs[:len(targets)]
+        if not legs:
+            return None
+        swings: list[Trajectory] = []
+        for leg, target in zip(legs, targets):
+            sw = self.motion.plan_swing(stance_W[leg], target, self.course,
+                                        config=self.swing_config)
+            if not sw.status.usable:
+                break
+            swings.append(sw.spline)
+        legs, targets = legs[:len(swings)], np.array(targets[:len(swings)])
+        if not legs:
+            return None
+        cog_xy = (p_WB + R_WB @ cog_B(q, self.params))[:2]
+        s0, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
+        problem = CogProblem(
+            p_W_feet=stance_W.copy(), legs=tuple(Leg(g) for g in legs), p_W_targets=targets,
+            p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
+            yaw_rad=self.route.heading_at(s0), shift_s=self.config.shift_s,
+            swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings))
+        cog = self.motion.plan_cog(problem, config=self.cog_config)
+        if not cog.status.usable and len(legs) > 1:
+            problem = problem.single_step()
+            cog = self.motion.plan_cog(problem, config=self.cog_config)
+        if not cog.status.usable:
+            return None
+        n = cog.n_moves
+        starts = tuple(self.config.shift_s + sum(sw.duration for sw in swings[:k])
+                       for k in range(n))
+        return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
+                        targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
+                        body=CogBody(cog), duration_s=float(cog.knots[-1]))
+
+    def hold(self, stance_W: np.ndarray, p_WB: np.ndarray, R_WB: np.ndarray) -> StepPlan:
+        """Stand where the body is for a moment (no feasible step right now)."""
+        return StepPlan((), stance_W.copy(), np.zeros((0, 3)), (), (),
+                        ShiftedBody(p_WB, p_WB, R_WB, HOLD_S), HOLD_S, kind="hold")
+
+    def recovery(self, stance_W: np.ndarray, leg: int, lower: Trajectory, p_WB: np.ndarray,
+                 R_WB: np.ndarray, q: np.ndarray) -> StepPlan:
+        """Put `leg` down along `lower` while the COG moves back over the other three feet."""
+        others = [i for i in range(4) if i != leg]
+        cog_W = p_WB + R_WB @ cog_B(q, self.params)
+        safe = project_into_polygon(cog_W[:2], stance_W[others, :2],
+                                    inset_m=self.cog_config.margin_m)
+        p_to = p_WB + np.r_[safe - cog_W[:2], 0.0]
+        return StepPlan((leg,), stance_W.copy(), np.asarray(lower.position(lower.duration))[None],
+                        (0.0,), (lower,), ShiftedBody(p_WB, p_to, R_WB, lower.duration),
+                        lower.duration, kind="recovery")
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=False, cancel_futures=True)

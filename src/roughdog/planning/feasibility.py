@@ -1,0 +1,144 @@
+"""Batched stance checks for the footstep planner: body poses, workspaces, default-pose collision.
+
+Everything works on N candidate stances at once, (N, 4, 3) foot centres in W, so a search box
+of a few hundred footholds is scored with a handful of array operations.
+
+Default-pose collision (a cheap, slightly conservative point test): in the nominal body pose
+over the stance (`stance.body_pose_over`), the terrain must stay `margin_m` below
+  * a grid of points on the bottom face of the trunk box, and
+  * each knee and each shin midpoint (knee-foot), less the shin capsule radius,
+where the knees come from the analytic IK of the stance (home-pose knee branch).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from roughdog.planning.stance import StanceConfig
+from roughdog.robot.kinematics import leg_constants
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.workspace import leg_workspaces
+from roughdog.terrain.heightmap import HeightMap
+
+
+def body_poses_over(p_W_feet: np.ndarray, yaw_rad: float,
+                    config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
+    """`stance.body_pose_over` for N stances (N, 4, 3): (p_WB (N, 3), R_WB (N, 3, 3))."""
+    feet = np.asarray(p_W_feet, dtype=float)
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    centre = feet.mean(axis=1)
+    d = feet - centre[:, None, :]
+    lx, ly, lz = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], d[..., 2]
+    sxx, sxy, syy = (lx * lx).sum(1), (lx * ly).sum(1), (ly * ly).sum(1)
+    sxz, syz = (lx * lz).sum(1), (ly * lz).sum(1)
+    det = sxx * syy - sxy * sxy
+    safe = np.where(np.abs(det) > 1e-12, det, 1.0)
+    gx = np.where(np.abs(det) > 1e-12, (syy * sxz - sxy * syz) / safe, 0.0)
+    gy = np.where(np.abs(det) > 1e-12, (sxx * syz - sxy * sxz) / safe, 0.0)
+    lim = config.max_tilt_rad
+    pitch = np.clip(-np.arctan(gx), -lim, lim)
+    roll = np.clip(np.arctan(gy), -lim, lim)
+    cp, sp, cr, sr = np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
+    R = np.empty((len(feet), 3, 3))
+    row0 = np.stack([cp, sp * sr, sp * cr], axis=-1)  # rows of Ry(pitch) Rx(roll)
+    row1 = np.stack([np.zeros_like(cr), cr, -sr], axis=-1)
+    R[:, 0], R[:, 1] = c * row0 - s * row1, s * row0 + c * row1
+    R[:, 2] = np.stack([-sp, cp * sr, cp * cr], axis=-1)
+    return centre + R[:, :, 2] * config.body_height_m, R
+
+
+def to_body(p_WB: np.ndarray, R_WB: np.ndarray, p_W: np.ndarray) -> np.ndarray:
+    """Points (N, k, 3) in W -> B for N poses."""
+    return (p_W - p_WB[:, None, :]) @ R_WB
+
+
+def to_world(p_WB: np.ndarray, R_WB: np.ndarray, p_B: np.ndarray) -> np.ndarray:
+    """Points (N, k, 3) (or (k, 3), the same for every pose) in B -> W for N poses."""
+    return p_B @ R_WB.transpose(0, 2, 1) + p_WB[:, None, :]
+
+
+def knees_B(p_B_feet: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+    """Knee positions (N, 4, 3) in B for foot centres (N, 4, 3) (home knee branch; clamped
+    where out of reach)."""
+    c = leg_constants(params)
+    r = p_B_feet - c.p_B_hip
+    rx, ry, rz = r[..., 0], r[..., 1], r[..., 2]
+    dy = c.dy
+    wz = -np.sqrt(np.maximum(ry * ry + rz * rz - c.dy2, 1e-12))
+    q0 = np.arctan2(dy * rz - wz * ry, dy * ry + wz * rz)
+    dist = np.maximum(np.hypot(rx, wz), 1e-9)
+    ux, uz = rx / dist, wz / dist
+    a = (c.l1**2 - c.l2**2 + dist * dist) / (2.0 * dist)
+    h = np.sqrt(np.maximum(c.l1**2 - a * a, 0.0))
+    side = -np.array([1.0, 1.0, -1.0, -1.0])  # knees point toward the body centre
+    kx, kz = a * ux - side * h * uz, a * uz + side * h * ux
+    s0, c0 = np.sin(q0), np.cos(q0)
+    return c.p_B_hip + np.stack([kx, c0 * dy - s0 * kz, s0 * dy + c0 * kz], axis=-1)
+
+
+@dataclasses.dataclass(frozen=True)
+class CollisionSpec:
+    margin_m: float = 0.005  # terrain must stay this far below the checked points
+    body_grid: tuple[int, int] = (5, 3)  # points along x and y on the trunk's bottom face
+
+
+class StanceChecker:
+    """Workspace and default-pose collision checks for one robot (built once, reused)."""
+
+    def __init__(self, params: LittleDogParams = LITTLEDOG, spec: CollisionSpec = CollisionSpec()):
+        ws = leg_workspaces(params)
+        m = max(len(w.b) for w in ws)
+        self.A = np.zeros((4, m, 3))
+        self.b = np.full((4, m), np.inf)
+        for k, w in enumerate(ws):
+            self.A[k, :len(w.b)], self.b[k, :len(w.b)] = w.A, w.b
+        hx, hy, hz = params.body_box_half_m
+        gx, gy = np.meshgrid(np.linspace(-hx, hx, spec.body_grid[0]),
+                             np.linspace(-hy, hy, spec.body_grid[1]))
+        self.p_B_bottom = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
+        self.params, self.spec = params, spec
+        leg_clear = params.shin_capsule_radius_m + spec.margin_m
+        self._clearance = np.r_[np.full(len(self.p_B_bottom), spec.margin_m), np.full(8, leg_clear)]
+
+    def in_workspace(self, p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray,
+                     tol_m: float = 0.0, legs: slice | list = slice(None)) -> np.ndarray:
+        """(N, k) whether each foot (N, k, 3) of `legs` lies in its leg's workspace."""
+        p_B = to_body(p_WB, R_WB, p_W_feet)
+        return self.in_workspace_B(p_B, tol_m, legs)
+
+    def in_workspace_B(self, p_B_feet: np.ndarray, tol_m: float = 0.0,
+                       legs: slice | list = slice(None)) -> np.ndarray:
+        """(N, k) whether body-frame feet (N, k, 3) of `legs` lie in their workspaces."""
+        A, b = self.A[legs], self.b[legs]  # (k, m, 3), (k, m)
+        viol = p_B_feet.transpose(1, 0, 2) @ A.transpose(0, 2, 1) - b[:, None, :]  # (k, N, m)
+        return (viol <= tol_m).all(axis=-1).T
+
+    def collides(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
+                 p_W_feet: np.ndarray) -> np.ndarray:
+        """(N,) whether the trunk bottom, knees or shins come within the margin of the terrain."""
+        return self.collides_B(hm, p_WB, R_WB, to_body(p_WB, R_WB, p_W_feet))
+
+    def collides_B(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
+                   p_B_feet: np.ndarray) -> np.ndarray:
+        """`collides` with the feet (N, 4, 3) already in B."""
+        knees = knees_B(p_B_feet, self.params)
+        n = len(p_B_feet)
+        pts_B = np.concatenate([np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)),
+                                knees, 0.5 * (knees + p_B_feet)], axis=1)
+        pts = to_world(p_WB, R_WB, pts_B)
+        gap = pts[..., 2] - hm.height(pts[..., 0], pts[..., 1])
+        return (gap < self._clearance).any(axis=1)
+
+
+@functools.lru_cache(maxsize=8)
+def stance_checker(params: LittleDogParams = LITTLEDOG,
+                   spec: CollisionSpec = CollisionSpec()) -> StanceChecker:
+    """The cached checker of (params, spec)."""
+    return StanceChecker(params, spec)
+
+
+__all__ = ["CollisionSpec", "StanceChecker", "body_poses_over", "knees_B", "stance_checker",
+           "to_body", "to_world"]

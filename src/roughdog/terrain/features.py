@@ -1,0 +1,119 @@
+"""Map-wide local height-map features (paper sec. 6): 5 per square window, 4 windows, 20 maps.
+
+For each window of w = 5, 7, 11, 21 cells centred on a cell:
+  * `std_{w}_m`      standard deviation of the heights about the window's least-squares plane
+                     (*reading*: detrended, so a tilted plane is "smooth"; the tilt is carried
+                     by the slope features and a plane gives 0 here);
+  * `slope_x_{w}`    x slope dz/dx of that least-squares plane (its mean slope; dimensionless);
+  * `slope_y_{w}`    y slope dz/dy of the plane;
+  * `max_rel_{w}_m`  highest height in the window minus the centre cell's (>= 0);
+  * `min_rel_{w}_m`  lowest height in the window minus the centre cell's (<= 0).
+Beyond the map edge the heights are replicated (the `HeightMap` clamps the same way).
+Everything is a separable filter over the whole map (no per-cell loop), computed once per
+map and cached: the maps are frozen, so the planner looks features up instead of computing.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from scipy import ndimage
+
+from roughdog.terrain.heightmap import HeightMap
+
+WINDOWS_CELLS: tuple[int, ...] = (5, 7, 11, 21)
+_KINDS: tuple[str, ...] = (
+    "std_{w}_m", "slope_x_{w}", "slope_y_{w}", "max_rel_{w}_m", "min_rel_{w}_m")
+FEATURE_NAMES: tuple[str, ...] = tuple(k.format(w=w) for w in WINDOWS_CELLS for k in _KINDS)
+N_FEATURES = len(FEATURE_NAMES)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class FeatureMaps:
+    """The 20 feature maps of one height map, `data[k, j, i]` at cell [j, i] (read-only)."""
+
+    data: np.ndarray  # (20, ny, nx)
+    resolution: float
+    origin: np.ndarray  # (2,) world (x, y) of cell [0, 0]'s centre
+    names: tuple[str, ...] = FEATURE_NAMES
+
+    def __post_init__(self) -> None:
+        self.data.setflags(write=False)
+        cells_last = np.ascontiguousarray(np.moveaxis(self.data, 0, -1))
+        cells_last.setflags(write=False)
+        object.__setattr__(self, "_cells_last", cells_last)  # (ny, nx, 20) for fast gathers
+
+    def channel(self, name: str) -> np.ndarray:
+        """One feature map (ny, nx) by name."""
+        return self.data[self.names.index(name)]
+
+    def at(self, x: np.ndarray | float, y: np.ndarray | float, *,
+           bilinear: bool = False) -> np.ndarray:
+        """Features at world points (x, y), shape (..., 20): nearest cell, or bilinear between
+        cell centres; clamped to the map outside it."""
+        ny, nx = self.data.shape[1:]
+        u = (np.asarray(x, dtype=float) - self.origin[0]) / self.resolution
+        v = (np.asarray(y, dtype=float) - self.origin[1]) / self.resolution
+        u, v = np.broadcast_arrays(u, v)
+        f = self._cells_last
+        if not bilinear:
+            i = np.clip(np.rint(u).astype(np.intp), 0, nx - 1)
+            j = np.clip(np.rint(v).astype(np.intp), 0, ny - 1)
+            return f[j, i]
+        u, v = np.clip(u, 0, nx - 1), np.clip(v, 0, ny - 1)
+        i0 = np.clip(np.floor(u).astype(np.intp), 0, nx - 2)
+        j0 = np.clip(np.floor(v).astype(np.intp), 0, ny - 2)
+        fx, fy = (u - i0)[..., None], (v - j0)[..., None]
+        return ((1 - fy) * ((1 - fx) * f[j0, i0] + fx * f[j0, i0 + 1])
+                + fy * ((1 - fx) * f[j0 + 1, i0] + fx * f[j0 + 1, i0 + 1]))
+
+
+def compute_feature_maps(heights: np.ndarray, resolution: float,
+                         origin: np.ndarray = np.zeros(2)) -> FeatureMaps:
+    """All 20 feature maps of a height grid (ny, nx), row j = y, column i = x (uncached)."""
+    h = np.asarray(heights, dtype=float)
+    h = h - h.mean()  # conditioning for the E[h^2] - E[h]^2 variance
+    out = np.empty((N_FEATURES, *h.shape))
+    k = 0
+    for w in WINDOWS_CELLS:
+        r = w // 2
+        ramp = np.arange(-r, r + 1, dtype=float)
+        s_uu = float(ramp @ ramp)  # sum of u^2 along one axis
+        mean = ndimage.uniform_filter(h, size=w, mode="nearest")
+        mean_sq = ndimage.uniform_filter(h * h, size=w, mode="nearest")
+        # Least-squares plane over the square: the x and y ramps are orthogonal to each other
+        # and to the constant, so each slope is a separable correlation.
+        sum_ux = ndimage.uniform_filter1d(ndimage.correlate1d(h, ramp, axis=1, mode="nearest"),
+                                          w, axis=0, mode="nearest") * w
+        sum_uy = ndimage.uniform_filter1d(ndimage.correlate1d(h, ramp, axis=0, mode="nearest"),
+                                          w, axis=1, mode="nearest") * w
+        bx, by = sum_ux / (w * s_uu), sum_uy / (w * s_uu)  # height per cell
+        var_res = mean_sq - mean * mean - (bx * bx + by * by) * (s_uu / w)
+        out[k] = np.sqrt(np.maximum(var_res, 0.0))
+        out[k + 1] = bx / resolution
+        out[k + 2] = by / resolution
+        out[k + 3] = ndimage.maximum_filter(h, size=w, mode="nearest") - h
+        out[k + 4] = ndimage.minimum_filter(h, size=w, mode="nearest") - h
+        k += 5
+    return FeatureMaps(out, float(resolution), np.array(origin, dtype=float))
+
+
+_CACHE: dict[int, tuple[HeightMap, FeatureMaps]] = {}
+_CACHE_SIZE = 8
+
+
+def feature_maps(hm: HeightMap) -> FeatureMaps:
+    """The cached `FeatureMaps` of a (frozen) height map, computed on first use."""
+    hit = _CACHE.get(id(hm))
+    if hit is not None and hit[0] is hm:
+        return hit[1]
+    fm = compute_feature_maps(hm.heights, hm.resolution, hm.origin)
+    if len(_CACHE) >= _CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))  # oldest first
+    _CACHE[id(hm)] = (hm, fm)
+    return fm
+
+
+__all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
+           "feature_maps"]

@@ -1,0 +1,86 @@
+"""Local height-map features: a per-cell brute force oracle, planes, caching, speed."""
+
+import time
+
+import numpy as np
+import pytest
+
+from roughdog.terrain import make_course
+from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
+                                       compute_feature_maps, feature_maps)
+
+
+def brute_force(h: np.ndarray, res: float) -> np.ndarray:
+    """Per-cell loop: edge-replicated window, least-squares plane by lstsq."""
+    out = np.empty((N_FEATURES, *h.shape))
+    for k, w in enumerate(WINDOWS_CELLS):
+        r = w // 2
+        hp = np.pad(h, r, mode="edge")
+        u = np.arange(-r, r + 1, dtype=float)
+        U, V = np.meshgrid(u, u)  # U varies along x (columns), V along y (rows)
+        A = np.column_stack([U.ravel(), V.ravel(), np.ones(w * w)])
+        for j in range(h.shape[0]):
+            for i in range(h.shape[1]):
+                win = hp[j:j + w, i:i + w]
+                coef, *_ = np.linalg.lstsq(A, win.ravel(), rcond=None)
+                resid = win.ravel() - A @ coef
+                out[5 * k:5 * k + 5, j, i] = (np.sqrt(np.mean(resid**2)), coef[0] / res,
+                                              coef[1] / res, win.max() - h[j, i],
+                                              win.min() - h[j, i])
+    return out
+
+
+@pytest.mark.parametrize("shape", [(9, 13), (24, 30)])
+def test_matches_brute_force(shape):
+    rng = np.random.default_rng(3)
+    h = 0.05 * rng.random(shape) + 0.3
+    fm = compute_feature_maps(h, 0.005)
+    ref = brute_force(h, 0.005)
+    for k, name in enumerate(FEATURE_NAMES):
+        np.testing.assert_allclose(fm.data[k], ref[k], atol=1e-9, err_msg=name)
+
+
+def test_plane_gives_constant_slopes_and_zero_std():
+    res = 0.005
+    y, x = np.mgrid[0:40, 0:50] * res
+    h = 0.2 * x - 0.1 * y + 0.03
+    fm = compute_feature_maps(h, res)
+    for w in WINDOWS_CELLS:
+        r = w // 2
+        inner = (slice(r, -r), slice(r, -r))  # away from the replicated edge
+        np.testing.assert_allclose(fm.channel(f"std_{w}_m")[inner], 0.0, atol=1e-7)
+        np.testing.assert_allclose(fm.channel(f"slope_x_{w}")[inner], 0.2, atol=1e-9)
+        np.testing.assert_allclose(fm.channel(f"slope_y_{w}")[inner], -0.1, atol=1e-9)
+        np.testing.assert_allclose(fm.channel(f"max_rel_{w}_m")[inner], 0.3 * r * res, atol=1e-9)
+        np.testing.assert_allclose(fm.channel(f"min_rel_{w}_m")[inner], -0.3 * r * res, atol=1e-9)
+
+
+def test_lookup_nearest_and_bilinear():
+    course = make_course("rocks", height_m=0.08, seed=1)
+    fm = feature_maps(course)
+    j, i = 37, 211
+    x, y = course.x_m[i], course.y_m[j]
+    np.testing.assert_array_equal(fm.at(x + 0.001, y - 0.001), fm.data[:, j, i])
+    np.testing.assert_allclose(fm.at(x, y, bilinear=True), fm.data[:, j, i], atol=1e-12)
+    mid = fm.at(x + 0.5 * course.resolution, y, bilinear=True)
+    np.testing.assert_allclose(mid, 0.5 * (fm.data[:, j, i] + fm.data[:, j, i + 1]), atol=1e-12)
+    assert fm.at(np.zeros((3, 4)), np.zeros((3, 4))).shape == (3, 4, N_FEATURES)
+
+
+def test_cached_per_map():
+    course = make_course("steps", height_m=0.06, seed=2)
+    assert feature_maps(course) is feature_maps(course)
+    other = make_course("steps", height_m=0.06, seed=2)
+    assert feature_maps(other) is not feature_maps(course)
+
+
+def test_full_map_is_fast():
+    course = make_course("rocks", height_m=0.108, seed=0)
+    assert course.heights.shape == (160, 440)
+    times = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        compute_feature_maps(course.heights, course.resolution, course.origin)
+        times.append(time.perf_counter() - t0)
+    print(f"feature maps 440x160: median {1e3 * np.median(times):.1f} ms")
+    assert np.median(times) < 0.5
