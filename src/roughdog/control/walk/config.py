@@ -16,12 +16,14 @@ class WalkConfig:
     stabilization: bool = True  # body stabilisation, alpha-blended T_des^-1 T_cur
     foot_feedback: bool = True  # closed-loop foot placement (IK from the current body pose)
     alpha: float = 0.1  # body stabilisation blend
+    pose_filter_s: float = 0.03  # low-pass time constant of the body pose used for feedback
     motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
     feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
     # Footstep planning.
     horizon: int = 3
     branching: int = 3
     d_body_m: float = 0.07
+    cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     # Timing.
     shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
     # Touchdown.
@@ -29,6 +31,8 @@ class WalkConfig:
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
+    preload_m: float = 0.002  # stance feet are held this far into the ground
+    max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down
     # Recovery.
     recovery_margin_m: float = 0.0  # COG this far outside the support polygon triggers recovery
     recovery_lower_s: float = 0.25  # time to put a swinging foot down

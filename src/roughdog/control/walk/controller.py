@@ -8,11 +8,14 @@ body pose; solve IK for all legs; handle touchdowns; advance the plan.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import MinJerkLine, StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE, Leg
@@ -62,7 +65,12 @@ class WalkController:
         self._cycle_index = 0  # position in WALK_CYCLE of the next leg to move
         self._q_prev = estimate.q.copy()
         self._late_drop_m = 0.0
+        self._press_m = np.zeros(4)
+        self._wait_s = 0.0
+        self._down_ticks = 0
         self._touched = set()
+        self._pose_filter = PoseFilter(self.config.pose_filter_s)
+        self._pose_filter.reset(estimate.p_WB, estimate.R_WB)
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
         self.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
 
@@ -90,7 +98,14 @@ class WalkController:
 
     # ----- the tick -----
     def __call__(self, est: StateEstimate) -> JointCommand:
+        est = self._filtered(est)
         return self._tick(est, check_stability=self.config.recovery)
+
+    def _filtered(self, est: StateEstimate) -> StateEstimate:
+        """The estimate with a smoothed body pose, and feet from that pose."""
+        p, R = self._pose_filter.update(est.p_WB, est.R_WB)
+        feet = _to_world(p, R, _to_body(est.p_WB, est.R_WB, est.p_W_feet))
+        return dataclasses.replace(est, p_WB=p, R_WB=R, p_W_feet=feet)
 
     def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
         cfg = self.config
@@ -100,6 +115,8 @@ class WalkController:
         stance = np.ones(4, dtype=bool)
         if moving is not None:
             stance[moving] = False
+
+        self._press_unloaded_feet(est, stance)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
@@ -118,7 +135,8 @@ class WalkController:
             p_des = p_des + np.r_[shifted - cog_des[:2], 0.0]
 
         # 3. Stance feet in the body frame, blended toward T_des^-1 T_cur (paper eq. 2).
-        feet_B = _to_body(p_des, R_des, self.stance_W)
+        stance_cmd_W = self.stance_W - np.outer(self._press_m, [0.0, 0.0, 1.0])
+        feet_B = _to_body(p_des, R_des, stance_cmd_W)
         if cfg.stabilization:
             moved = _to_body(p_des, R_des, _to_world(est.p_WB, est.R_WB, feet_B))
             feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
@@ -137,7 +155,7 @@ class WalkController:
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
         if cfg.feedforward:
-            tau_ff = gravity_torques(q, R_des, _to_world(p_des, R_des, feet_B), stance & _loaded(est),
+            tau_ff = gravity_torques(q, R_des, _to_world(p_des, R_des, feet_B), stance,
                                      p_des + R_des @ cog_B(q, self.params), self.params)
         self._q_prev = q
 
@@ -145,15 +163,46 @@ class WalkController:
         self._advance(est, plan, k, tau, moving)
         return JointCommand(q_des=q, tau_ff=tau_ff)
 
+    def _press_unloaded_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
+        """A stance foot that lost the ground is pressed down until it finds it again."""
+        cfg = self.config
+        for leg in np.flatnonzero(stance):
+            if est.contact[leg]:
+                if self._press_m[leg] > 0:  # found the ground again: stand where it is
+                    self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
+                    self._press_m[leg] = 0.0
+            else:
+                self._press_m[leg] = min(self._press_m[leg] + cfg.late_touchdown_speed_m_s
+                                         * CONTROL_DT_S, cfg.late_touchdown_depth_m)
+
+    def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
+        """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
+        x, y = float(p_W_foot[0]), float(p_W_foot[1])
+        z = float(self.course.height(x, y)) + self.params.foot_radius_m - self.config.preload_m
+        return np.array([x, y, min(z, float(p_W_foot[2]))])
+
+    def _support_ready(self, est: StateEstimate, plan: StepPlan) -> bool:
+        """Before a swing starts, every other foot must be on the ground (or we waited enough)."""
+        k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
+        if k is None or tau >= CONTROL_DT_S - 1e-9 or self._wait_s >= self.config.max_wait_s:
+            return True
+        others = [i for i in range(4) if i != plan.legs[k]]
+        return bool(est.contact[others].all())
+
     def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
                  moving: int | None) -> None:
         cfg = self.config
         dt = CONTROL_DT_S
+        if moving is None and not self._support_ready(est, plan):
+            self._wait_s += dt
+            return  # hold the plan clock: a supporting foot is not down yet
+        self._wait_s = 0.0
         if moving is not None:
             swing = plan.swings[k]
             force = float(est.f_W_feet[moving, 2])
             down = est.contact[moving] and force > cfg.touchdown_force_n
-            if down and tau >= cfg.early_touchdown_after * swing.duration:
+            self._down_ticks = self._down_ticks + 1 if down else 0
+            if self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
                 self._touchdown(est, moving)
             elif tau + dt >= swing.duration:  # the swing ends without contact: keep lowering
                 if self._late_drop_m < cfg.late_touchdown_depth_m:
@@ -170,8 +219,9 @@ class WalkController:
     def _touchdown(self, est: StateEstimate, leg: int) -> None:
         self._touched.add(leg)
         self._late_drop_m = 0.0
+        self._down_ticks = 0
         if est.contact[leg]:
-            self.stance_W[leg] = est.p_W_feet[leg]
+            self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
         elif leg in self.plan.legs:  # never touched: take the plan's foothold
             self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
         self.touchdowns_W.append(self.stance_W[leg].copy())

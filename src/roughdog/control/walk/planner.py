@@ -43,7 +43,7 @@ class WalkPlanner:
                                          params=params)
         self.motion = motion_planner(config.motion_planner)
         self.swing_config = SwingConfig()
-        self.cog_config = CogConfig()
+        self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m)
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
         self.plan_times_s: list[float] = []
