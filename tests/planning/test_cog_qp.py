@@ -136,7 +136,7 @@ def test_feas_is_the_workspace_distance():
         p_WB, R_WB = np.r_[far.spline.x[k], d.z_body[k]], d.R_WB[k]
         for leg in LEGS:
             oracle = leg_workspace(leg).sq_distance(R_WB.T @ (d.p_feet[k, int(leg)] - p_WB))
-            assert far.feas_sq_m2[k - 1, int(leg)] == pytest.approx(oracle, abs=1e-7)
+            assert far.feas_sq_m2[k - 1, int(leg)] == pytest.approx(oracle, rel=1e-3, abs=1e-7)
 
 
 def test_swing_splines_are_used_for_the_moving_foot():

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from roughdog.conventions import LEGS, TROT_PAIRS, WALK_CYCLE, Leg
-from roughdog.planning.feasibility import body_poses_over, knees_B, stance_checker
+from roughdog.planning.feasibility import knees_B, stance_checker
+from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
                                          box_offsets, next_leg, separated_best)
@@ -71,11 +72,20 @@ def test_collision_of_default_pose():
     p, R = body_poses_over(feet, 0.0)
     assert not chk.collides(FLAT, p, R, feet)[0]
     X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
-    # Trunk bottom 11.0 cm up, FR knee at (0.438, -0.064) ~10.8 cm, FR shin middle ~5.9 cm.
-    for (x, y), top_m in [((0.4, 0.0), 0.108), ((0.438, -0.064), 0.095), ((0.452, -0.069), 0.05)]:
-        post = (np.abs(X - x) < 0.008) & (np.abs(Y - y) < 0.008)
-        assert chk.collides(FLAT.with_heights(np.where(post, top_m, 0.0)), p, R, feet)[0]
-        low = FLAT.with_heights(np.where(post, top_m - 0.03, 0.0))
+    # Posts under the trunk's bottom and under the low end of a shin capsule (the lowest
+    # checked point of the leg): a post that reaches within the clearance collides, one 1 cm
+    # lower does not.
+    p_B = (feet[0] - p[0]) @ R[0]
+    knee_B = knees_B(p_B[None])[0, 1]  # FR
+    shin_B = knee_B + 0.6 * (p_B[1] - knee_B)
+    trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
+    r = LITTLEDOG.shin_capsule_radius_m
+    for xy_B, top_m in [((0.0, 0.0), trunk_z - 0.005),
+                        (shin_B[:2], p[0, 2] + shin_B[2] - r - 0.005)]:
+        x, y = p[0, :2] + np.asarray(xy_B)
+        post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
+        assert chk.collides(FLAT.with_heights(np.where(post, top_m + 0.002, 0.0)), p, R, feet)[0]
+        low = FLAT.with_heights(np.where(post, top_m - 0.01, 0.0))
         assert not chk.collides(low, p, R, feet)[0]
 
 
@@ -137,9 +147,10 @@ def test_no_feasible_is_a_status():
 
 def test_reach_from_start_is_stricter():
     c = make_course("rocks", height_m=0.108, seed=0)
-    loose = FootstepPlanner(c, Route.straight(c))
+    exact = dataclasses.replace(FootstepConfig(), relax_collision=False)
+    loose = FootstepPlanner(c, Route.straight(c), config=exact)
     strict = FootstepPlanner(c, Route.straight(c),
-                             config=dataclasses.replace(loose.config, reach_from_start=True))
+                             config=dataclasses.replace(exact, reach_from_start=True))
     feet = stance_on(c, (1.2, 0.0))
     for leg in LEGS:
         a, b = loose.evaluate(feet, leg).feasible, strict.evaluate(feet, leg).feasible

@@ -11,7 +11,7 @@ from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
 
 
 def brute_force(h: np.ndarray, res: float) -> np.ndarray:
-    """Per-cell loop: edge-replicated window, least-squares plane by lstsq."""
+    """Per-cell loop: edge-replicated window, raw std, least-squares plane by lstsq."""
     out = np.empty((N_FEATURES, *h.shape))
     for k, w in enumerate(WINDOWS_CELLS):
         r = w // 2
@@ -24,7 +24,7 @@ def brute_force(h: np.ndarray, res: float) -> np.ndarray:
                 win = hp[j:j + w, i:i + w]
                 coef, *_ = np.linalg.lstsq(A, win.ravel(), rcond=None)
                 resid = win.ravel() - A @ coef
-                out[5 * k:5 * k + 5, j, i] = (np.sqrt(np.mean(resid**2)), coef[0] / res,
+                out[5 * k:5 * k + 5, j, i] = (np.std(win), coef[0] / res,
                                               coef[1] / res, win.max() - h[j, i],
                                               win.min() - h[j, i])
     return out
@@ -40,7 +40,7 @@ def test_matches_brute_force(shape):
         np.testing.assert_allclose(fm.data[k], ref[k], atol=1e-9, err_msg=name)
 
 
-def test_plane_gives_constant_slopes_and_zero_std():
+def test_plane_gives_constant_slopes_and_the_std_of_a_ramp():
     res = 0.005
     y, x = np.mgrid[0:40, 0:50] * res
     h = 0.2 * x - 0.1 * y + 0.03
@@ -48,7 +48,9 @@ def test_plane_gives_constant_slopes_and_zero_std():
     for w in WINDOWS_CELLS:
         r = w // 2
         inner = (slice(r, -r), slice(r, -r))  # away from the replicated edge
-        np.testing.assert_allclose(fm.channel(f"std_{w}_m")[inner], 0.0, atol=1e-7)
+        # Heights a u + b v over a square of cells u, v in -r..r: std sqrt((a²+b²) r(r+1)/3).
+        ramp_std = np.sqrt((0.2**2 + 0.1**2) * r * (r + 1) / 3.0) * res
+        np.testing.assert_allclose(fm.channel(f"std_{w}_m")[inner], ramp_std, atol=1e-7)
         np.testing.assert_allclose(fm.channel(f"slope_x_{w}")[inner], 0.2, atol=1e-9)
         np.testing.assert_allclose(fm.channel(f"slope_y_{w}")[inner], -0.1, atol=1e-9)
         np.testing.assert_allclose(fm.channel(f"max_rel_{w}_m")[inner], 0.3 * r * res, atol=1e-9)

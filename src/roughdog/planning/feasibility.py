@@ -24,32 +24,6 @@ from roughdog.robot.workspace import leg_workspaces
 from roughdog.terrain.heightmap import HeightMap
 
 
-def body_poses_over(p_W_feet: np.ndarray, yaw_rad: float,
-                    config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
-    """`stance.body_pose_over` for N stances (N, 4, 3): (p_WB (N, 3), R_WB (N, 3, 3))."""
-    feet = np.asarray(p_W_feet, dtype=float)
-    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
-    centre = feet.mean(axis=1)
-    d = feet - centre[:, None, :]
-    lx, ly, lz = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], d[..., 2]
-    sxx, sxy, syy = (lx * lx).sum(1), (lx * ly).sum(1), (ly * ly).sum(1)
-    sxz, syz = (lx * lz).sum(1), (ly * lz).sum(1)
-    det = sxx * syy - sxy * sxy
-    safe = np.where(np.abs(det) > 1e-12, det, 1.0)
-    gx = np.where(np.abs(det) > 1e-12, (syy * sxz - sxy * syz) / safe, 0.0)
-    gy = np.where(np.abs(det) > 1e-12, (sxx * syz - sxy * sxz) / safe, 0.0)
-    lim = config.max_tilt_rad
-    pitch = np.clip(-np.arctan(gx), -lim, lim)
-    roll = np.clip(np.arctan(gy), -lim, lim)
-    cp, sp, cr, sr = np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
-    R = np.empty((len(feet), 3, 3))
-    row0 = np.stack([cp, sp * sr, sp * cr], axis=-1)  # rows of Ry(pitch) Rx(roll)
-    row1 = np.stack([np.zeros_like(cr), cr, -sr], axis=-1)
-    R[:, 0], R[:, 1] = c * row0 - s * row1, s * row0 + c * row1
-    R[:, 2] = np.stack([-sp, cp * sr, cp * cr], axis=-1)
-    return centre + R[:, :, 2] * config.body_height_m, R
-
-
 def to_body(p_WB: np.ndarray, R_WB: np.ndarray, p_W: np.ndarray) -> np.ndarray:
     """Points (N, k, 3) in W -> B for N poses."""
     return (p_W - p_WB[:, None, :]) @ R_WB
@@ -81,8 +55,36 @@ def knees_B(p_B_feet: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.nda
 
 @dataclasses.dataclass(frozen=True)
 class CollisionSpec:
-    margin_m: float = 0.005  # terrain must stay this far below the checked points
+    margin_m: float = 0.01  # terrain must stay this far below the checked points
     body_grid: tuple[int, int] = (5, 3)  # points along x and y on the trunk's bottom face
+    shin_fractions: tuple[float, ...] = (0.15, 0.375, 0.6)  # along knee -> foot: the capsule
+
+
+_DILATED: dict[tuple[int, float], tuple[HeightMap, np.ndarray]] = {}
+
+
+def dilated_heights(hm: HeightMap, radius_m: float) -> np.ndarray:
+    """The highest terrain within `radius_m` of each cell (a grey dilation), cached per map."""
+    key = (id(hm), radius_m)
+    hit = _DILATED.get(key)
+    if hit is not None and hit[0] is hm:
+        return hit[1]
+    from scipy.ndimage import maximum_filter
+
+    k = int(np.ceil(radius_m / hm.resolution))
+    yy, xx = np.mgrid[-k:k + 1, -k:k + 1]
+    disc = (xx * xx + yy * yy) * hm.resolution ** 2 <= radius_m ** 2
+    out = maximum_filter(np.asarray(hm.heights), footprint=disc, mode="nearest")
+    if len(_DILATED) > 8:
+        _DILATED.clear()
+    _DILATED[key] = (hm, out)
+    return out
+
+
+def _nearest_height(hm: HeightMap, H: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    i = np.clip(np.rint((x - hm.origin[0]) / hm.resolution).astype(int), 0, hm.nx - 1)
+    j = np.clip(np.rint((y - hm.origin[1]) / hm.resolution).astype(int), 0, hm.ny - 1)
+    return H[j, i]
 
 
 class StanceChecker:
@@ -100,8 +102,8 @@ class StanceChecker:
                              np.linspace(-hy, hy, spec.body_grid[1]))
         self.p_B_bottom = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
         self.params, self.spec = params, spec
-        leg_clear = params.shin_capsule_radius_m + spec.margin_m
-        self._clearance = np.r_[np.full(len(self.p_B_bottom), spec.margin_m), np.full(8, leg_clear)]
+        self._leg_clear_m = params.shin_capsule_radius_m + spec.margin_m
+        self._fractions = np.array(spec.shin_fractions)
 
     def in_workspace(self, p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray,
                      tol_m: float = 0.0, legs: slice | list = slice(None)) -> np.ndarray:
@@ -123,14 +125,19 @@ class StanceChecker:
 
     def collides_B(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
                    p_B_feet: np.ndarray) -> np.ndarray:
-        """`collides` with the feet (N, 4, 3) already in B."""
+        """`collides` with the feet (N, 4, 3) already in B. The trunk's bottom must clear the
+        terrain below it; the knees and shin capsules the highest terrain within their radius."""
         knees = knees_B(p_B_feet, self.params)
         n = len(p_B_feet)
-        pts_B = np.concatenate([np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)),
-                                knees, 0.5 * (knees + p_B_feet)], axis=1)
-        pts = to_world(p_WB, R_WB, pts_B)
-        gap = pts[..., 2] - hm.height(pts[..., 0], pts[..., 1])
-        return (gap < self._clearance).any(axis=1)
+        body = to_world(p_WB, R_WB, np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)))
+        body_gap = body[..., 2] - hm.height(body[..., 0], body[..., 1])
+        f = self._fractions[None, :, None, None]
+        shin_B = knees[:, None] + f * (p_B_feet - knees)[:, None]  # (N, F, 4, 3)
+        legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)
+        legs = to_world(p_WB, R_WB, legs_B)
+        H = dilated_heights(hm, self.params.shin_capsule_radius_m)
+        leg_gap = legs[..., 2] - _nearest_height(hm, H, legs[..., 0], legs[..., 1])
+        return (body_gap < self.spec.margin_m).any(axis=1) | (leg_gap < self._leg_clear_m).any(axis=1)
 
 
 @functools.lru_cache(maxsize=8)
@@ -140,5 +147,5 @@ def stance_checker(params: LittleDogParams = LITTLEDOG,
     return StanceChecker(params, spec)
 
 
-__all__ = ["CollisionSpec", "StanceChecker", "body_poses_over", "knees_B", "stance_checker",
+__all__ = ["CollisionSpec", "StanceChecker", "knees_B", "stance_checker",
            "to_body", "to_world"]

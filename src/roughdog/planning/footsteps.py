@@ -31,7 +31,8 @@ import time
 import numpy as np
 
 from roughdog.conventions import TROT_PAIRS, WALK_CYCLE, Leg
-from roughdog.planning.feasibility import CollisionSpec, body_poses_over, stance_checker, to_body
+from roughdog.planning.feasibility import CollisionSpec, stance_checker, to_body
+from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, footstep_features
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, home_offsets_B
@@ -54,7 +55,8 @@ class FootstepConfig:
     horizon: int = 3
     branching: int = 3
     min_separation_m: float = 0.03
-    forbid_collision: bool = True  # default-pose collision makes a candidate infeasible
+    forbid_collision: bool = True  # default-pose collision makes a candidate infeasible ...
+    relax_collision: bool = True  # ... unless no candidate of the box is collision-free
     reach_from_start: bool = False  # also: the candidate in the workspace of the start pose
     workspace_tol_m: float = 0.0
     stance: StanceConfig = StanceConfig()
@@ -192,6 +194,8 @@ class FootstepPlanner:
         stances = np.repeat(base[None], len(p_W), axis=0)
         stances[:, int(leg)] = p_W
         ok, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
+        if cfg.forbid_collision and cfg.relax_collision and not ok.any():
+            ok = self._reachable  # nothing collision-free: the collision feature's cost decides
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
@@ -208,6 +212,7 @@ class FootstepPlanner:
             p_B0 = (stances[:, moving] - p0[0]) @ R0[0]
             ok &= chk.in_workspace_B(p_B0, cfg.workspace_tol_m, legs=moving).all(axis=1)
         collides = chk.collides_B(self.course, p1, R1, p_B)
+        self._reachable = ok.copy()
         if cfg.forbid_collision:
             ok &= ~collides
         return ok, collides

@@ -15,13 +15,14 @@ import numpy as np
 
 from roughdog.robot.kinematics import feet_positions_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.robot.transforms import Rx, Ry, Rz
+from roughdog.robot.transforms import Rz
 
 
 @dataclasses.dataclass(frozen=True)
 class StanceConfig:
     body_height_m: float = 0.135  # body origin above the mean foot centre
-    max_tilt_rad: float = 0.35  # body roll/pitch follows the feet plane, up to this
+    tilt_gain: float = 1.0  # body roll/pitch follow this fraction of the feet plane tilt
+    max_tilt_rad: float = 0.35  # ... up to this
 
 
 @functools.lru_cache(maxsize=8)
@@ -45,24 +46,37 @@ def home_feet_W(centre_xy: np.ndarray, ground_z: float, yaw_rad: float,
     return feet
 
 
-def feet_plane_tilt(p_W_feet: np.ndarray, yaw_rad: float) -> tuple[float, float]:
-    """(roll, pitch) rad of the least-squares plane through the feet, in the yawed frame."""
-    R = Rz(yaw_rad)
-    local = (p_W_feet - p_W_feet.mean(axis=0)) @ R  # rows: feet in the yawed frame
-    A = np.column_stack([local[:, 0], local[:, 1], np.ones(len(local))])
-    (gx, gy, _), *_ = np.linalg.lstsq(A, local[:, 2], rcond=None)
-    pitch = -np.arctan(gx)  # nose up when the front feet are higher
-    roll = np.arctan(gy)
-    return float(roll), float(pitch)
+def body_poses_over(p_W_feet: np.ndarray, yaw_rad: float,
+                    config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
+    """Nominal body poses for N stances (N, 4, 3): (p_WB (N, 3), R_WB (N, 3, 3)).
+
+    The centre of the feet raised by the body height along the tilted body z; yawed along the
+    route; roll and pitch a fraction of the least-squares feet plane's tilt, clipped."""
+    feet = np.asarray(p_W_feet, dtype=float)
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    centre = feet.mean(axis=1)
+    d = feet - centre[:, None, :]
+    lx, ly, lz = c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], d[..., 2]
+    sxx, sxy, syy = (lx * lx).sum(1), (lx * ly).sum(1), (ly * ly).sum(1)
+    sxz, syz = (lx * lz).sum(1), (ly * lz).sum(1)
+    det = sxx * syy - sxy * sxy
+    safe = np.where(np.abs(det) > 1e-12, det, 1.0)
+    gx = np.where(np.abs(det) > 1e-12, (syy * sxz - sxy * syz) / safe, 0.0)
+    gy = np.where(np.abs(det) > 1e-12, (sxx * syz - sxy * sxz) / safe, 0.0)
+    lim, k = config.max_tilt_rad, config.tilt_gain
+    pitch = np.clip(-k * np.arctan(gx), -lim, lim)  # nose up when the front feet are higher
+    roll = np.clip(k * np.arctan(gy), -lim, lim)
+    cp, sp, cr, sr = np.cos(pitch), np.sin(pitch), np.cos(roll), np.sin(roll)
+    R = np.empty((len(feet), 3, 3))
+    row0 = np.stack([cp, sp * sr, sp * cr], axis=-1)  # rows of Ry(pitch) Rx(roll)
+    row1 = np.stack([np.zeros_like(cr), cr, -sr], axis=-1)
+    R[:, 0], R[:, 1] = c * row0 - s * row1, s * row0 + c * row1
+    R[:, 2] = np.stack([-sp, cp * sr, cp * cr], axis=-1)
+    return centre + R[:, :, 2] * config.body_height_m, R
 
 
 def body_pose_over(p_W_feet: np.ndarray, yaw_rad: float,
                    config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
     """Nominal body pose (p_WB (3,), R_WB (3, 3)) for a set of footholds (4, 3)."""
-    roll, pitch = feet_plane_tilt(p_W_feet, yaw_rad)
-    lim = config.max_tilt_rad
-    roll, pitch = float(np.clip(roll, -lim, lim)), float(np.clip(pitch, -lim, lim))
-    R_WB = Rz(yaw_rad) @ Ry(pitch) @ Rx(roll)
-    centre = p_W_feet.mean(axis=0)
-    p_WB = centre + R_WB @ np.array([0.0, 0.0, config.body_height_m])
-    return p_WB, R_WB
+    p, R = body_poses_over(np.asarray(p_W_feet, dtype=float)[None], yaw_rad, config)
+    return p[0], R[0]

@@ -1,9 +1,9 @@
 """Map-wide local height-map features (paper sec. 6): 5 per square window, 4 windows, 20 maps.
 
 For each window of w = 5, 7, 11, 21 cells centred on a cell:
-  * `std_{w}_m`      standard deviation of the heights about the window's least-squares plane
-                     (*reading*: detrended, so a tilted plane is "smooth"; the tilt is carried
-                     by the slope features and a plane gives 0 here);
+  * `std_{w}_m`      standard deviation of the heights in the window (the paper's feature: a
+                     slope counts as rough, which keeps feet off steep rock shoulders where
+                     they slip);
   * `slope_x_{w}`    x slope dz/dx of that least-squares plane (its mean slope; dimensionless);
   * `slope_y_{w}`    y slope dz/dy of the plane;
   * `max_rel_{w}_m`  highest height in the window minus the centre cell's (>= 0);
@@ -89,8 +89,7 @@ def compute_feature_maps(heights: np.ndarray, resolution: float,
         sum_uy = ndimage.uniform_filter1d(ndimage.correlate1d(h, ramp, axis=0, mode="nearest"),
                                           w, axis=1, mode="nearest") * w
         bx, by = sum_ux / (w * s_uu), sum_uy / (w * s_uu)  # height per cell
-        var_res = mean_sq - mean * mean - (bx * bx + by * by) * (s_uu / w)
-        out[k] = np.sqrt(np.maximum(var_res, 0.0))
+        out[k] = np.sqrt(np.maximum(mean_sq - mean * mean, 0.0))
         out[k + 1] = bx / resolution
         out[k + 2] = by / resolution
         out[k + 3] = ndimage.maximum_filter(h, size=w, mode="nearest") - h

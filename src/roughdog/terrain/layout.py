@@ -104,26 +104,36 @@ def rock_mosaic(
     rock_lo_m: float,
     rock_hi_m: float,
     spacing_m: float = 0.06,
+    rim_fraction: float = 0.5,
 ) -> np.ndarray:
     """(ny, nx) irregular rock blocks over x in [x0, x1) (0 elsewhere).
 
     Rock centres are a jittered grid of `spacing_m` (cells of roughly 4-8 cm, like the
     fist-sized rocks of the LittleDog boards); each cell of the grid belongs to the nearest
-    centre (Voronoi), so neighbouring rocks meet in sharp one-cell steps. Each rock's peak is
-    uniform in [rock_lo, rock_hi] and its top is a shallow dome (up to 6 mm or 30 % lower at
-    its rim) so feet find rounded rather than knife-edged surfaces.
+    centre (Voronoi). Each rock's peak lies in [rock_lo, rock_hi], alike among neighbours
+    (a smooth random field over ~18 cm patches plus scatter), and the rock is a
+    rounded boulder: a flat-topped dome that falls to `rim_fraction` of its peak at the nominal rim, so
+    neighbouring rocks meet in a step of a few centimetres between sloped sides (real rocks
+    set in a board) rather than in cliffs as tall as the rocks themselves.
     """
     xs = np.arange(x0_m + 0.5 * spacing_m, x1_m, spacing_m)
     ys = np.arange(grid.y_m[0] + 0.5 * spacing_m, grid.y_m[-1] + spacing_m, spacing_m)
     cx, cy = np.meshgrid(xs, ys)
     centres = np.stack([cx.ravel(), cy.ravel()], axis=1)
     centres += rng.uniform(-0.4, 0.4, centres.shape) * spacing_m
-    peaks = rng.uniform(rock_lo_m, rock_hi_m, len(centres))
+    # Neighbouring rocks are alike (a board rises and falls in patches), with some scatter.
+    patch = rng.uniform(0.0, 1.0, (len(ys) // 3 + 3, len(xs) // 3 + 3))
+    pj = (centres[:, 1] - ys[0]) / (3 * spacing_m)
+    pi = (centres[:, 0] - xs[0]) / (3 * spacing_m)
+    from scipy.ndimage import map_coordinates
+    smooth = map_coordinates(patch, [pj + 1, pi + 1], order=1, mode="nearest")
+    mix = np.clip(0.65 * smooth + 0.35 * rng.uniform(0.0, 1.0, len(centres)), 0.0, 1.0)
+    peaks = rock_lo_m + (rock_hi_m - rock_lo_m) * mix
     inside = (grid.X >= x0_m) & (grid.X < x1_m)
     pts = np.stack([grid.X[inside], grid.Y[inside]], axis=1)
     dist, idx = cKDTree(centres).query(pts)
-    rim_drop = np.minimum(0.006, 0.3 * peaks[idx])
-    dome = np.minimum((dist / (0.5 * spacing_m)) ** 2, 1.5)
+    rim_drop = (1.0 - rim_fraction) * peaks[idx]
+    dome = np.minimum(dist / (0.5 * spacing_m), 1.0) ** 4  # flat top, rounded shoulders
     z = np.zeros(grid.X.shape)
     z[inside] = np.maximum(peaks[idx] - rim_drop * dome, 0.0)
     return z

@@ -26,6 +26,7 @@ class WalkConfig:
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     # Timing.
     shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
+    swing_speed_m_s: float = 0.45  # nominal foot speed along a swing's path
     # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it

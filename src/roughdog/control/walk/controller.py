@@ -120,7 +120,7 @@ class WalkController:
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
-        if check_stability and plan.kind == "walk" and moving is not None:
+        if check_stability and plan.kind in ("walk", "repair") and moving is not None:
             support = est.p_W_feet[stance, :2]
             if polygon_margin_m(cog_W[:2], support) < -cfg.recovery_margin_m:
                 self._recover(est, moving)
@@ -181,22 +181,17 @@ class WalkController:
         z = float(self.course.height(x, y)) + self.params.foot_radius_m - self.config.preload_m
         return np.array([x, y, min(z, float(p_W_foot[2]))])
 
-    def _support_ready(self, est: StateEstimate, plan: StepPlan) -> bool:
-        """Before a swing starts, every other foot must be on the ground (or we waited enough)."""
+    def _unsupported(self, est: StateEstimate, plan: StepPlan) -> list[int]:
+        """Before a swing starts: the other feet that are not on the ground."""
         k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
-        if k is None or tau >= CONTROL_DT_S - 1e-9 or self._wait_s >= self.config.max_wait_s:
-            return True
-        others = [i for i in range(4) if i != plan.legs[k]]
-        return bool(est.contact[others].all())
+        if k is None or tau >= CONTROL_DT_S - 1e-9:
+            return []
+        return [i for i in range(4) if i != plan.legs[k] and not est.contact[i]]
 
     def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
                  moving: int | None) -> None:
         cfg = self.config
         dt = CONTROL_DT_S
-        if moving is None and not self._support_ready(est, plan):
-            self._wait_s += dt
-            return  # hold the plan clock: a supporting foot is not down yet
-        self._wait_s = 0.0
         if moving is not None:
             swing = plan.swings[k]
             force = float(est.f_W_feet[moving, 2])
@@ -209,6 +204,14 @@ class WalkController:
                     self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
                     return  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
+        missing = self._unsupported(est, plan)
+        if missing:
+            self._wait_s += dt
+            if self._wait_s < cfg.max_wait_s:
+                return  # hold the plan clock: a supporting foot is not down yet
+            self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
+            return
+        self._wait_s = 0.0
         self.t_plan += dt
         if self.t_plan >= plan.duration_s - 1e-9:
             for leg in plan.legs:  # any foot not yet down is taken as planned
@@ -225,14 +228,31 @@ class WalkController:
         elif leg in self.plan.legs:  # never touched: take the plan's foothold
             self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
         self.touchdowns_W.append(self.stance_W[leg].copy())
-        if self.plan.kind == "walk":
+        if self.plan.kind in ("walk", "repair"):
             self.steps += 1
+        if self.plan.kind == "walk":
             self._cycle_index += 1
 
     def _finish_plan(self, est: StateEstimate) -> None:
         p_WB, R_WB = self.plan.body_pose(self.plan.duration_s)
         v_xy = self.plan.body.velocity_xy(self.plan.duration_s)
         self.plan = self._new_plan(est, p_WB, R_WB, v_xy, horizon=None)
+
+    def _replace_foot(self, est: StateEstimate, leg: int) -> None:
+        """A supporting foot found no ground (a shin on a rock, say): plan a new step for it
+        before the walk goes on."""
+        self.events.append((est.t_s, f"re-placing {Leg(leg).name}"))
+        self._wait_s = 0.0
+        self._press_m[leg] = 0.0
+        p_WB, R_WB = self.plan.body_pose(self.t_plan)
+        plan = self.planner.plan(self.stance_W, (leg,), p_WB=p_WB, R_WB=R_WB,
+                                 v_body_xy=np.zeros(2), q=est.q, horizon=1, fresh=True)
+        self._touched = set()
+        self._late_drop_m = 0.0
+        self.t_plan = 0.0
+        self.plan = plan if plan is not None else self.planner.hold(self.stance_W, p_WB, R_WB)
+        if plan is not None:
+            self.plan = dataclasses.replace(plan, kind="repair")
 
     def _recover(self, est: StateEstimate, moving: int | None) -> None:
         """Put the swinging foot down where it is, then re-shift the COG (paper section 4.1)."""

@@ -19,13 +19,16 @@ from roughdog.control.support import project_into_polygon
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
-from roughdog.planning.motion import CogConfig, CogProblem, SwingConfig, motion_planner
+from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
+                                      motion_planner)
 from roughdog.planning.route import Route
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
 
 HOLD_S = 0.2  # stand still this long before retrying after a failed plan
+BOX_SHIFT_S = 0.8  # the older method moves the COG in a straight line, stopping at the end:
+# given the cubic spline plan's 0.45 s it overshoots and tips; this is its slower pace
 
 
 class WalkPlanner:
@@ -42,8 +45,17 @@ class WalkPlanner:
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
         self.motion = motion_planner(config.motion_planner)
-        self.swing_config = SwingConfig()
-        self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m)
+        if config.motion_planner == "box":
+            box = BoxConfig()
+            self.swing_config, self.cog_config = box, box
+            self.margin_m = box.cog.margin_m
+            self.shift_s = max(config.shift_s, BOX_SHIFT_S)
+        else:
+            self.swing_config = dataclasses.replace(SwingConfig(),
+                                                    speed_m_s=config.swing_speed_m_s)
+            self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m)
+            self.margin_m = config.cog_margin_m
+            self.shift_s = config.shift_s
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
         self.plan_times_s: list[float] = []
@@ -72,8 +84,11 @@ class WalkPlanner:
         self._pending = (feet, legs, self._pool.submit(self._search, feet, legs, None))
 
     def _footholds(self, stance_W: np.ndarray, legs: tuple[int, ...],
-                   horizon: int | None) -> list:
+                   horizon: int | None, fresh: bool = False) -> list:
         pending, self._pending = self._pending, None
+        if fresh and pending is not None:  # an out-of-turn step: keep the pending search
+            self._pending = pending
+            return self._search(stance_W, legs, horizon)
         if pending is not None:
             feet, plegs, future = pending
             if plegs == legs and np.abs(feet - stance_W).max() <= self.config.replan_tolerance_m:
@@ -85,9 +100,10 @@ class WalkPlanner:
     # ----- a plan -----
     def plan(self, stance_W: np.ndarray, legs: tuple[int, ...], *, p_WB: np.ndarray,
              R_WB: np.ndarray, v_body_xy: np.ndarray, q: np.ndarray,
-             horizon: int | None) -> StepPlan | None:
-        """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible."""
-        targets = self._footholds(stance_W, legs, horizon)
+             horizon: int | None, fresh: bool = False) -> StepPlan | None:
+        """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible.
+        `fresh`: an out-of-turn step, searched now, leaving any background search alone."""
+        targets = self._footholds(stance_W, legs, horizon, fresh)
         legs = legs[:len(targets)]
         if not legs:
             return None
@@ -106,7 +122,7 @@ class WalkPlanner:
         problem = CogProblem(
             p_W_feet=stance_W.copy(), legs=tuple(Leg(g) for g in legs), p_W_targets=targets,
             p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
-            yaw_rad=self.route.heading_at(s0), shift_s=self.config.shift_s,
+            yaw_rad=self.route.heading_at(s0), shift_s=self.shift_s,
             swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings))
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
@@ -115,7 +131,7 @@ class WalkPlanner:
         if not cog.status.usable:
             return None
         n = cog.n_moves
-        starts = tuple(self.config.shift_s + sum(sw.duration for sw in swings[:k])
+        starts = tuple(self.shift_s + sum(sw.duration for sw in swings[:k])
                        for k in range(n))
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
@@ -132,7 +148,7 @@ class WalkPlanner:
         others = [i for i in range(4) if i != leg]
         cog_W = p_WB + R_WB @ cog_B(q, self.params)
         safe = project_into_polygon(cog_W[:2], stance_W[others, :2],
-                                    inset_m=self.cog_config.margin_m)
+                                    inset_m=self.margin_m)
         p_to = p_WB + np.r_[safe - cog_W[:2], 0.0]
         return StepPlan((leg,), stance_W.copy(), np.asarray(lower.position(lower.duration))[None],
                         (0.0,), (lower,), ShiftedBody(p_WB, p_to, R_WB, lower.duration),
