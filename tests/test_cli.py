@@ -94,3 +94,18 @@ def test_campaign_cli_prints_a_summary_and_writes_a_report(tmp_path):
     assert "success %" in r.stdout and "flat-A0" in r.stdout
     report = (tmp_path / "o" / "report.md").read_text()
     assert "| flat-A0 | fast | 2 | 100 |" in report
+
+
+def test_cross_walks_flat_ground_and_writes_json_and_plot(tmp_path):
+    out, png = tmp_path / "cross.json", tmp_path / "cross.png"
+    r = roughdog("cross", "flat", "--json", out, "--plot", png)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1].startswith("crossed:")
+    result = json.loads(out.read_text())
+    assert result["success"] and result["config"] == "walk" and result["steps"] > 10
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cross_refuses_unknown_elements():
+    r = roughdog("cross", "flat", "--without", "wings")
+    assert r.returncode == 2 and "wings" in r.stderr and "Traceback" not in r.stderr

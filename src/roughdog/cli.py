@@ -159,7 +159,7 @@ def cmd_campaign(args) -> int:
 # ----- demo -----
 def cmd_demo(args) -> int:
     from roughdog.experiments.courses import CourseSpec, load_course
-    from roughdog.experiments.plots import plot_course
+    from roughdog.experiments.plots import plot_course, plot_crossing
     from roughdog.experiments.report import markdown_table, summarize
     from roughdog.experiments.trial import TrialConfig, run_trial
     from roughdog.sim.video import RenderUnavailable, render_rollout
@@ -169,20 +169,30 @@ def cmd_demo(args) -> int:
     course = load_course(spec)
     plot_course(course, out / "course.png")
     print(f"wrote {out / 'course.png'}")
-    result, rollout, _ = run_trial(course, seed=0, config=TrialConfig("stand", "stand", "hw"),
-                                terrain_label=spec.label)
-    print(f"stand on {spec.label} (hw profile): {'done' if result.success else 'FAILED'} "
-          f"in {result.time_s:.1f} s, realtime x{result.realtime_factor:.1f}")
-    _write_atomic(out / "stand.json", result.to_json() + "\n")
-    try:
-        n = render_rollout(course, rollout.qpos, out / "stand.mp4")
-        print(f"wrote {out / 'stand.mp4'} ({n} frames)")
-    except RenderUnavailable as exc:
-        print(f"no video: {exc}", file=sys.stderr)
-    _write_atomic(out / "report.md", "# roughdog demo\n\nToday's behaviour is `stand` on the "
-                  f"default course `{spec.label}`.\n\n" + markdown_table(summarize([result])) + "\n")
+    results = []
+    for name, behaviour in (("stand", "stand"), ("walk", "walk")):
+        run = run_trial(course, seed=0, config=TrialConfig(name, behaviour, "hw"),
+                        terrain_label=spec.label)
+        r = run.result
+        state = "ok" if r.success else ("fell" if r.fell else "timed out")
+        print(f"{name} on {spec.label} (hw profile): {state} in {r.time_s:.1f} s, "
+              f"{r.speed_cm_s:.2f} cm/s, {r.recoveries} recoveries, "
+              f"realtime x{r.realtime_factor:.1f}")
+        _write_atomic(out / f"{name}.json", r.to_json() + "\n")
+        results.append(r)
+        if behaviour == "walk":
+            plot_crossing(course, run.rollout, run.controller, out / "walk.png")
+            print(f"wrote {out / 'walk.png'}")
+        try:
+            n = render_rollout(course, run.rollout.qpos, out / f"{name}.mp4")
+            print(f"wrote {out / f'{name}.mp4'} ({n} frames)")
+        except RenderUnavailable as exc:
+            print(f"no video: {exc}", file=sys.stderr)
+    _write_atomic(out / "report.md", "# roughdog demo\n\n`stand` and the static walk on the "
+                  f"default course `{spec.label}`, `hw` profile, seed 0.\n\n"
+                  + markdown_table(summarize(results)) + "\n")
     print(f"wrote {out / 'report.md'}")
-    return 0 if result.success else 1
+    return 0 if all(r.success for r in results) else 1
 
 
 def build_parser() -> argparse.ArgumentParser:

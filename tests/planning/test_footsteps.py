@@ -204,7 +204,7 @@ def test_walks_a_board_kinematically(terrain, height_m):
     for k in range(200):
         if c.crossed_goal(feet[:, :2].mean(axis=0)):
             break
-        res = pl.plan(feet, WALK_CYCLE[k % 4], horizon=1)
+        res = pl.plan(feet, WALK_CYCLE[k % 4])  # the default branching search
         assert res.ok, (k, feet)
         feet[int(res.leg)] = res.p_W_target
     assert c.crossed_goal(feet[:, :2].mean(axis=0))

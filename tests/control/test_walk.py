@@ -1,0 +1,116 @@
+"""The static walk: it crosses, its footholds lie on the terrain, its switches do something,
+recovery triggers when the COG leaves the support triangle, and a seed fixes the run."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from roughdog.control.support import polygon_margin_m
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.controller import WalkController
+from roughdog.robot.params import LITTLEDOG
+from roughdog.sim.simulator import Outcome, Simulator
+from roughdog.terrain import make_course
+from roughdog import RoughdogError
+
+FLAT = make_course("flat", height_m=0.05, seed=0)
+ROCKS = make_course("rocks", height_m=0.04, seed=0)
+
+
+@pytest.fixture(scope="module")
+def flat_crossing():
+    sim = Simulator(FLAT, profile="hw", seed=0)
+    ctrl = WalkController(WalkConfig(), FLAT)
+    return ctrl, sim.run(ctrl, time_limit_s=90.0)
+
+
+def test_crosses_flat_ground_under_the_hw_profile(flat_crossing):
+    ctrl, r = flat_crossing
+    assert r.outcome is Outcome.CROSSED
+    assert ctrl.recoveries == 0
+    assert ctrl.steps > 20
+    assert ctrl.foot_tracking_error_m < 0.02
+
+
+def test_footholds_lie_on_the_terrain_and_the_cog_stays_supported(flat_crossing):
+    ctrl, r = flat_crossing
+    planned = np.array(ctrl.footholds_W)
+    ground = FLAT.height(planned[:, 0], planned[:, 1]) + LITTLEDOG.foot_radius_m
+    np.testing.assert_allclose(planned[:, 2], ground, atol=1e-9)
+    done = np.array(ctrl.touchdowns_W)
+    assert np.abs(done[:, 2] - (FLAT.height(done[:, 0], done[:, 1])
+                                + LITTLEDOG.foot_radius_m)).max() < 0.005
+    # Whenever exactly three feet touch, the true COG is over their triangle.
+    three = r.contact.sum(axis=1) == 3
+    margins = [polygon_margin_m(c[:2], f[m][:, :2])
+               for c, f, m in zip(r.cog_W[three], r.p_W_feet[three], r.contact[three])]
+    assert np.mean(np.array(margins) > 0) > 0.99
+
+
+def test_crosses_low_rocks():
+    sim = Simulator(ROCKS, profile="ideal", seed=0)
+    ctrl = WalkController(WalkConfig(), ROCKS)
+    assert sim.run(ctrl, time_limit_s=90.0).outcome is Outcome.CROSSED
+
+
+def _started(config: WalkConfig, t_s: float = 1.0):
+    """A controller and simulator some way into the walk (into the first swing)."""
+    sim = Simulator(FLAT, profile="ideal", seed=0)
+    ctrl = WalkController(config, FLAT)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(int(t_s / 0.01)):
+        est = sim.cycle(ctrl(est))
+    return ctrl, est
+
+
+def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
+    ctrl, est = _started(WalkConfig(), 0.9)
+    k, _ = ctrl.plan.swing_at(ctrl.t_plan)
+    assert k is not None, "expected to be in a swing"
+    moving = ctrl.plan.legs[k]
+    # Pretend the body slid 8 cm away from the swinging foot's side: outside the triangle.
+    away = -np.sign(est.p_W_feet[moving, :2] - est.p_WB[:2])
+    slid = dataclasses.replace(est, p_WB=est.p_WB + np.r_[0.08 * away, 0.0])
+    before = ctrl.recoveries
+    ctrl(slid)
+    assert ctrl.recoveries == before + 1
+    assert ctrl.plan.kind == "recovery"
+    without, est2 = _started(WalkConfig(recovery=False), 0.9)
+    without(dataclasses.replace(est2, p_WB=est2.p_WB + np.r_[0.08 * away, 0.0]))
+    assert without.recoveries == 0
+
+
+def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
+    pushed = lambda est: dataclasses.replace(est, p_WB=est.p_WB + np.array([0.0, 0.01, 0.0]))  # noqa
+    cmds = {}
+    for name, cfg in {"all": WalkConfig(), "no_stab": WalkConfig(stabilization=False),
+                      "no_clf": WalkConfig(foot_feedback=False),
+                      "none": WalkConfig(stabilization=False, foot_feedback=False)}.items():
+        ctrl, est = _started(cfg, 0.9)
+        base = ctrl._tick(ctrl._filtered(est), check_stability=False).q_des
+        ctrl2, est2 = _started(cfg, 0.9)
+        est2 = pushed(est2)
+        ctrl2._pose_filter.reset(est2.p_WB, est2.R_WB)
+        moved = ctrl2._tick(ctrl2._filtered(est2), check_stability=False).q_des
+        cmds[name] = moved - base
+    assert np.abs(cmds["none"]).max() < 1e-9  # open loop: the estimate does not matter
+    assert np.abs(cmds["all"]).max() > 1e-3
+    assert np.abs(cmds["no_stab"]).max() > 1e-3  # the swing foot still follows the body
+    assert np.abs(cmds["no_clf"]).max() > 1e-3  # the stance feet still stabilise
+
+
+def test_same_seed_same_walk():
+    def run(seed):
+        sim = Simulator(ROCKS, profile="hw", seed=seed)
+        r = sim.run(WalkController(WalkConfig(), ROCKS), time_limit_s=4.0)
+        return r.qpos
+    np.testing.assert_array_equal(run(2), run(2))
+
+
+def test_bad_walk_configs_are_refused():
+    with pytest.raises(RoughdogError, match="motion_planner"):
+        WalkConfig(motion_planner="teleport").validate()
+    with pytest.raises(RoughdogError, match="alpha"):
+        WalkConfig(alpha=2.0).validate()
