@@ -24,6 +24,9 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_physics.py
 	$(BIN)/python benchmarks/bench_controller.py
+	$(BIN)/python benchmarks/bench_motion.py
+	$(BIN)/python benchmarks/bench_footsteps.py
+	$(BIN)/python benchmarks/bench_walk.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

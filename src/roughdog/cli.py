@@ -148,10 +148,11 @@ def cmd_campaign(args) -> int:
     out = Path(args.out or Path("out") / "campaigns" / spec.name)
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
-    rows = summarize([r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted])
+    mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
+    rows = summarize(mine)
     print(text_table(rows))
     _write_atomic(out / "report.md", campaign_report(
-        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}"))
+        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine))
     print(f"wrote {out / 'report.md'}")
     return 0
 

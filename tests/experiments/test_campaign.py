@@ -1,5 +1,6 @@
 """Campaigns: spec validation, parallel runs, atomic lines, resume after a kill."""
 
+import dataclasses
 import json
 import os
 import signal
@@ -115,3 +116,19 @@ def test_summary_reports_success_and_speed_with_a_t_interval():
     assert half == pytest.approx(4.302653 * 1.0 / 3 ** 0.5, rel=1e-5)  # t(0.975, 2) s/sqrt(n)
     assert "75" in text_table([row])
     assert mean_ci95([]) != mean_ci95([])  # NaN for no data
+
+
+def test_paper_tables_are_set_beside_ours():
+    from roughdog.experiments.report import campaign_report
+
+    base = dict(terrain_id="rocks", fell=False, timeout=False, time_s=30.0, distance_m=1.7,
+                recoveries=1, foot_tracking_error_cm=1.5, steps=40, wall_s=5.0,
+                realtime_factor=6.0, speed_cm_s=5.0, success=True)
+    rs = [TrialResult(terrain="rocks-B0-10.5cm", max_height_cm=10.5, seed=s, config="all",
+                      **base) for s in range(2)]
+    text = campaign_report("table2", summarize(rs), command="x", results=rs)
+    assert "| 10.5 | all | 100 | 95 |" in text  # ours 100 %, the paper's 95 %
+    rs4 = [dataclasses.replace(r, terrain="rocks-B0-6.4cm", max_height_cm=6.4, config="box")
+           for r in rs]
+    text4 = campaign_report("table4", summarize(rs4), command="x", results=rs4)
+    assert "5.99 ± 0.07" in text4 and "| 6.4 | box | 100 / 100 |" in text4

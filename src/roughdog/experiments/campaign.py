@@ -40,7 +40,9 @@ class CampaignSpec:
     configs: tuple[TrialConfig, ...]
 
     def trials(self) -> list[tuple[CourseSpec, int, TrialConfig]]:
-        return [(c, s, k) for c in self.courses for k in self.configs for s in self.seeds]
+        """Seed-major, so a campaign stopped part way leaves every (course, config) cell with
+        about the same number of seeds."""
+        return [(c, s, k) for s in self.seeds for c in self.courses for k in self.configs]
 
 
 def _need(table: dict, key: str, where: str):

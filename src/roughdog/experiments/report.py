@@ -77,6 +77,48 @@ def text_table(rows: Sequence[SummaryRow]) -> str:
     return "\n".join([fmt(table[0]), "  ".join("-" * w for w in widths)] + [fmt(r) for r in table[1:]])
 
 
-def campaign_report(name: str, rows: Sequence[SummaryRow], *, command: str) -> str:
-    return (f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
+def campaign_report(name: str, rows: Sequence[SummaryRow], *, command: str,
+                    results: Sequence[TrialResult] = ()) -> str:
+    text = (f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
             f"successful trials, mean ± 95 % Student-t half-width.\n\n{markdown_table(rows)}\n")
+    beside = paper_comparison(name, rows, results) if results else ""
+    if beside:
+        text += ("\n## Beside the paper\n\nThe paper's numbers are from the real LittleDog; "
+                 "ours from this simulation (courses of the evaluation family B, `hw` "
+                 "profile).\n\n" + beside + "\n")
+    return text
+
+
+def _height_of(results: Sequence[TrialResult], terrain: str) -> float:
+    return next(r.max_height_cm for r in results if r.terrain == terrain)
+
+
+def paper_comparison(name: str, rows: Sequence[SummaryRow],
+                     results: Sequence[TrialResult]) -> str:
+    """A markdown table of ours beside the paper's, for the campaigns that reproduce one."""
+    from roughdog.experiments import paper
+
+    if name == "table2":
+        lines = ["| max height cm | config | success % (ours) | success % (paper) |",
+                 "|---|---|---|---|"]
+        for row in rows:
+            h = round(_height_of(results, row.terrain), 1)
+            ref = paper.TABLE2_SUCCESS.get((h, row.config))
+            lines.append(f"| {h:g} | {row.config} | {row.success_pct:.0f} | "
+                         f"{'-' if ref is None else f'{ref:.0f}'} |")
+        return "\n".join(lines)
+    if name == "table4":
+        lines = ["| max height cm | planner | success % ours / paper | speed cm/s ours / paper "
+                 "| track cm ours / paper | recoveries ours / paper |", "|---|---|---|---|---|---|"]
+        for row in rows:
+            h = round(_height_of(results, row.terrain), 1)
+            ref = paper.TABLE4.get((h, row.config))
+            if ref is None:
+                continue
+            lines.append(
+                f"| {h:g} | {row.config} | {row.success_pct:.0f} / {ref['success']:.0f} | "
+                f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
+                f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
+                f"{_num(row.recoveries)} / {ref['rec']:.2f} |")
+        return "\n".join(lines)
+    return ""

@@ -1,0 +1,56 @@
+"""Static-walk timing targets (medians): a whole replan after a failure (horizon-1 footstep
+search, swing QPs, COG QP), the 100 Hz controller tick, and a full crossing's realtime factor.
+
+Run: `python benchmarks/bench_walk.py`. One core; other load on the machine inflates them.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import sys
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+sys.path.insert(0, os.path.dirname(__file__))
+
+from _timing import row  # noqa: E402
+
+from roughdog.control.walk.config import WalkConfig  # noqa: E402
+from roughdog.control.walk.controller import WalkController  # noqa: E402
+from roughdog.experiments.trial import TrialConfig, run_trial  # noqa: E402
+from roughdog.sim.simulator import Simulator  # noqa: E402
+from roughdog.terrain import make_course  # noqa: E402
+
+
+def main() -> None:
+    course = make_course("rocks", height_m=0.064, seed=0)
+    sim = Simulator(course, profile="hw", seed=0)
+    ctrl = WalkController(WalkConfig(), course)
+    est = sim.estimate()
+    ctrl.reset(est)
+    ticks, replans = [], []
+    for n in range(3000):  # 30 s of walking: ticks, and a forced replan every 0.5 s
+        t0 = time.perf_counter()
+        cmd = ctrl(est)
+        ticks.append(time.perf_counter() - t0)
+        if n % 50 == 25:
+            p_WB, R_WB = ctrl.plan.body_pose(ctrl.t_plan)
+            t0 = time.perf_counter()
+            ctrl.planner.plan(ctrl.stance_W, ctrl._next_legs(), p_WB=p_WB, R_WB=R_WB,
+                              v_body_xy=est.v_WB[:2], q=est.q, horizon=1, fresh=True)
+            replans.append(time.perf_counter() - t0)
+        est = sim.cycle(cmd)
+        if sim.fall_reason() or sim.crossed_goal():
+            break
+    row("controller tick, median", 1e3 * statistics.median(ticks), "ms",
+        f"(p95 {1e3 * sorted(ticks)[int(0.95 * len(ticks))]:.2f} ms, ticks that plan included)")
+    row("replan after a failure (horizon 1, two steps), median",
+        1e3 * statistics.median(replans), "ms", f"({len(replans)} replans)")
+    rtfs = sorted(run_trial(course, seed=s, config=TrialConfig("walk", "walk", "hw"))
+                  .result.realtime_factor for s in range(3))
+    row("full crossing (rocks 6.4 cm, hw), realtime factor, median", rtfs[1], "x")
+
+
+if __name__ == "__main__":
+    main()

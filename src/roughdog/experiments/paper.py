@@ -1,0 +1,22 @@
+"""The paper's result tables (Kolter & Ng, IJRR; hardware), for side-by-side reports.
+
+Keys: (max obstacle height in cm, configuration name as in `experiments/*.toml`).
+"""
+
+from __future__ import annotations
+
+# Table 2: success % of 20 runs, by terrain height and controller elements.
+TABLE2_SUCCESS: dict[tuple[float, str], float] = {}
+for _h, _row in {6.4: (100, 100, 100, 100, 100), 8.0: (100, 60, 95, 95, 55),
+                 10.5: (95, 25, 55, 75, 35), 11.7: (95, 0, 75, 85, 35)}.items():
+    for _name, _v in zip(("all", "no_recovery", "no_stabilization", "no_foot_feedback", "none"),
+                         _row):
+        TABLE2_SUCCESS[(_h, _name)] = float(_v)
+
+# Table 4: cubic spline optimisation vs the older box steps, 10 runs each.
+TABLE4: dict[tuple[float, str], dict[str, float]] = {
+    (6.4, "cso"): {"success": 100, "speed": 7.02, "speed_ci": 0.10, "track": 1.28, "rec": 0.0},
+    (6.4, "box"): {"success": 100, "speed": 5.99, "speed_ci": 0.07, "track": 1.40, "rec": 0.0},
+    (10.4, "cso"): {"success": 100, "speed": 6.30, "speed_ci": 0.12, "track": 1.27, "rec": 0.5},
+    (10.4, "box"): {"success": 70, "speed": 5.59, "speed_ci": 0.31, "track": 1.55, "rec": 2.22},
+}
