@@ -16,7 +16,9 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/roughdog demo --out out/demo
+	@$(BIN)/roughdog demo --out out/demo; rc=$$?; \
+	if [ $$rc -eq 1 ]; then echo "demo: the robot did not make it this time (see out/demo/report.md)"; \
+	elif [ $$rc -ne 0 ]; then exit $$rc; fi
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadfile

@@ -149,7 +149,9 @@ def cmd_campaign(args) -> int:
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
-    rows = summarize(mine)
+    order = {(c.label, k.name): i for i, (c, k) in enumerate(
+        (c, k) for c in spec.courses for k in spec.configs)}
+    rows = sorted(summarize(mine), key=lambda row: order[(row.terrain, row.config)])
     print(text_table(rows))
     _write_atomic(out / "report.md", campaign_report(
         spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine))
