@@ -255,17 +255,26 @@ class WalkController:
             self.plan = dataclasses.replace(plan, kind="repair")
 
     def _recover(self, est: StateEstimate, moving: int | None) -> None:
-        """Put the swinging foot down where it is, then re-shift the COG (paper section 4.1)."""
+        """Put the swinging foot down, then re-shift the COG (paper section 4.1).
+
+        The foot goes to a foothold already known to be good: the planned one if the swing is
+        past half way, else the one it left; straight down where it is only if neither can
+        be reached in time."""
         self.recoveries += 1
         self.events.append((est.t_s, "recovery"))
         if moving is None:  # all feet down already: replan the same steps from here
             self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
             self.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
             return
+        plan = self.plan
+        k, tau = plan.swing_at(self.t_plan)
         p_now = est.p_W_feet[moving].copy()
-        ground = float(self.course.height(p_now[0], p_now[1])) + self.params.foot_radius_m
-        lower = MinJerkLine(p_now, np.array([p_now[0], p_now[1], ground - 0.005]),
-                            self.config.recovery_lower_s)
+        if k is not None and tau > 0.5 * plan.swings[k].duration:
+            spot = plan.targets_W[k].copy()
+        else:
+            spot = self.stance_W[moving].copy()  # the foothold it lifted from
+        spot[2] -= self.config.preload_m
+        lower = self.planner.put_down(p_now, spot, self.config.recovery_lower_s)
         self.plan = self.planner.recovery(self.stance_W, moving, lower, est.p_WB, est.R_WB,
                                           est.q)
         self._touched = set()

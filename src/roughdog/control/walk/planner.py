@@ -14,13 +14,13 @@ import dataclasses
 import numpy as np
 
 from roughdog.control.walk.config import WalkConfig
-from roughdog.control.walk.plan import CogBody, ShiftedBody, StepPlan, Trajectory
+from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPlan, Trajectory
 from roughdog.control.support import project_into_polygon
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
-                                      motion_planner)
+                                      motion_planner, plan_swing)
 from roughdog.planning.route import Route
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -141,6 +141,15 @@ class WalkPlanner:
         """Stand where the body is for a moment (no feasible step right now)."""
         return StepPlan((), stance_W.copy(), np.zeros((0, 3)), (), (),
                         ShiftedBody(p_WB, p_WB, R_WB, HOLD_S), HOLD_S, kind="hold")
+
+    def put_down(self, p_from_W: np.ndarray, p_to_W: np.ndarray, duration_s: float) -> Trajectory:
+        """A quick swing onto a foothold, clearing the terrain; a straight line if the swing
+        planner finds nothing in that time."""
+        sw = plan_swing(p_from_W, p_to_W, self.course, duration_s=duration_s)
+        if sw.status.usable:
+            return sw.spline
+        return MinJerkLine(np.asarray(p_from_W, dtype=float), np.asarray(p_to_W, dtype=float),
+                           duration_s)
 
     def recovery(self, stance_W: np.ndarray, leg: int, lower: Trajectory, p_WB: np.ndarray,
                  R_WB: np.ndarray, q: np.ndarray) -> StepPlan:
