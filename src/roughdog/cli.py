@@ -6,7 +6,6 @@ Exit codes: 0 ok (crossed / behaviour finished), 1 behaviour failed, 2 bad input
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path

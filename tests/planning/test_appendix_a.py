@@ -19,7 +19,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from roughdog.conventions import TROT_PAIRS, WALK_CYCLE, Leg
+from roughdog.conventions import TROT_PAIRS, WALK_CYCLE
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.route import Route

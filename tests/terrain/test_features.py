@@ -23,7 +23,6 @@ def brute_force(h: np.ndarray, res: float) -> np.ndarray:
             for i in range(h.shape[1]):
                 win = hp[j:j + w, i:i + w]
                 coef, *_ = np.linalg.lstsq(A, win.ravel(), rcond=None)
-                resid = win.ravel() - A @ coef
                 out[5 * k:5 * k + 5, j, i] = (np.std(win), coef[0] / res,
                                               coef[1] / res, win.max() - h[j, i],
                                               win.min() - h[j, i])

@@ -23,7 +23,7 @@ import multiprocessing as mp
 import os
 import tomllib
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Iterable
 
 from roughdog import RoughdogError
 from roughdog.experiments.courses import CourseSpec, load_course

@@ -17,7 +17,6 @@ import functools
 
 import numpy as np
 
-from roughdog.planning.stance import StanceConfig
 from roughdog.robot.kinematics import leg_constants
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.workspace import leg_workspaces

@@ -16,7 +16,7 @@ from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
-from roughdog.control.walk.plan import MinJerkLine, StepPlan
+from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
@@ -280,8 +280,3 @@ class WalkController:
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0
-
-
-def _loaded(est: StateEstimate) -> np.ndarray:
-    """Feet that bear weight now; a foot not yet touching carries no feed-forward load."""
-    return est.contact.copy()
