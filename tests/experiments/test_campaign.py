@@ -131,3 +131,13 @@ def test_paper_tables_are_set_beside_ours():
            for r in rs]
     text4 = campaign_report("table4", summarize(rs4), command="x", results=rs4)
     assert "5.99 ± 0.07" in text4 and "| 6.4 | box | 100 / 100 |" in text4
+
+
+def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():
+    spec = parse_spec(SPEC.replace('[configs.quick]', '[configs.other]\nbehaviour = "stand"\n'
+                                   '[configs.quick]'))
+    order = spec.trials()
+    cells = len(spec.courses) * len(spec.configs)
+    assert cells == 2
+    assert [s for _, s, _ in order[:cells]] == [0] * cells
+    assert {k.name for _, _, k in order[:cells]} == {"other", "quick"}
