@@ -212,3 +212,17 @@ def test_pose_helpers_invert():
     p_BW, R_BW = tf.invert_pose(p_WB, R_WB)
     np.testing.assert_allclose(tf.transform_points(p_BW, R_BW, p_W), pts, atol=1e-12)
     np.testing.assert_allclose(tf.transform_points(p_WB, R_WB, pts[0]), p_W[0], atol=1e-15)
+
+
+def test_so3_exp_and_log_are_inverse_and_match_rodrigues_by_scipy():
+    from scipy.spatial.transform import Rotation
+
+    from roughdog.robot.transforms import exp_so3, log_so3
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        axis = rng.normal(size=3)
+        r = axis / np.linalg.norm(axis) * rng.uniform(0.0, 3.0)  # angles below pi
+        R = exp_so3(r)
+        np.testing.assert_allclose(R, Rotation.from_rotvec(r).as_matrix(), atol=1e-12)
+        np.testing.assert_allclose(log_so3(R), r, atol=1e-9)

@@ -110,3 +110,24 @@ def invert_pose(p_WB: np.ndarray, R_WB: np.ndarray) -> tuple[np.ndarray, np.ndar
     """(p_BW, R_BW) of the inverse transform."""
     R_BW = np.asarray(R_WB).T
     return -(R_BW @ p_WB), R_BW
+
+
+def exp_so3(rotvec: np.ndarray) -> np.ndarray:
+    """The rotation by |r| rad about r (Rodrigues' formula), (3, 3)."""
+    r = np.asarray(rotvec, dtype=float)
+    angle = float(np.linalg.norm(r))
+    K = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    if angle < 1e-12:
+        return np.eye(3) + K
+    K /= angle
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+
+
+def log_so3(R: np.ndarray) -> np.ndarray:
+    """The rotation vector (3,) of a rotation matrix (angles below pi)."""
+    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
+    angle = float(np.arccos(c))
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if angle < 1e-9:
+        return 0.5 * w
+    return angle / (2.0 * np.sin(angle)) * w

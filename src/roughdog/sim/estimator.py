@@ -11,18 +11,9 @@ import numpy as np
 
 from roughdog.robot.kinematics import feet_positions_W
 from roughdog.robot.state import StateEstimate
+from roughdog.robot.transforms import exp_so3
 from roughdog.sim.physics import Physics
 from roughdog.sim.profiles import Profile
-
-
-def _rotation_from_rotvec(r: np.ndarray) -> np.ndarray:
-    """Rodrigues' formula: the rotation by |r| rad about r."""
-    angle = float(np.linalg.norm(r))
-    if angle < 1e-12:
-        return np.eye(3)
-    k = r / angle
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
 
 
 def estimate_state(physics: Physics, profile: Profile, rng: np.random.Generator) -> StateEstimate:
@@ -32,7 +23,7 @@ def estimate_state(physics: Physics, profile: Profile, rng: np.random.Generator)
     if profile.noise_position_m > 0:
         p_WB = p_WB + rng.normal(0.0, profile.noise_position_m, 3)
     if profile.noise_attitude_rad > 0:
-        R_WB = R_WB @ _rotation_from_rotvec(rng.normal(0.0, profile.noise_attitude_rad, 3))
+        R_WB = R_WB @ exp_so3(rng.normal(0.0, profile.noise_attitude_rad, 3))
     if profile.noise_joint_rad > 0:
         q = q + rng.normal(0.0, profile.noise_joint_rad, q.shape)
     contact, f_W = physics.foot_contacts()

@@ -23,15 +23,8 @@ from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.robot.transforms import inverse_transform_points, transform_points
 from roughdog.terrain import HeightMap
-
-
-def _to_body(p_WB: np.ndarray, R_WB: np.ndarray, p_W: np.ndarray) -> np.ndarray:
-    return (np.asarray(p_W) - p_WB) @ R_WB
-
-
-def _to_world(p_WB: np.ndarray, R_WB: np.ndarray, p_B: np.ndarray) -> np.ndarray:
-    return np.asarray(p_B) @ R_WB.T + p_WB
 
 
 class WalkController:
@@ -104,7 +97,7 @@ class WalkController:
     def _filtered(self, est: StateEstimate) -> StateEstimate:
         """The estimate with a smoothed body pose, and feet from that pose."""
         p, R = self._pose_filter.update(est.p_WB, est.R_WB)
-        feet = _to_world(p, R, _to_body(est.p_WB, est.R_WB, est.p_W_feet))
+        feet = transform_points(p, R, inverse_transform_points(est.p_WB, est.R_WB, est.p_W_feet))
         return dataclasses.replace(est, p_WB=p, R_WB=R, p_W_feet=feet)
 
     def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
@@ -136,9 +129,9 @@ class WalkController:
 
         # 3. Stance feet in the body frame, blended toward T_des^-1 T_cur (paper eq. 2).
         stance_cmd_W = self.stance_W - np.outer(self._press_m, [0.0, 0.0, 1.0])
-        feet_B = _to_body(p_des, R_des, stance_cmd_W)
+        feet_B = inverse_transform_points(p_des, R_des, stance_cmd_W)
         if cfg.stabilization:
-            moved = _to_body(p_des, R_des, _to_world(est.p_WB, est.R_WB, feet_B))
+            moved = inverse_transform_points(p_des, R_des, transform_points(est.p_WB, est.R_WB, feet_B))
             feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
 
         # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
@@ -148,14 +141,14 @@ class WalkController:
             if self._late_drop_m > 0:
                 p_swing = p_swing - np.array([0.0, 0.0, self._late_drop_m])
             pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
-            feet_B[moving] = _to_body(*pose, p_swing)
+            feet_B[moving] = inverse_transform_points(*pose, p_swing)
             self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_swing))
             self._err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
         if cfg.feedforward:
-            tau_ff = gravity_torques(q, R_des, _to_world(p_des, R_des, feet_B), stance,
+            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), stance,
                                      p_des + R_des @ cog_B(q, self.params), self.params)
         self._q_prev = q
 

@@ -11,24 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from roughdog.conventions import CONTROL_DT_S
-
-
-def _log_so3(R: np.ndarray) -> np.ndarray:
-    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    angle = float(np.arccos(c))
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if angle < 1e-9:
-        return 0.5 * w
-    return angle / (2.0 * np.sin(angle)) * w
-
-
-def _exp_so3(r: np.ndarray) -> np.ndarray:
-    angle = float(np.linalg.norm(r))
-    K = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-    if angle < 1e-12:
-        return np.eye(3) + K
-    K /= angle
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+from roughdog.robot.transforms import exp_so3, log_so3
 
 
 class PoseFilter:
@@ -48,5 +31,5 @@ class PoseFilter:
             return self.p.copy(), self.R.copy()
         g = self.gain
         self.p = self.p + g * (np.asarray(p_WB) - self.p)
-        self.R = self.R @ _exp_so3(g * _log_so3(self.R.T @ np.asarray(R_WB)))
+        self.R = self.R @ exp_so3(g * log_so3(self.R.T @ np.asarray(R_WB)))
         return self.p.copy(), self.R.copy()
