@@ -119,7 +119,7 @@ def cmd_cross(args) -> int:
     from roughdog.experiments.trial import TrialConfig, run_trial
 
     spec, course = _course(args)
-    options = {"motion_planner": args.motion_planner}
+    options = {"motion_planner": args.motion_planner, "route": args.route}
     for name in filter(None, (w.strip() for w in (args.without or "").split(","))):
         if name not in WALK_ELEMENTS:
             raise RoughdogError(f"--without {name!r}: known elements are {', '.join(WALK_ELEMENTS)}")
@@ -225,6 +225,9 @@ def build_parser() -> argparse.ArgumentParser:
     cross.add_argument("--profile", default="ideal", help="disturbance profile: ideal or hw")
     cross.add_argument("--motion-planner", default="cso", choices=("cso", "box"),
                        help="cubic spline optimisation (cso) or the older box steps")
+    cross.add_argument("--route", default="value", choices=("value", "straight"),
+                       help="the value-iteration route over the body cost map, or the straight "
+                            "line to the goal")
     cross.add_argument("--without", default="",
                        help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS))
     cross.add_argument("--costs", help="footstep cost weights (JSON) instead of the defaults")

@@ -65,7 +65,7 @@ def test_footstep_features_and_cost():
 
 def test_weights_mapping_vector_roundtrip():
     w = CostWeights()
-    assert w["collision"] == DEFAULT_WEIGHTS["collision"] and w["const"] == 0.0
+    assert w["collision"] == DEFAULT_WEIGHTS["collision"] and w["const"] == DEFAULT_WEIGHTS["const"]
     assert CostWeights.from_vector(w.to_vector()) == w
     assert CostWeights.from_mapping(w.as_dict()) == w
     w2 = w.replace(dist_nominal_m=3.0)

@@ -54,6 +54,9 @@ DEFAULT_WEIGHTS: dict[str, float] = {
     "dist_nominal_m": 20.0,  # 4 cm off nominal costs 0.8
     "support_area_m2": -40.0,  # ~0.01 m^2 triangles: +-20 % is +-0.08
     "support_inradius_m": -10.0,  # ~4 cm in-radius
+    # Shifts every footstep alike (no effect on the footstep search); in the route cost it is
+    # the price of distance, per m of body travel.
+    "const": 1.0,
 }
 
 

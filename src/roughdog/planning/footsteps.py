@@ -177,12 +177,16 @@ class FootstepPlanner:
         return np.r_[xy, self.course.height(*xy) + self.params.foot_radius_m]
 
     def evaluate(self, p_W_feet: np.ndarray, leg: Leg, *, trot: bool = False,
-                 p_W_stance: np.ndarray | None = None) -> Candidates:
-        """Score every candidate of `leg`'s box. The nominal spot comes from `p_W_feet`; the
-        after-step stance is `p_W_stance` (default `p_W_feet`) with `leg` at the candidate."""
+                 p_W_stance: np.ndarray | None = None,
+                 d_body_m: float | None = None) -> Candidates:
+        """Score every candidate of `leg`'s box. The nominal spot comes from `p_W_feet` (the
+        target centre `d_body_m` ahead, default the config's); the after-step stance is
+        `p_W_stance` (default `p_W_feet`) with `leg` at the candidate."""
         cfg = self.config
         feet = np.asarray(p_W_feet, dtype=float)
-        target, yaw, yaw0 = self._frame(feet, cfg.trot_d_body_m if trot else cfg.d_body_m)
+        if d_body_m is None:
+            d_body_m = cfg.trot_d_body_m if trot else cfg.d_body_m
+        target, yaw, yaw0 = self._frame(feet, d_body_m)
         R2 = _rot2(yaw)
         nominal_xy = target + R2 @ self._home[int(leg)]
         xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T
@@ -218,9 +222,9 @@ class FootstepPlanner:
         return ok, collides
 
     # ------------------------------------------------------------------ search
-    def _search(self, feet: np.ndarray, leg: Leg, depth: int):
+    def _search(self, feet: np.ndarray, leg: Leg, depth: int, d_body_m: float | None):
         """(steps reached, total cost, [(leg, p_W, phi, p_nom)], candidates scored)."""
-        cand = self.evaluate(feet, leg)
+        cand = self.evaluate(feet, leg, d_body_m=d_body_m)
         n_eval = len(cand.p_W)
         idx = np.flatnonzero(cand.feasible)
         if idx.size == 0:
@@ -235,18 +239,21 @@ class FootstepPlanner:
             if depth > 1:
                 child = feet.copy()
                 child[int(leg)] = cand.p_W[i]
-                r, c, rest, ne = self._search(child, next_leg(leg), depth - 1)
+                r, c, rest, ne = self._search(child, next_leg(leg), depth - 1, d_body_m)
                 reached, total, n_eval = reached + r, total + c, n_eval + ne
             if best is None or (-reached, total) < (-best[0], best[1]):
                 best = (reached, total, step + rest)
         return best[0], best[1], best[2], n_eval
 
-    def plan(self, p_W_feet: np.ndarray, leg: Leg, *, horizon: int | None = None) -> FootstepResult:
-        """Plan `leg`'s next foothold with a branching search of depth `horizon`."""
+    def plan(self, p_W_feet: np.ndarray, leg: Leg, *, horizon: int | None = None,
+             d_body_m: float | None = None) -> FootstepResult:
+        """Plan `leg`'s next foothold with a branching search of depth `horizon`; `d_body_m`
+        overrides how far ahead the target centre lies (a shorter step as a fallback)."""
         t0 = time.perf_counter()
         feet = np.array(p_W_feet, dtype=float).reshape(4, 3)
         leg = Leg(leg)
-        reached, total, branch, n_eval = self._search(feet, leg, horizon or self.config.horizon)
+        reached, total, branch, n_eval = self._search(feet, leg, horizon or self.config.horizon,
+                                                      d_body_m)
         dt = time.perf_counter() - t0
         if not branch:
             nominal = self.nominal_foot(feet, leg)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 MOTION_PLANNERS = ("cso", "box")
+ROUTES = ("value", "straight")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -19,6 +20,11 @@ class WalkConfig:
     pose_filter_s: float = 0.03  # low-pass time constant of the body pose used for feedback
     motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
     feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
+    # Route: "value": greedy descent on the value function of the body cost map (paper
+    # sec. 3.1), descended anew when the feet's centre drifts `route_replan_m` off it;
+    # "straight": the line from start to goal.
+    route: str = "value"
+    route_replan_m: float = 0.04
     # Footstep planning.
     horizon: int = 3
     branching: int = 3
@@ -47,6 +53,8 @@ class WalkConfig:
         if self.motion_planner not in MOTION_PLANNERS:
             raise RoughdogError(f"motion_planner {self.motion_planner!r} unknown; "
                                 f"known: {', '.join(MOTION_PLANNERS)}")
+        if self.route not in ROUTES:
+            raise RoughdogError(f"route {self.route!r} unknown; known: {', '.join(ROUTES)}")
         if not 0.0 <= self.alpha <= 1.0:
             raise RoughdogError(f"alpha must be in [0, 1], got {self.alpha}")
         if self.horizon < 1 or self.branching < 1:

@@ -22,10 +22,12 @@ from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
                                       motion_planner, plan_swing)
 from roughdog.planning.route import Route
+from roughdog.planning.route_planner import RouteConfig, RoutePlanner
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
 
+SHORTER_STEPS = (0.5, 0.0)  # fallback target distances, as fractions of d_body
 HOLD_S = 0.2  # stand still this long before retrying after a failed plan
 BOX_SHIFT_S = 0.8  # the older method moves the COG in a straight line, stopping at the end:
 # given the cubic spline plan's 0.45 s it overshoots and tips; this is its slower pace
@@ -37,9 +39,15 @@ class WalkPlanner:
         self.course = course
         self.config = config
         self.params = params
-        self.route = route or Route.straight(course)
         if weights is None:
             weights = load_weights(config.costs) if config.costs else CostWeights()
+        self.route_planner: RoutePlanner | None = None
+        if route is None and config.route == "value":
+            self.route_planner = RoutePlanner(
+                course, weights, config=RouteConfig(replan_drift_m=config.route_replan_m))
+            route = self.route_planner.route_from(course.start[:2])
+        self.route = route or Route.straight(course)
+        self.route_replans = 0
         fcfg = dataclasses.replace(FootstepConfig(), d_body_m=config.d_body_m,
                                    horizon=config.horizon, branching=config.branching)
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
@@ -62,10 +70,21 @@ class WalkPlanner:
 
     # ----- footsteps -----
     def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
+        """Footholds for `legs` in turn; if not even the first has one, shorter steps (the
+        target centre half as far ahead, then where it is) one step deep."""
+        targets = self._search_at(feet, legs, horizon, None)
+        for factor in SHORTER_STEPS:
+            if targets:
+                break
+            targets = self._search_at(feet, legs, 1, factor * self.config.d_body_m)
+        return targets
+
+    def _search_at(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None,
+                   d_body_m: float | None) -> list:
         feet = feet.copy()
         targets = []
         for leg in legs:
-            res = self.footsteps.plan(feet, Leg(leg), horizon=horizon)
+            res = self.footsteps.plan(feet, Leg(leg), horizon=horizon, d_body_m=d_body_m)
             if not res.ok:
                 break
             targets.append(res.p_W_target)
@@ -103,6 +122,7 @@ class WalkPlanner:
              horizon: int | None, fresh: bool = False) -> StepPlan | None:
         """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible.
         `fresh`: an out-of-turn step, searched now, leaving any background search alone."""
+        self._follow_route(stance_W)
         targets = self._footholds(stance_W, legs, horizon, fresh)
         legs = legs[:len(targets)]
         if not legs:
@@ -136,6 +156,17 @@ class WalkPlanner:
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
                         body=CogBody(cog), duration_s=float(cog.knots[-1]))
+
+    def _follow_route(self, stance_W: np.ndarray) -> None:
+        """Descend the value function anew when the feet's centre has drifted off the route."""
+        if self.route_planner is None:
+            return
+        centre = stance_W[:, :2].mean(axis=0)
+        _, nearest = self.route.nearest(centre)
+        if np.linalg.norm(centre - nearest) > self.route_planner.config.replan_drift_m:
+            self.route = self.route_planner.route_from(centre)
+            self.footsteps.route = self.route
+            self.route_replans += 1
 
     def hold(self, stance_W: np.ndarray, p_WB: np.ndarray, R_WB: np.ndarray) -> StepPlan:
         """Stand where the body is for a moment (no feasible step right now)."""

@@ -1,0 +1,93 @@
+"""Route planner (paper sec. 3.1): values over the body cost map once, greedy descents after.
+
+`RoutePlanner(course, weights)` builds the body cost map (`route_costs`) and solves the values
+to the goal line once, before execution. `route_from(p)` is the greedy descent from any body
+position, smoothed into a `Route` for the footstep planner; replanning after a drift is just
+another descent on the stored values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from scipy import ndimage
+
+from roughdog import RoughdogError
+from roughdog.planning.footstep_cost import CostWeights
+from roughdog.planning.route import Route
+from roughdog.planning.route_costs import COST_FLOOR, ROUTE_RADIUS_M, RouteFeatures, route_features
+from roughdog.planning.value_function import ValueFunction, ValueStatus, solve_values
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.terrain.heightmap import HeightMap
+
+
+@dataclasses.dataclass(frozen=True)
+class RouteConfig:
+    radius_m: float = ROUTE_RADIUS_M  # footstep features averaged this close to a foot spot
+    cost_floor: float = COST_FLOOR  # cell costs (per m) are clipped below at this
+    smooth_m: float = 0.05  # Gaussian smoothing (sigma) of the descent: the 8-connected grid's
+    # corners and jogs would otherwise turn the body by up to 45 degrees in one step
+    past_goal_m: float = 0.25  # the route runs on past the goal line so walking doesn't stall
+    replan_drift_m: float = 0.04  # the walker descends anew when its centre is this far off
+
+
+class RoutePlanner:
+    """The value function of one course under one weight vector."""
+
+    def __init__(self, course: HeightMap, weights: CostWeights = CostWeights(), *,
+                 config: RouteConfig = RouteConfig(), features: RouteFeatures | None = None,
+                 params: LittleDogParams = LITTLEDOG):
+        self.course, self.weights, self.config = course, weights, config
+        self.features = features or route_features(course, radius_m=config.radius_m,
+                                                   params=params)
+        self.cost = self.features.cost_map(weights, floor=config.cost_floor)
+        goal = self.goal_cells()
+        self.values: ValueFunction = solve_values(self.cost, goal, self.features.resolution)
+        if self.values.status is not ValueStatus.OK:
+            raise RoughdogError(f"route: no valid body position on or past the goal line of "
+                                f"course {course.name!r}")
+
+    def goal_cells(self) -> np.ndarray:
+        """Valid cells on or past the goal line (ny, nx)."""
+        f = self.features
+        j, i = np.indices(f.shape)
+        return self.course.crossed_goal(f.centre_of(j, i)) & f.valid
+
+    @property
+    def solve_time_s(self) -> float:
+        return self.values.solve_time_s
+
+    def value_at(self, p_xy: np.ndarray) -> float:
+        """V at the cell nearest to a body position (inf if unreachable or off the map)."""
+        j, i = self.features.cell_of(np.asarray(p_xy, dtype=float)[:2])
+        ny, nx = self.features.shape
+        return float(self.values.values[j, i]) if 0 <= j < ny and 0 <= i < nx else np.inf
+
+    def cells_from(self, p_xy: np.ndarray) -> np.ndarray:
+        """World xy (K, 2) of the greedy descent's cell centres from the cell nearest to p."""
+        j, i = self.features.cell_of(np.asarray(p_xy, dtype=float)[:2])
+        cells = self.values.descend(int(j), int(i))
+        if cells is None:
+            x, y = np.asarray(p_xy, dtype=float)[:2]
+            raise RoughdogError(f"route: the goal cannot be reached from ({x:.3f}, {y:.3f}) m "
+                                f"on course {self.course.name!r}")
+        return self.features.centre_of(cells[:, 0], cells[:, 1])
+
+    def route_from(self, p_xy: np.ndarray) -> Route:
+        """The route from body position p: the descent, rounded, run on past the goal."""
+        p = np.asarray(p_xy, dtype=float)[:2]
+        pts = np.vstack([p, self.cells_from(p)[1:]])
+        sigma = self.config.smooth_m / self.features.resolution
+        if sigma > 0 and len(pts) > 2:
+            # Smooth with straight lead-in and run-out along the course direction, so that the
+            # route leaves the start, and reaches the goal, heading down the course.
+            pad = int(np.ceil(3 * sigma))
+            steps = np.arange(1, pad + 1)[:, None] * self.features.resolution * self.course.direction
+            ext = np.vstack([pts[0] - steps[::-1], pts, pts[-1] + steps])
+            pts = ndimage.gaussian_filter1d(ext, sigma, axis=0, mode="nearest")[pad:-pad]
+        end = pts[-1] + self.config.past_goal_m * self.course.direction
+        return Route(np.vstack([pts, end]))
+
+
+__all__ = ["RouteConfig", "RoutePlanner"]
