@@ -168,6 +168,11 @@ class FootstepPlanner:
         return (self.route.point_at(s0 + d_m), self.route.heading_at(s0 + d_m),
                 self.route.heading_at(s0))
 
+    def box_frame(self, p_W_feet: np.ndarray) -> tuple[np.ndarray, float]:
+        """(target centre xy, yaw) that frames the next step's search box from this stance."""
+        target, yaw, _ = self._frame(np.asarray(p_W_feet, dtype=float), self.config.d_body_m)
+        return target, yaw
+
     def nominal_foot(self, p_W_feet: np.ndarray, leg: Leg, *, trot: bool = False) -> np.ndarray:
         """The nominal spot (3,) of `leg` for the stance (foot centre on the terrain)."""
         feet = np.asarray(p_W_feet, dtype=float)
@@ -177,16 +182,21 @@ class FootstepPlanner:
         return np.r_[xy, self.course.height(*xy) + self.params.foot_radius_m]
 
     def evaluate(self, p_W_feet: np.ndarray, leg: Leg, *, trot: bool = False,
-                 p_W_stance: np.ndarray | None = None,
-                 d_body_m: float | None = None) -> Candidates:
+                 p_W_stance: np.ndarray | None = None, d_body_m: float | None = None,
+                 frame: tuple[np.ndarray, float] | None = None) -> Candidates:
         """Score every candidate of `leg`'s box. The nominal spot comes from `p_W_feet` (the
-        target centre `d_body_m` ahead, default the config's); the after-step stance is
-        `p_W_stance` (default `p_W_feet`) with `leg` at the candidate."""
+        target centre `d_body_m` ahead, default the config's), or from `frame` = (target centre
+        xy, yaw) as `box_frame` gave it; the after-step stance is `p_W_stance` (default
+        `p_W_feet`) with `leg` at the candidate."""
         cfg = self.config
         feet = np.asarray(p_W_feet, dtype=float)
         if d_body_m is None:
             d_body_m = cfg.trot_d_body_m if trot else cfg.d_body_m
-        target, yaw, yaw0 = self._frame(feet, d_body_m)
+        if frame is None:
+            target, yaw, yaw0 = self._frame(feet, d_body_m)
+        else:
+            target, yaw = np.asarray(frame[0], dtype=float)[:2], float(frame[1])
+            yaw0 = yaw
         R2 = _rot2(yaw)
         nominal_xy = target + R2 @ self._home[int(leg)]
         xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T

@@ -18,9 +18,13 @@ _MIN_SEGMENT_M = 1e-9
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Route:
-    """A polyline of body xy waypoints (K, 2) in W with the arc length at each (K,), m."""
+    """A polyline of body xy waypoints (K, 2) in W with the arc length at each (K,), m.
+
+    `heading_rad`, when set, is the body yaw all along (the body sidesteps along the route
+    instead of turning to follow it); otherwise the yaw is the polyline's direction."""
 
     waypoints_xy: np.ndarray
+    heading_rad: float | None = None
     s_m: np.ndarray = dataclasses.field(init=False)
 
     def __post_init__(self) -> None:
@@ -56,7 +60,9 @@ class Route:
         return self.waypoints_xy[k] + t * (self.waypoints_xy[k + 1] - self.waypoints_xy[k])
 
     def heading_at(self, s_m: float) -> float:
-        """Yaw (rad) of the route's direction at arc length s."""
+        """Yaw (rad) of the body at arc length s: the route's direction, or `heading_rad`."""
+        if self.heading_rad is not None:
+            return float(self.heading_rad)
         k = self._segment(float(np.clip(s_m, 0.0, self.length_m)))
         d = self.waypoints_xy[k + 1] - self.waypoints_xy[k]
         return float(np.arctan2(d[1], d[0]))

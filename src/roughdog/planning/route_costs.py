@@ -7,7 +7,8 @@ home offset from the centre): the 20 terrain features, slopes turned into the ro
 mirrored per foot exactly as the footstep planner does, and the constant. The features that
 depend on a whole stance (collision, distance from nominal, support triangle) drop out (0).
 So the cell cost w . mu is linear in the footstep weights w, which is what lets HAL learn both
-levels with one weight vector. Cells whose default foot spots leave the map are invalid.
+levels with one weight vector. Cells whose default foot spots come within `edge_margin_m` of
+the map's edge are invalid.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from roughdog.terrain.features import FEATURE_NAMES, feature_maps
 from roughdog.terrain.heightmap import HeightMap
 
 ROUTE_RADIUS_M = 0.03
+EDGE_MARGIN_M = 0.05  # default foot spots keep this far inside the map (the ground ends there)
 COST_FLOOR = 1e-3  # per m: the shortest-path solver needs positive cell costs
 _SLOPE_X = np.array([n.startswith("slope_x") for n in FEATURE_NAMES])
 _SLOPE_Y = np.array([n.startswith("slope_y") for n in FEATURE_NAMES])
@@ -104,6 +106,7 @@ def _resample(p: np.ndarray, spacing_m: float) -> np.ndarray:
 
 
 def route_features(course: HeightMap, *, radius_m: float = ROUTE_RADIUS_M,
+                   edge_margin_m: float = EDGE_MARGIN_M,
                    params: LittleDogParams = LITTLEDOG) -> RouteFeatures:
     """mu for every body cell of `course` (the body yawed along the course direction)."""
     fm = feature_maps(course)
@@ -121,11 +124,12 @@ def route_features(course: HeightMap, *, radius_m: float = ROUTE_RADIUS_M,
     valid = np.ones((ny, nx), dtype=bool)
     home = home_offsets_B(params)[:, :2] @ np.array([[c, -s], [s, c]]).T
     jj, ii = np.mgrid[0:ny, 0:nx]
+    m = max(r, int(math.ceil(edge_margin_m / res)))
     for leg in Leg:
         di, dj = np.rint(home[int(leg)] / res).astype(int)
-        # The spot's disc must lie on the map: the body cell's foot spot shifted by (dj, di).
+        # The spot (the body cell shifted by (dj, di)) and its disc must lie well on the map.
         fj, fi = jj + dj, ii + di
-        ok = (fj >= r) & (fj < ny - r) & (fi >= r) & (fi < nx - r)
+        ok = (fj >= m) & (fj < ny - m) & (fi >= m) & (fi < nx - m)
         valid &= ok
         fj, fi = np.clip(fj, 0, ny - 1), np.clip(fi, 0, nx - 1)
         f = disc[:, fj, fi]  # (20, ny, nx)

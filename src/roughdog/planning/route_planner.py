@@ -30,6 +30,10 @@ class RouteConfig:
     # corners and jogs would otherwise turn the body by up to 45 degrees in one step
     past_goal_m: float = 0.25  # the route runs on past the goal line so walking doesn't stall
     replan_drift_m: float = 0.04  # the walker descends anew when its centre is this far off
+    # The body keeps facing down the course and sidesteps along the route. Turning with it
+    # would yaw the body by up to 45 degrees where the route bends round rough patches, which
+    # the static walk's single-step stance changes do not survive.
+    hold_heading: bool = True
 
 
 class RoutePlanner:
@@ -87,7 +91,9 @@ class RoutePlanner:
             ext = np.vstack([pts[0] - steps[::-1], pts, pts[-1] + steps])
             pts = ndimage.gaussian_filter1d(ext, sigma, axis=0, mode="nearest")[pad:-pad]
         end = pts[-1] + self.config.past_goal_m * self.course.direction
-        return Route(np.vstack([pts, end]))
+        d = self.course.direction
+        heading = float(np.arctan2(d[1], d[0])) if self.config.hold_heading else None
+        return Route(np.vstack([pts, end]), heading)
 
 
 __all__ = ["RouteConfig", "RoutePlanner"]

@@ -1,0 +1,220 @@
+"""Hierarchical apprenticeship learning of the footstep cost weights (paper sec. 6, eq. 37-41).
+
+One weight vector w prices both levels: a footstep by w . phi (`footstep_cost`), a body route
+by w . mu(path), the integral of the route features along it (`route_costs`). The expert's
+advice becomes margin constraints of one convex QP,
+
+    min 1/2 |v|^2 + lambda_f sum xi + lambda_r sum eta,     w = v / scale,   xi, eta >= 0
+    footstep advice i: w . phi(s'_i) <= w . phi(s'') - 1 + xi_i  for every other reachable
+                       candidate s'' of that step's search box,
+    route advice j:    w . mu(expert path_j) <= w . mu(path) - 1 + eta_j  for every path,
+
+solved offline with cvxpy. The paths are exponentially many, so they come by constraint
+generation: solve, plan the route with the current w (the route planner is the high-level
+solver), add the planner's path where it beats the expert's without the margin, repeat. The
+cells of every advised course also keep a positive route cost (w . mu >= `min_cell_cost`),
+so that the route planner's shortest paths stay exactly linear in w.
+
+The features differ in scale by orders of magnitude (slopes of 0.1, areas of 0.01 m^2), so w
+is regularised in units of each feature's spread over the advice (`scale`); otherwise |w|^2
+would all but forbid weights on the small features.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import cvxpy as cp
+import numpy as np
+
+from roughdog import RoughdogError
+from roughdog.experiments.courses import CourseSpec, load_course
+from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
+from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights
+from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.route import Route
+from roughdog.planning.route_costs import RouteFeatures, route_features
+from roughdog.planning.route_planner import RoutePlanner
+from roughdog.terrain import HeightMap
+
+
+@dataclasses.dataclass(frozen=True)
+class HalConfig:
+    lambda_footstep: float = 10.0  # price of one unit of footstep slack
+    lambda_route: float = 10.0  # price of one unit of route slack
+    margin: float = 1.0
+    # Loss-scaled margins: an alternative within `footstep_margin_m` of the expert's foothold,
+    # or a path within `route_margin_m` of the expert's path (Hausdorff), need only beat it by
+    # that fraction of the margin. The paper asks the full margin of every alternative, which
+    # a neighbour 5 mm away can only meet through slack.
+    footstep_margin_m: float = 0.02
+    route_margin_m: float = 0.05
+    min_cell_cost: float = 0.05  # per m, on every `cell_stride`-th cell of advised courses
+    cell_stride: int = 4
+    max_rounds: int = 25  # of constraint generation
+    same_path_m: float = 0.01  # a planned path this close to the expert's reproduces it
+    tol: float = 1e-6
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class HalResult:
+    status: str  # cvxpy's status of the last solve ("optimal", "infeasible", ...)
+    weights: CostWeights
+    converged: bool  # the route planner's paths violate no route constraint any more
+    rounds: int
+    footstep_constraints: tuple[int, ...]  # per footstep advice: candidates it is held against
+    route_constraints: tuple[int, ...]  # per route advice: planner paths it is held against
+    footstep_slack: np.ndarray
+    route_slack: np.ndarray
+    objective: float
+
+    @property
+    def ok(self) -> bool:
+        return self.status in ("optimal", "optimal_inaccurate")
+
+
+# ----------------------------------------------------------------------------- per course
+class _Course:
+    """A course's planners and route features, computed once."""
+
+    def __init__(self, course: HeightMap):
+        self.course = course
+        self.footsteps = FootstepPlanner(course, Route.straight(course))
+        self.features: RouteFeatures = route_features(course)
+
+
+@functools.lru_cache(maxsize=8)
+def _course(spec: CourseSpec) -> _Course:
+    return _Course(load_course(spec))
+
+
+def footstep_rows(advice: FootstepAdvice,
+                  course: _Course) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(phi of the expert's foothold (25,), phi of every other reachable candidate (M, 25),
+    their distances from the expert's (M,) m). The foothold is snapped to the nearest
+    candidate of that step's search box."""
+    cand = course.footsteps.evaluate(advice.stance_W_m, advice.leg,
+                                     frame=(advice.box_centre_xy_m, advice.box_yaw_rad))
+    d = np.linalg.norm(cand.p_W[:, :2] - advice.foothold_xy_m, axis=1)
+    k = int(np.argmin(d))
+    if d[k] > course.footsteps.config.spacing_m:
+        x, y = advice.foothold_xy_m
+        raise RoughdogError(f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m lies "
+                            f"outside that step's search box on course {advice.course!r}")
+    others = cand.feasible.copy()
+    others[k] = False
+    return cand.phi[k], cand.phi[others], d[others]
+
+
+def expert_path(advice: RouteAdvice, course: _Course) -> np.ndarray:
+    """The advised body path, cut where it first crosses the goal line."""
+    p = advice.path_xy_m
+    past = np.asarray(course.course.crossed_goal(p))
+    if not past.any():
+        raise RoughdogError(f"route advice on course {advice.course!r} does not reach the goal "
+                            f"line")
+    k = int(np.argmax(past))
+    if k == 0:
+        raise RoughdogError(f"route advice on course {advice.course!r} starts past the goal line")
+    g, n = course.course.goal, course.course.direction
+    a, b = p[k - 1], p[k]
+    t = float((g - a) @ n / ((b - a) @ n))
+    return np.vstack([p[:k], a + t * (b - a)])
+
+
+def route_counts(advice: RouteAdvice, course: _Course) -> np.ndarray:
+    try:
+        return course.features.path_counts(expert_path(advice, course))
+    except RoughdogError as exc:
+        raise RoughdogError(f"route advice on course {advice.course!r}: {exc}") from None
+
+
+def _hausdorff_m(a: np.ndarray, b: np.ndarray) -> float:
+    d = np.linalg.norm(a[:, None] - b[None], axis=2)
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
+
+
+# ----------------------------------------------------------------------------- the QP
+def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalResult:
+    """Weights from the demonstrations' footstep and route advice (either may be empty)."""
+    if not demos.footstep_advice and not demos.route_advice:
+        raise RoughdogError("demonstrations: no advice to learn from")
+    courses = {name: _course(spec) for name, spec in demos.courses.items()}
+    steps = [footstep_rows(a, courses[a.course]) for a in demos.footstep_advice]
+    expert_mu = [route_counts(a, courses[a.course]) for a in demos.route_advice]
+    expert_paths = [expert_path(a, courses[a.course]) for a in demos.route_advice]
+    used = {a.course for a in demos.footstep_advice} | {a.course for a in demos.route_advice}
+    s = config.cell_stride
+    cells = np.vstack([c.features.mu[::s, ::s][c.features.valid[::s, ::s]]
+                       for name, c in courses.items() if name in used])
+    scale = _feature_scale(steps, expert_mu, cells)
+
+    diffs = [(e[None] - o) / scale for e, o, _ in steps]  # w.(phi' - phi'') <= -margin + xi
+    margins = [config.margin * np.minimum(1.0, dist / config.footstep_margin_m)
+               for _, _, dist in steps]
+    route_margin = lambda dev_m: config.margin * min(1.0, dev_m / config.route_margin_m)  # noqa
+    generated: list[list[tuple[np.ndarray, float]]] = [[] for _ in demos.route_advice]
+    v = cp.Variable(N_FOOTSTEP_FEATURES)
+    xi = cp.Variable(len(steps), nonneg=True) if steps else None
+    eta = cp.Variable(len(expert_mu), nonneg=True) if expert_mu else None
+    status, converged, rounds, w = "unsolved", False, 0, np.zeros(N_FOOTSTEP_FEATURES)
+    for rounds in range(1, config.max_rounds + 1):
+        cons = [(cells / scale) @ v >= config.min_cell_cost]
+        for i, d in enumerate(diffs):
+            if len(d):
+                cons.append(d @ v <= -margins[i] + xi[i])
+        for j, paths in enumerate(generated):
+            for mu, m in paths:
+                cons.append(((expert_mu[j] - mu) / scale) @ v <= -m + eta[j])
+        obj = 0.5 * cp.sum_squares(v)
+        if xi is not None:
+            obj = obj + config.lambda_footstep * cp.sum(xi)
+        if eta is not None:
+            obj = obj + config.lambda_route * cp.sum(eta)
+        problem = cp.Problem(cp.Minimize(obj), cons)
+        problem.solve(solver=cp.CLARABEL)
+        status = problem.status
+        if v.value is None:
+            break
+        w = v.value / scale
+        weights = CostWeights.from_vector(w)
+        added = 0
+        for j, advice in enumerate(demos.route_advice):
+            c = courses[advice.course]
+            planner = RoutePlanner(c.course, weights, features=c.features)
+            path = planner.cells_from(expert_paths[j][0])
+            dev = _hausdorff_m(path, expert_paths[j])
+            if dev <= config.same_path_m:
+                continue  # the planner reproduces the expert's path
+            mu = c.features.path_counts(path)
+            slack = float(eta.value[j]) if eta is not None and eta.value is not None else 0.0
+            if w @ (expert_mu[j] - mu) > -route_margin(dev) + slack + config.tol and not any(
+                    np.allclose(mu, m) for m, _ in generated[j]):
+                generated[j].append((mu, route_margin(dev)))
+                added += 1
+        if added == 0:
+            converged = True
+            break
+    return HalResult(
+        status=status, weights=CostWeights.from_vector(w), converged=converged, rounds=rounds,
+        footstep_constraints=tuple(len(d) for d in diffs),
+        route_constraints=tuple(len(g) for g in generated),
+        footstep_slack=np.asarray(xi.value if xi is not None and xi.value is not None else []),
+        route_slack=np.asarray(eta.value if eta is not None and eta.value is not None else []),
+        objective=float(problem.value) if problem.value is not None else float("nan"))
+
+
+def _feature_scale(steps, expert_mu, cells) -> np.ndarray:
+    """Each feature's spread over the candidates, the route counts and the cells (1 where a
+    feature does not vary, e.g. the constant)."""
+    rows = [cells]
+    rows += [np.vstack([e[None], o]) for e, o, _ in steps]
+    if expert_mu:
+        rows.append(np.array(expert_mu) / max(1e-9, float(np.mean([m[-1] for m in expert_mu]))))
+    spread = np.vstack(rows).std(axis=0)
+    return np.where(spread > 1e-12, spread, 1.0)
+
+
+__all__ = ["HalConfig", "HalResult", "expert_path", "footstep_rows", "learn_costs",
+           "route_counts"]

@@ -1,0 +1,112 @@
+"""HAL: advice made by a known weight vector is learned back (the plans under the learned
+weights agree with it), every constraint is accounted for, and bad advice is refused."""
+
+import numpy as np
+import pytest
+
+from roughdog import RoughdogError
+from roughdog.conventions import WALK_CYCLE
+from roughdog.experiments.courses import CourseSpec, load_course
+from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
+from roughdog.learning.hal import _course, expert_path, learn_costs
+from roughdog.planning.footstep_cost import CostWeights
+from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.route import Route
+from roughdog.planning.route_planner import RoutePlanner
+from roughdog.planning.stance import home_feet_W
+
+SPEC = CourseSpec("rocks", 8.0, 3, "A")
+TRUE_W = CostWeights.only(std_7_m=150.0, dist_nominal_m=30.0, max_rel_7_m=20.0,
+                          min_rel_11_m=-20.0, slope_out_x_11=-1.0, const=1.0)
+
+
+def synthetic_demos(n_steps=20):
+    """Footstep advice: the cheapest reachable candidate under TRUE_W at stances of a
+    kinematic walk; route advice: the route planner's path under TRUE_W."""
+    course = load_course(SPEC)
+    fp = FootstepPlanner(course, Route.straight(course), weights=TRUE_W)
+    feet = home_feet_W(course.start[:2], 0.0, 0.0)
+    feet[:, 2] = course.height(feet[:, 0], feet[:, 1]) + fp.params.foot_radius_m
+    advice = []
+    for k in range(30 + 2 * n_steps):
+        leg = WALK_CYCLE[k % 4]
+        if k >= 30 and k % 2 == 0:
+            centre, yaw = fp.box_frame(feet)
+            cand = fp.evaluate(feet, leg, frame=(centre, yaw))
+            best = np.flatnonzero(cand.feasible)[np.argmin(cand.cost[cand.feasible])]
+            advice.append(FootstepAdvice(SPEC.label, leg, feet.copy(), centre, yaw,
+                                         cand.p_W[best, :2]))
+        feet[int(leg)] = fp.plan(feet, leg, horizon=1).p_W_target
+    path = RoutePlanner(course, TRUE_W).cells_from(course.start[:2])
+    return Demonstrations({SPEC.label: SPEC}, (RouteAdvice(SPEC.label, path),), tuple(advice))
+
+
+@pytest.fixture(scope="module")
+def learned():
+    demos = synthetic_demos()
+    return demos, learn_costs(demos)
+
+
+def test_learned_weights_reproduce_the_advice(learned):
+    demos, result = learned
+    assert result.ok and result.converged
+    w = result.weights.to_vector()
+    fp = _course(SPEC).footsteps
+    for a in demos.footstep_advice:
+        cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
+        ok = np.flatnonzero(cand.feasible)
+        best = ok[np.argmin(cand.phi[ok] @ w)]
+        assert np.linalg.norm(cand.p_W[best, :2] - a.foothold_xy_m) < 1e-9
+    course = load_course(SPEC)
+    path = RoutePlanner(course, result.weights).cells_from(course.start[:2])
+    expert = demos.route_advice[0].path_xy_m
+    d = np.linalg.norm(path[:, None] - expert[None], axis=2)
+    assert max(d.min(axis=0).max(), d.min(axis=1).max()) <= 0.02
+
+
+def test_every_constraint_is_accounted_for(learned):
+    demos, result = learned
+    fp = _course(SPEC).footsteps
+    for a, n in zip(demos.footstep_advice, result.footstep_constraints):
+        cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
+        assert n == cand.feasible.sum() - 1  # every other reachable candidate of the box
+    assert len(result.footstep_slack) == len(demos.footstep_advice)
+    assert len(result.route_slack) == len(demos.route_advice) == len(result.route_constraints)
+    assert result.route_constraints[0] >= 1  # the first weights' route was beaten at least once
+
+
+def test_uniform_weights_disagree_with_the_advice():
+    """The check above can fail: weights that were not learned miss the advice."""
+    demos = synthetic_demos(n_steps=8)
+    fp = _course(SPEC).footsteps
+    w = CostWeights.only(const=1.0, dist_nominal_m=1.0).to_vector()
+    misses = 0
+    for a in demos.footstep_advice:
+        cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
+        ok = np.flatnonzero(cand.feasible)
+        misses += np.linalg.norm(cand.p_W[ok[np.argmin(cand.phi[ok] @ w)], :2]
+                                 - a.foothold_xy_m) > 1e-9
+    assert misses >= 2
+
+
+def test_one_kind_of_advice_alone_is_enough_to_run():
+    demos = synthetic_demos(n_steps=4)
+    steps_only = Demonstrations(demos.courses, (), demos.footstep_advice)
+    route_only = Demonstrations(demos.courses, demos.route_advice, ())
+    assert learn_costs(steps_only).ok and learn_costs(route_only).ok
+    with pytest.raises(RoughdogError, match="no advice"):
+        learn_costs(Demonstrations(demos.courses))
+
+
+def test_bad_advice_is_refused_by_name():
+    demos = synthetic_demos(n_steps=1)
+    a = demos.footstep_advice[0]
+    far = FootstepAdvice(a.course, a.leg, a.stance_W_m, a.box_centre_xy_m, a.box_yaw_rad,
+                         a.foothold_xy_m + 0.2)
+    with pytest.raises(RoughdogError, match="outside that step's search box"):
+        learn_costs(Demonstrations(demos.courses, (), (far,)))
+    short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
+    with pytest.raises(RoughdogError, match="does not reach the goal"):
+        learn_costs(Demonstrations(demos.courses, (short,), ()))
+    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), _course(SPEC))
+    assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
