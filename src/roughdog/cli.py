@@ -136,6 +136,65 @@ def cmd_cross(args) -> int:
     return _finish_trial(args, run.result, run.rollout, course)
 
 
+# ----- learning -----
+def cmd_learn_costs(args) -> int:
+    import dataclasses
+
+    from roughdog.learning.demos import load_demonstrations
+    from roughdog.learning.hal import learn_costs
+    from roughdog.planning.footstep_cost import save_weights
+
+    demos = load_demonstrations(args.demos)
+    if args.only == "footstep":
+        demos = dataclasses.replace(demos, route_advice=())
+    elif args.only == "route":
+        demos = dataclasses.replace(demos, footstep_advice=())
+    result = learn_costs(demos)
+    if not result.ok:
+        raise RoughdogError(f"the HAL problem was not solved (status {result.status})")
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise RoughdogError(f"-o {out}: directory {out.parent} does not exist")
+    tmp = out.with_name(out.name + ".part")
+    save_weights(result.weights, tmp)
+    os.replace(tmp, out)
+    n_steps, n_routes = len(demos.footstep_advice), len(demos.route_advice)
+    print(f"learned from {n_steps} footstep and {n_routes} route advice: {result.status}, "
+          f"{result.rounds} round(s) of constraint generation"
+          f"{'' if result.converged else ' (not converged)'}")
+    print(f"  constraints: {sum(result.footstep_constraints)} footstep, "
+          f"{sum(result.route_constraints)} route paths; slack > 0 on "
+          f"{int((result.footstep_slack > 1e-6).sum())}/{n_steps} footstep and "
+          f"{int((result.route_slack > 1e-6).sum())}/{n_routes} route advice")
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_teach(args) -> int:
+    from roughdog.planning.footstep_cost import CostWeights, load_weights
+    from roughdog.teach.server import serve
+    from roughdog.teach.session import TeachSession
+
+    spec, _ = _course(args)
+    weights = load_weights(args.costs) if args.costs else CostWeights()
+    session = TeachSession(spec, args.out, weights)
+    server = serve(session, port=args.port)
+    url = f"http://127.0.0.1:{server.server_address[1]}/"
+    print(f"teaching page for {spec.label} at {url} (advice saved to {args.out}; Ctrl-C stops)",
+          flush=True)
+    if not args.no_browser:
+        import webbrowser
+
+        webbrowser.open(url)
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.server_close()
+    return 0
+
+
 # ----- campaigns -----
 def cmd_campaign(args) -> int:
     from roughdog.experiments.campaign import load_spec, run_campaign, trial_key
@@ -236,6 +295,22 @@ def build_parser() -> argparse.ArgumentParser:
     cross.add_argument("--json", help="write the TrialResult as JSON")
     cross.add_argument("--plot", help="write a PNG: height map, footsteps, body path")
     cross.set_defaults(func=cmd_cross)
+
+    learn = sub.add_parser("learn-costs", help="learn footstep and route cost weights (HAL)")
+    learn.add_argument("demos", help="DEMOS.json: route and footstep advice")
+    learn.add_argument("-o", "--out", required=True, help="weights file to write (JSON)")
+    learn.add_argument("--only", choices=("footstep", "route"),
+                       help="use one kind of advice only (the Table 6 ablations)")
+    learn.set_defaults(func=cmd_learn_costs)
+
+    teach = sub.add_parser("teach", help="a local web page to demonstrate routes and footsteps")
+    _course_args(teach, optional=True)
+    teach.add_argument("-o", "--out", required=True,
+                       help="DEMOS.json to write (advice is added to it if it exists)")
+    teach.add_argument("--costs", help="start from these weights (JSON) instead of the defaults")
+    teach.add_argument("--port", type=int, default=0, help="local port (default: a free one)")
+    teach.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    teach.set_defaults(func=cmd_teach)
 
     camp = sub.add_parser("campaign", help="run a TOML campaign of trials, resumably")
     camp.add_argument("spec", help="SPEC.toml")
