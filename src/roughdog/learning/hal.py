@@ -42,7 +42,8 @@ from roughdog.terrain import HeightMap
 @dataclasses.dataclass(frozen=True)
 class HalConfig:
     lambda_footstep: float = 10.0  # price of one unit of footstep slack
-    lambda_route: float = 10.0  # price of one unit of route slack
+    lambda_route: float = 100.0  # price of one unit of route slack: one route advice stands
+    # against many footstep advice, and a path that differs little must still lose
     margin: float = 1.0
     # Loss-scaled margins: an alternative within `footstep_margin_m` of the expert's foothold,
     # or a path within `route_margin_m` of the expert's path (Hausdorff), need only beat it by

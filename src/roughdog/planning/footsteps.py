@@ -273,6 +273,17 @@ class FootstepPlanner:
         return FootstepResult(FootstepStatus.OK, leg, p.copy(), total, n_eval, dt, nominal, phi,
                               tuple(b[0] for b in branch), np.array([b[1] for b in branch]))
 
+    def plan_or_shorter(self, p_W_feet: np.ndarray, leg: Leg, *, horizon: int | None = None,
+                        shorter: tuple[float, ...] = (0.5, 0.0)) -> FootstepResult:
+        """`plan`, and if it finds nothing, one step deep with the target centre only these
+        fractions of `d_body_m` ahead (a shorter step, then a step back under the body)."""
+        res = self.plan(p_W_feet, leg, horizon=horizon)
+        for factor in shorter:
+            if res.ok:
+                break
+            res = self.plan(p_W_feet, leg, horizon=1, d_body_m=factor * self.config.d_body_m)
+        return res
+
     def plan_pair(self, p_W_feet: np.ndarray, legs: tuple[Leg, Leg] = (Leg.BR, Leg.FR), *,
                   horizon: int | None = None) -> tuple[FootstepResult, FootstepResult]:
         """Two consecutive steps (the walking controller plans a back/front pair at a time);

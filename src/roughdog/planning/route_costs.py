@@ -28,7 +28,11 @@ from roughdog.terrain.features import FEATURE_NAMES, feature_maps
 from roughdog.terrain.heightmap import HeightMap
 
 ROUTE_RADIUS_M = 0.03
-EDGE_MARGIN_M = 0.05  # default foot spots keep this far inside the map (the ground ends there)
+EDGE_MARGIN_M = 0.08  # default foot spots keep this far inside the map: the ground ends
+# there, and the widest (21-cell) feature windows must not reach past it, where the replicated
+# edge would make the terrain look smoother than it is
+LATERAL_COST = 1.0  # a move at angle t to the course direction costs (1 + this |sin t|) per m:
+# the walk goes forward far better than it sidesteps
 COST_FLOOR = 1e-3  # per m: the shortest-path solver needs positive cell costs
 _SLOPE_X = np.array([n.startswith("slope_x") for n in FEATURE_NAMES])
 _SLOPE_Y = np.array([n.startswith("slope_y") for n in FEATURE_NAMES])
@@ -78,11 +82,20 @@ class RouteFeatures:
         return np.stack([self.origin[0] + np.asarray(i) * self.resolution,
                          self.origin[1] + np.asarray(j) * self.resolution], axis=-1)
 
-    def path_counts(self, p_xy: np.ndarray, *, spacing_m: float | None = None) -> np.ndarray:
+    def step_factor(self, lateral_cost: float = LATERAL_COST) -> np.ndarray:
+        """Cost factor (8,) of the grid's moves (value_function.NEIGHBOURS order)."""
+        from roughdog.planning.value_function import NEIGHBOURS
+
+        ang = np.arctan2(NEIGHBOURS[:, 0], NEIGHBOURS[:, 1]) - self.yaw_rad
+        return 1.0 + lateral_cost * np.abs(np.sin(ang))
+
+    def path_counts(self, p_xy: np.ndarray, *, spacing_m: float | None = None,
+                    lateral_cost: float = LATERAL_COST) -> np.ndarray:
         """Feature counts (25,) of a body path (K, 2): the integral of mu along it (trapezoid
         rule at the nearest cells, the path resampled every `spacing_m`, by default one
         diagonal cell step, so that a grid path is counted exactly as the route solver prices
-        it), so that w . counts is the path's cost. Raises if it leaves the valid cells."""
+        it), so that w . counts is the path's cost; each piece weighed by the same lateral
+        factor as the grid's moves. Raises if it leaves the valid cells."""
         spacing = spacing_m or self.resolution * math.sqrt(2.0) * (1.0 + 1e-9)
         pts = _resample(np.asarray(p_xy, dtype=float), spacing)
         j, i = self.cell_of(pts)
@@ -91,7 +104,9 @@ class RouteFeatures:
         if not inside.all() or not self.valid[j, i].all():
             raise RoughdogError("path: leaves the course's valid body positions")
         mu = self.mu[j, i]
-        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        d = np.diff(pts, axis=0)
+        seg = np.linalg.norm(d, axis=1)
+        seg = seg * (1.0 + lateral_cost * np.abs(np.sin(np.arctan2(d[:, 1], d[:, 0]) - self.yaw_rad)))
         return ((mu[1:] + mu[:-1]) * 0.5 * seg[:, None]).sum(axis=0)
 
 
@@ -141,4 +156,4 @@ def route_features(course: HeightMap, *, radius_m: float = ROUTE_RADIUS_M,
     return RouteFeatures(mu, valid, res, np.asarray(fm.origin, dtype=float), yaw)
 
 
-__all__ = ["COST_FLOOR", "ROUTE_RADIUS_M", "RouteFeatures", "disc_kernel", "route_features"]
+__all__ = ["COST_FLOOR", "LATERAL_COST", "ROUTE_RADIUS_M", "RouteFeatures", "disc_kernel", "route_features"]

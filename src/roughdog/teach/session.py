@@ -64,7 +64,7 @@ class TeachSession:
                 break
             leg = WALK_CYCLE[k % 4]
             centre, yaw = fp.box_frame(feet)
-            res = fp.plan(feet, leg, horizon=1)
+            res = fp.plan_or_shorter(feet, leg, horizon=1)
             if not res.ok:
                 break
             steps.append(PlannedStep(int(leg), feet.copy(), centre, yaw, res.p_W_target.copy()))
@@ -122,9 +122,9 @@ class TeachSession:
         if p.ndim != 2 or p.shape[1] != 2 or len(p) < 2 or not np.isfinite(p).all():
             raise RoughdogError("a route needs at least two points (x, y)")
         advice = RouteAdvice(self.label, p)
-        expert_path(advice, _course(self.spec))  # reaches the goal line?
+        cut = expert_path(advice, _course(self.spec))  # raises unless it reaches the goal line
         try:
-            _course(self.spec).features.path_counts(expert_path(advice, _course(self.spec)))
+            _course(self.spec).features.path_counts(cut)
         except RoughdogError:
             raise RoughdogError("the route leaves the positions the body can take") from None
         self._keep(self.demos.add(advice))

@@ -27,7 +27,6 @@ from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
 
-SHORTER_STEPS = (0.5, 0.0)  # fallback target distances, as fractions of d_body
 HOLD_S = 0.2  # stand still this long before retrying after a failed plan
 BOX_SHIFT_S = 0.8  # the older method moves the COG in a straight line, stopping at the end:
 # given the cubic spline plan's 0.45 s it overshoots and tips; this is its slower pace
@@ -70,21 +69,11 @@ class WalkPlanner:
 
     # ----- footsteps -----
     def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
-        """Footholds for `legs` in turn; if not even the first has one, shorter steps (the
-        target centre half as far ahead, then where it is) one step deep."""
-        targets = self._search_at(feet, legs, horizon, None)
-        for factor in SHORTER_STEPS:
-            if targets:
-                break
-            targets = self._search_at(feet, legs, 1, factor * self.config.d_body_m)
-        return targets
-
-    def _search_at(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None,
-                   d_body_m: float | None) -> list:
+        """Footholds for `legs` in turn, each falling back on shorter steps if need be."""
         feet = feet.copy()
         targets = []
         for leg in legs:
-            res = self.footsteps.plan(feet, Leg(leg), horizon=horizon, d_body_m=d_body_m)
+            res = self.footsteps.plan_or_shorter(feet, Leg(leg), horizon=horizon)
             if not res.ok:
                 break
             targets.append(res.p_W_target)
