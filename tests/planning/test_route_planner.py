@@ -112,7 +112,7 @@ def test_route_features_match_a_per_cell_brute_force():
     assert not rf.valid[0].any() and not rf.valid[:, -1].any()  # feet off the map
 
 
-def lane_course(lane_y_m=0.2):
+def lane_course(lane_y_m=0.15):
     """Flat ground with bumps everywhere except a smooth lane at y = lane_y_m."""
     rng = np.random.default_rng(3)
     ny, nx, res = 160, 440, 0.005
@@ -120,7 +120,7 @@ def lane_course(lane_y_m=0.2):
     h = np.repeat(rng.uniform(0.0, 0.06, (ny // 4, nx // 4)), 4, axis=0).repeat(4, axis=1)
     h[:, :100] = 0.0
     h[:, 380:] = 0.0
-    h[np.abs(y - lane_y_m) < 0.09, :] = 0.0
+    h[np.abs(y - lane_y_m) < 0.13, :] = 0.0  # wider than the stance and its feature windows
     return HeightMap(h, res, np.array([0.0025, -0.3975]), np.array([0.25, 0.0, 0.0]),
                      np.array([1.95, 0.0]), terrain_id="lane", name="lane")
 
@@ -131,7 +131,7 @@ def test_route_takes_the_smooth_lane_and_reaches_the_goal():
     route = rp.route_from(course.start[:2])
     mid = np.array([route.point_at(s) for s in np.linspace(0.6, 1.3, 8)])
     x = route.waypoints_xy[:, 0]
-    assert np.all(np.abs(mid[:, 1] - 0.2) < 0.04)
+    assert np.all(np.abs(mid[:, 1] - 0.15) < 0.04)
     assert course.crossed_goal(route.waypoints_xy[-1])
     assert np.all(np.diff(x) > -1e-9)  # never turns back on this course
     straight = RoutePlanner(course, CostWeights.only(const=1.0)).route_from(course.start[:2])

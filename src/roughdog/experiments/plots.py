@@ -81,3 +81,36 @@ def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> N
     ax.plot(rollout.p_WB[:, 0], rollout.p_WB[:, 1], "-", color="k", lw=1.5, label="body")
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
+
+
+LEG_COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")  # FL, FR, BL, BR
+
+
+def plot_previews(panels: dict[tuple[str, str], tuple[HeightMap, object]],
+                  path: str | Path) -> None:
+    """A grid of planned crossings (paper Fig. 14): rows are variants, columns courses; each
+    panel the height map, the route and the previewed footsteps (`planning.preview`)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = list(dict.fromkeys(r for r, _ in panels))
+    cols = list(dict.fromkeys(c for _, c in panels))
+    fig, axes = plt.subplots(len(rows), len(cols), figsize=(6.5 * len(cols), 2.6 * len(rows)),
+                             dpi=100, squeeze=False)
+    for (r, c), (course, preview) in panels.items():
+        ax = axes[rows.index(r), cols.index(c)]
+        x0, x1, y0, y1 = course.extent_m
+        ax.imshow(100.0 * np.asarray(course.heights), origin="lower", cmap="terrain",
+                  extent=(x0, x1, y0, y1), interpolation="nearest")
+        ax.plot(*preview.route.waypoints_xy.T, "-", color="white", lw=1.6)
+        for leg, colour in enumerate(LEG_COLOURS):
+            xy = np.array([s.target_W[:2] for s in preview.steps if s.leg == leg]).reshape(-1, 2)
+            ax.plot(*xy.T, ".", color=colour, ms=3.5)
+        ax.axvline(course.goal[0], color="tab:red", ls="--", lw=1)
+        ax.set_title(f"{r} on {c}" + ("" if preview.reached_goal else " (plan stops short)"),
+                     fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    save_figure(fig, path)

@@ -31,8 +31,8 @@ ROUTE_RADIUS_M = 0.03
 EDGE_MARGIN_M = 0.08  # default foot spots keep this far inside the map: the ground ends
 # there, and the widest (21-cell) feature windows must not reach past it, where the replicated
 # edge would make the terrain look smoother than it is
-LATERAL_COST = 1.0  # a move at angle t to the course direction costs (1 + this |sin t|) per m:
-# the walk goes forward far better than it sidesteps
+LATERAL_COST = 1.0  # a metre of sideways travel costs this many metres of forward travel over
+# the course's average cell: the walk goes forward far better than it sidesteps
 COST_FLOOR = 1e-3  # per m: the shortest-path solver needs positive cell costs
 _SLOPE_X = np.array([n.startswith("slope_x") for n in FEATURE_NAMES])
 _SLOPE_Y = np.array([n.startswith("slope_y") for n in FEATURE_NAMES])
@@ -82,20 +82,31 @@ class RouteFeatures:
         return np.stack([self.origin[0] + np.asarray(i) * self.resolution,
                          self.origin[1] + np.asarray(j) * self.resolution], axis=-1)
 
-    def step_factor(self, lateral_cost: float = LATERAL_COST) -> np.ndarray:
-        """Cost factor (8,) of the grid's moves (value_function.NEIGHBOURS order)."""
+    @property
+    def mean_mu(self) -> np.ndarray:
+        """mu (25,) averaged over the valid cells: w . mean_mu is the map's mean cell cost."""
+        return self.mu[self.valid].mean(axis=0)
+
+    def lateral_m(self, d_xy: np.ndarray) -> np.ndarray:
+        """Sideways part |d . n| of displacements (..., 2), n across the course direction."""
+        n = np.array([-np.sin(self.yaw_rad), np.cos(self.yaw_rad)])
+        return np.abs(np.asarray(d_xy, dtype=float) @ n)
+
+    def step_extra(self, weights: CostWeights, lateral_cost: float = LATERAL_COST) -> np.ndarray:
+        """The added cost (8,) of the grid's moves (value_function.NEIGHBOURS order): their
+        sideways length times `lateral_cost` times the mean cell cost."""
         from roughdog.planning.value_function import NEIGHBOURS
 
-        ang = np.arctan2(NEIGHBOURS[:, 0], NEIGHBOURS[:, 1]) - self.yaw_rad
-        return 1.0 + lateral_cost * np.abs(np.sin(ang))
+        price = lateral_cost * max(float(self.mean_mu @ weights.to_vector()), COST_FLOOR)
+        return price * self.lateral_m(NEIGHBOURS[:, ::-1] * self.resolution)
 
     def path_counts(self, p_xy: np.ndarray, *, spacing_m: float | None = None,
                     lateral_cost: float = LATERAL_COST) -> np.ndarray:
         """Feature counts (25,) of a body path (K, 2): the integral of mu along it (trapezoid
         rule at the nearest cells, the path resampled every `spacing_m`, by default one
         diagonal cell step, so that a grid path is counted exactly as the route solver prices
-        it), so that w . counts is the path's cost; each piece weighed by the same lateral
-        factor as the grid's moves. Raises if it leaves the valid cells."""
+        it), plus the sideways travel priced as the planner prices it, so that w . counts is
+        the path's cost. Raises if it leaves the valid cells."""
         spacing = spacing_m or self.resolution * math.sqrt(2.0) * (1.0 + 1e-9)
         pts = _resample(np.asarray(p_xy, dtype=float), spacing)
         j, i = self.cell_of(pts)
@@ -106,8 +117,8 @@ class RouteFeatures:
         mu = self.mu[j, i]
         d = np.diff(pts, axis=0)
         seg = np.linalg.norm(d, axis=1)
-        seg = seg * (1.0 + lateral_cost * np.abs(np.sin(np.arctan2(d[:, 1], d[:, 0]) - self.yaw_rad)))
-        return ((mu[1:] + mu[:-1]) * 0.5 * seg[:, None]).sum(axis=0)
+        along = ((mu[1:] + mu[:-1]) * 0.5 * seg[:, None]).sum(axis=0)
+        return along + lateral_cost * float(self.lateral_m(d).sum()) * self.mean_mu
 
 
 def _resample(p: np.ndarray, spacing_m: float) -> np.ndarray:

@@ -27,7 +27,7 @@ from roughdog.terrain.heightmap import HeightMap
 class RouteConfig:
     radius_m: float = ROUTE_RADIUS_M  # footstep features averaged this close to a foot spot
     cost_floor: float = COST_FLOOR  # cell costs (per m) are clipped below at this
-    lateral_cost: float = LATERAL_COST  # moves across the course cost (1 + this |sin|) more
+    lateral_cost: float = LATERAL_COST  # a metre sideways costs this many of average ground
     smooth_m: float = 0.05  # Gaussian smoothing (sigma) of the descent: the 8-connected grid's
     # corners and jogs would otherwise turn the body by up to 45 degrees in one step
     past_goal_m: float = 0.25  # the route runs on past the goal line so walking doesn't stall
@@ -51,7 +51,7 @@ class RoutePlanner:
         goal = self.goal_cells()
         self.values: ValueFunction = solve_values(
             self.cost, goal, self.features.resolution,
-            self.features.step_factor(config.lateral_cost))
+            self.features.step_extra(weights, config.lateral_cost))
         if self.values.status is not ValueStatus.OK:
             raise RoughdogError(f"route: no valid body position on or past the goal line of "
                                 f"course {course.name!r}")

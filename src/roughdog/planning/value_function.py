@@ -45,16 +45,17 @@ def _graph_structure(shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
 
 
 def edge_costs(cost: np.ndarray, cell_m: float,
-               step_factor: np.ndarray | None = None) -> np.ndarray:
-    """(ny, nx, 8): length * factor * (c(a) + c(b)) / 2 to each neighbour (`step_factor` (8,)
-    per direction, default 1); inf off the grid or where either cell is infinite."""
-    factor = np.ones(8) if step_factor is None else np.asarray(step_factor, dtype=float)
+               step_extra: np.ndarray | None = None) -> np.ndarray:
+    """(ny, nx, 8): length * (c(a) + c(b)) / 2 to each neighbour, plus `step_extra` (8,) per
+    direction of move (default 0); inf off the grid or where either cell is infinite."""
+    extra = np.zeros(8) if step_extra is None else np.asarray(step_extra, dtype=float)
     ny, nx = cost.shape
     padded = np.pad(cost, 1, constant_values=np.inf)
     w = np.empty((ny, nx, 8))
     for k, (dj, di) in enumerate(NEIGHBOURS):
         np.add(cost, padded[1 + dj:1 + dj + ny, 1 + di:1 + di + nx], out=w[..., k])
-        w[..., k] *= 0.5 * _STEP_CELLS[k] * cell_m * factor[k]
+        w[..., k] *= 0.5 * _STEP_CELLS[k] * cell_m
+        w[..., k] += extra[k]
     return w
 
 
@@ -85,12 +86,12 @@ class ValueFunction:
 
 
 def solve_values(cost: np.ndarray, goal: np.ndarray, cell_m: float = 1.0,
-                 step_factor: np.ndarray | None = None) -> ValueFunction:
+                 step_extra: np.ndarray | None = None) -> ValueFunction:
     """Shortest-path values from every cell to the `goal` cells (bool, same shape as `cost`).
 
     `cost` is per unit length, > 0 or inf (a cell never to enter); `cell_m` the grid spacing;
-    `step_factor` (8,) multiplies the cost of each direction of move, in NEIGHBOURS order (it
-    must be the same for a move and its reverse: the values rely on symmetric edges)."""
+    `step_extra` (8,) is added to the cost of each direction of move, in NEIGHBOURS order (>= 0,
+    and the same for a move and its reverse: the values rely on symmetric edges)."""
     t0 = time.perf_counter()
     c = np.asarray(cost, dtype=float)
     if c.ndim != 2 or goal.shape != c.shape:
@@ -99,11 +100,11 @@ def solve_values(cost: np.ndarray, goal: np.ndarray, cell_m: float = 1.0,
         raise ValueError("cell costs must be positive (or inf)")
     indices, indptr = _graph_structure(c.shape)
     n = c.size
-    if step_factor is not None:
-        f = np.asarray(step_factor, dtype=float)
-        if f.shape != (8,) or not np.allclose(f, f[::-1]) or np.any(f <= 0):
-            raise ValueError("step_factor: 8 positive factors, a move's equal to its reverse's")
-    graph = sp.csr_matrix((edge_costs(c, cell_m, step_factor).ravel(), indices, indptr),
+    if step_extra is not None:
+        e = np.asarray(step_extra, dtype=float)
+        if e.shape != (8,) or not np.allclose(e, e[::-1]) or np.any(e < 0):
+            raise ValueError("step_extra: 8 costs >= 0, a move's equal to its reverse's")
+    graph = sp.csr_matrix((edge_costs(c, cell_m, step_extra).ravel(), indices, indptr),
                           shape=(n, n))
     finite = np.isfinite(c.ravel())
     sources = np.flatnonzero(goal.ravel() & finite)

@@ -3,7 +3,6 @@ course, the advice given so far (saved after every change), and retraining."""
 
 from __future__ import annotations
 
-import dataclasses
 import io
 import threading
 from pathlib import Path
@@ -12,26 +11,14 @@ from typing import Any
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.conventions import WALK_CYCLE
+from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import (Demonstrations, FootstepAdvice, RouteAdvice,
                                      load_demonstrations, save_demonstrations)
 from roughdog.learning.hal import _course, expert_path, footstep_rows, learn_costs
 from roughdog.planning.footstep_cost import CostWeights
-from roughdog.planning.footsteps import FootstepPlanner
-from roughdog.planning.route_planner import RoutePlanner
-from roughdog.planning.stance import home_feet_W
-
-MAX_STEPS = 400
-
-
-@dataclasses.dataclass(frozen=True)
-class PlannedStep:
-    leg: int
-    stance_W: np.ndarray  # (4, 3) before the step
-    box_centre_xy: np.ndarray
-    box_yaw_rad: float
-    target_W: np.ndarray  # (3,)
+from roughdog.planning.preview import PlannedStep, preview_crossing
+from roughdog.planning.stance import home_offsets_B
 
 
 class TeachSession:
@@ -53,24 +40,8 @@ class TeachSession:
 
     # ----- planning -----
     def _replan(self) -> None:
-        planner = RoutePlanner(self.course, self.weights, features=_course(self.spec).features)
-        self.route = planner.route_from(self.course.start[:2])
-        fp = FootstepPlanner(self.course, self.route, weights=self.weights)
-        feet = home_feet_W(self.course.start[:2], 0.0, float(self.course.start[2]))
-        feet[:, 2] = self.course.height(feet[:, 0], feet[:, 1]) + fp.params.foot_radius_m
-        steps: list[PlannedStep] = []
-        for k in range(MAX_STEPS):
-            if self.course.crossed_goal(feet[:, :2].mean(axis=0)):
-                break
-            leg = WALK_CYCLE[k % 4]
-            centre, yaw = fp.box_frame(feet)
-            res = fp.plan_or_shorter(feet, leg, horizon=1)
-            if not res.ok:
-                break
-            steps.append(PlannedStep(int(leg), feet.copy(), centre, yaw, res.p_W_target.copy()))
-            feet[int(leg)] = res.p_W_target
-        self.steps = steps
-        self._box_half = (fp.config.half_fore_m, fp.config.half_lat_m)
+        preview = preview_crossing(self.course, self.weights, features=_course(self.spec).features)
+        self.route, self.steps, self._box_half = preview.route, preview.steps, preview.box_half_m
 
     # ----- what the page draws -----
     def state(self) -> dict[str, Any]:
@@ -97,8 +68,6 @@ class TeachSession:
         }
 
     def _box_corners(self, s: PlannedStep) -> np.ndarray:
-        from roughdog.planning.stance import home_offsets_B
-
         c, sn = np.cos(s.box_yaw_rad), np.sin(s.box_yaw_rad)
         R = np.array([[c, -sn], [sn, c]])
         nominal = s.box_centre_xy + R @ home_offsets_B()[s.leg, :2]
@@ -134,8 +103,6 @@ class TeachSession:
         if not 0 <= int(index) < len(self.steps):
             raise RoughdogError(f"no planned footstep {index}")
         s = self.steps[int(index)]
-        from roughdog.conventions import Leg
-
         advice = FootstepAdvice(self.label, Leg(s.leg), s.stance_W.copy(), s.box_centre_xy.copy(),
                                 float(s.box_yaw_rad), np.asarray(foothold_xy, dtype=float)[:2])
         footstep_rows(advice, _course(self.spec))  # inside the search box?
