@@ -2,6 +2,7 @@
 
 import json
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -9,6 +10,8 @@ import numpy as np
 import pytest
 
 from roughdog.terrain import TERRAIN_CLASSES, load_npz
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def roughdog(*args, cwd=None):
@@ -19,7 +22,7 @@ def roughdog(*args, cwd=None):
 
 def test_help_for_every_command():
     for args in ([], ["terrain"], ["terrain", "make"], ["terrain", "show"], ["stand"],
-                 ["campaign"], ["demo"]):
+                 ["campaign"], ["demo"], ["cross"], ["teach"], ["learn-costs"]):
         r = roughdog(*args, "--help")
         assert r.returncode == 0 and "usage" in r.stdout
 
@@ -108,3 +111,30 @@ def test_cross_walks_flat_ground_and_writes_json_and_plot(tmp_path):
 def test_cross_refuses_unknown_elements():
     r = roughdog("cross", "flat", "--without", "wings")
     assert r.returncode == 2 and "wings" in r.stderr and "Traceback" not in r.stderr
+
+
+
+def test_learn_costs_writes_weights_that_cross_loads(tmp_path):
+    demos = tmp_path / "demos.json"
+    shipped = json.loads((ROOT / "experiments/demos/train-rocks-A0-8cm.json").read_text())
+    shipped["footstep_advice"] = shipped["footstep_advice"][:3]
+    demos.write_text(json.dumps(shipped))
+    out = tmp_path / "w.json"
+    r = roughdog("learn-costs", demos, "-o", out, "--only", "footstep")
+    assert r.returncode == 0, r.stderr
+    assert "learned from 3 footstep and 0 route advice" in r.stdout
+    assert len(json.loads(out.read_text())["weights"]) == 25
+    r = roughdog("cross", "flat", "--costs", out, "--time-limit", "3")
+    assert r.returncode == 1 and r.stdout.splitlines()[-1].startswith("timeout:"), r.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["learn-costs", "{tmp}/missing.json", "-o", "{tmp}/w.json"], "cannot read"),
+    (["learn-costs", "{root}/experiments/costs/hal.json", "-o", "{tmp}/w.json"], "format"),
+    (["teach", "rocks", "-o", "{tmp}/no/such/dir/demos.json", "--no-browser"], "does not exist"),
+    (["cross", "flat", "--costs", "{root}/experiments/demos/train-rocks-A0-8cm.json"], "weights"),
+])
+def test_learning_commands_refuse_bad_input(args, message, tmp_path):
+    r = roughdog(*(a.format(tmp=tmp_path, root=ROOT) for a in args))
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "w.json").exists()
