@@ -131,6 +131,13 @@ def test_paper_tables_are_set_beside_ours():
            for r in rs]
     text4 = campaign_report("table4", summarize(rs4), command="x", results=rs4)
     assert "5.99 ± 0.07" in text4 and "| 6.4 | box | 100 / 100 |" in text4
+    rs6 = [dataclasses.replace(r, terrain="rocks-B0-11.7cm", max_height_cm=11.7, config=c,
+                               success=(c == "hal"), fell=(c != "hal"))
+           for r in rs for c in ("hal", "uniform", "hand-set")]
+    text6 = campaign_report("table6", summarize(rs6), command="x", results=rs6)
+    assert "| rocks-B0-11.7cm | hal | 100 | 30.00 ± 0.00 | 33.46 |" in text6
+    assert "| rocks-B0-11.7cm | uniform | 0 | fell | fell |" in text6
+    assert "| rocks-B0-11.7cm | hand-set | 0 | fell | n/a |" in text6
 
 
 def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():

@@ -20,3 +20,13 @@ TABLE4: dict[tuple[float, str], dict[str, float]] = {
     (10.4, "cso"): {"success": 100, "speed": 6.30, "speed_ci": 0.12, "track": 1.27, "rec": 0.5},
     (10.4, "box"): {"success": 70, "speed": 5.59, "speed_ci": 0.31, "track": 1.55, "rec": 2.22},
 }
+
+# Table 6: crossing time (s) on the training (8.0 cm) and test (11.7 cm) boards by the source
+# of the cost weights; None where the paper's robot fell. "uniform" is the paper's "no
+# learning"; the paper has no row for hand-set weights.
+TABLE6_TIME_S: dict[tuple[float, str], float | None] = {
+    (8.0, "hal"): 31.03, (11.7, "hal"): 33.46,
+    (8.0, "footstep-only"): 33.46, (11.7, "footstep-only"): 45.70,
+    (8.0, "route-only"): None, (11.7, "route-only"): None,
+    (8.0, "uniform"): 45.70, (11.7, "uniform"): None,
+}

@@ -84,8 +84,9 @@ def campaign_report(name: str, rows: Sequence[SummaryRow], *, command: str,
     beside = paper_comparison(name, rows, results) if results else ""
     if beside:
         text += ("\n## Beside the paper\n\nThe paper's numbers are from the real LittleDog; "
-                 "ours from this simulation (courses of the evaluation family B, `hw` "
-                 "profile).\n\n" + beside + "\n")
+                 "ours from this simulation under the `hw` profile (the courses are named "
+                 "above: family A boards are for development and training, B for "
+                 "evaluation).\n\n" + beside + "\n")
     return text
 
 
@@ -120,5 +121,16 @@ def paper_comparison(name: str, rows: Sequence[SummaryRow],
                 f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
                 f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
                 f"{_num(row.recoveries)} / {ref['rec']:.2f} |")
+        return "\n".join(lines)
+    if name == "table6":
+        lines = ["| board | weights | success % (ours) | crossing time s (ours) "
+                 "| crossing time s (paper) |", "|---|---|---|---|---|"]
+        for row in rows:
+            h = round(_height_of(results, row.terrain), 1)
+            ref = paper.TABLE6_TIME_S.get((h, row.config), "n/a")
+            ref_txt = "fell" if ref is None else (ref if ref == "n/a" else f"{ref:.2f}")
+            ours = _pm(row.time_s) if row.success_pct > 0 else "fell"
+            lines.append(f"| {row.terrain} | {row.config} | {row.success_pct:.0f} | {ours} | "
+                         f"{ref_txt} |")
         return "\n".join(lines)
     return ""
