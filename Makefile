@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_motion.py
 	$(BIN)/python benchmarks/bench_footsteps.py
 	$(BIN)/python benchmarks/bench_walk.py
+	$(BIN)/python benchmarks/bench_route.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

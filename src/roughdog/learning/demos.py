@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from roughdog import RoughdogError
+from roughdog.jsonfile import read_json
 from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec
 
@@ -210,12 +211,7 @@ def _list(r: _Reader, doc: dict, key: str) -> list:
 
 def load_demonstrations(path: str | os.PathLike) -> Demonstrations:
     p = Path(path)
-    try:
-        doc = json.loads(p.read_text())
-    except OSError as exc:
-        raise RoughdogError(f"{p}: cannot read ({exc.strerror or exc})") from exc
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise RoughdogError(f"{p}: not valid JSON ({exc})") from exc
+    doc = read_json(p)
     return parse_demonstrations(doc, source=str(p), base=p.parent)
 
 

@@ -30,6 +30,7 @@ from typing import Mapping
 import numpy as np
 
 from roughdog import RoughdogError
+from roughdog.jsonfile import read_json
 from roughdog.conventions import Leg
 from roughdog.terrain.features import FEATURE_NAMES as TERRAIN_NAMES
 from roughdog.terrain.features import FeatureMaps
@@ -124,12 +125,7 @@ def save_weights(weights: CostWeights, path: str | pathlib.Path) -> None:
 def load_weights(path: str | pathlib.Path) -> CostWeights:
     """Read weights written by `save_weights` (all 25 names); refuses anything malformed."""
     p = pathlib.Path(path)
-    try:
-        doc = json.loads(p.read_text())
-    except OSError as exc:
-        raise RoughdogError(f"{p}: cannot read ({exc.strerror or exc})") from exc
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise RoughdogError(f"{p}: not valid JSON ({exc})") from exc
+    doc = read_json(p)
     if not isinstance(doc, dict) or not isinstance(doc.get("weights"), dict):
         raise RoughdogError(f"{p}: expected an object with a 'weights' object of name: number")
     try:

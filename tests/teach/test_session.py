@@ -1,0 +1,52 @@
+"""The teaching page's session without a browser: what it plans, what advice it takes and
+refuses, that every change is on disk at once, and that retraining changes the plan."""
+
+import json
+
+import numpy as np
+import pytest
+
+from roughdog import RoughdogError
+from roughdog.experiments.courses import CourseSpec
+from roughdog.planning.footstep_cost import CostWeights
+from roughdog.teach.session import TeachSession
+
+SPEC = CourseSpec("rocks", 8.0, 0, "A")
+
+
+@pytest.fixture(scope="module")
+def session(tmp_path_factory):
+    uniform = CostWeights(tuple(1.0 for _ in CostWeights().values))
+    return TeachSession(SPEC, tmp_path_factory.mktemp("teach") / "demos.json", uniform)
+
+
+def test_the_plan_is_drawn_from_start_to_goal(session):
+    s = session.state()
+    assert s["course"] == SPEC.label and len(s["steps"]) > 40
+    assert session.course.crossed_goal(np.array(s["route"][-1]))
+    for step in s["steps"][:10]:
+        box = np.array(step["box"])
+        assert np.all(box.min(axis=0) - 1e-9 <= step["xy"]) and np.all(step["xy"] <= box.max(axis=0) + 1e-9)
+
+
+def test_advice_is_checked_saved_and_learned(session):
+    with pytest.raises(RoughdogError, match="goal line"):
+        session.add_route([[0.25, 0.0], [1.0, 0.0]])
+    with pytest.raises(RoughdogError, match="no planned footstep"):
+        session.add_footstep(10_000, [0.5, 0.0])
+    step = session.state()["steps"][30]
+    with pytest.raises(RoughdogError, match="outside that step's search box"):
+        session.add_footstep(30, np.array(step["xy"]) + 0.2)
+    assert not session.path.exists()  # nothing refused reached the file
+
+    session.add_route([[0.25, 0.0], [1.0, 0.05], [2.0, 0.05]])
+    box = np.array(step["box"])
+    session.add_footstep(30, box.mean(axis=0))
+    doc = json.loads(session.path.read_text())
+    assert len(doc["route_advice"]) == 1 and len(doc["footstep_advice"]) == 1
+
+    before = [s["xy"] for s in session.state()["steps"]]
+    message = session.retrain()
+    assert "retrained on 1 footstep and 1 route advice" in message
+    assert [s["xy"] for s in session.state()["steps"]] != before
+    assert session.weights != CostWeights(tuple(1.0 for _ in CostWeights().values))
