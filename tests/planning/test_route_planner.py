@@ -185,3 +185,22 @@ def test_route_config_smoothing_keeps_turns_gentle():
     s = np.arange(0.0, route.length_m, 0.02)
     heading = np.unwrap([route.heading_at(v) for v in s])
     assert np.abs(heading).max() < math.radians(30)
+
+
+def test_smoothed_routes_never_enter_infinite_cells():
+    """A wall of blocked cells with a gap: the rounded route must keep out of the wall."""
+    import dataclasses
+
+    course = make_course("flat", height_m=0.05, seed=0)
+    rf = route_features(course)
+    valid = rf.valid.copy()
+    x = rf.centre_of(*np.indices(valid.shape))
+    wall = (np.abs(x[..., 0] - 1.0) < 0.03) & (x[..., 1] < 0.1)  # gap above y = 0.1
+    valid &= ~wall
+    blocked = dataclasses.replace(rf, mu=rf.mu.copy(), valid=valid)
+    rp = RoutePlanner(course, features=blocked)
+    for y0 in (-0.15, 0.0, 0.05):
+        route = rp.route_from(np.array([0.3, y0]))
+        assert rp._enterable(route.waypoints_xy[:-1])  # the run past the goal is not planned
+        near_wall = np.abs(route.waypoints_xy[:, 0] - 1.0) < 0.03
+        assert np.all(route.waypoints_xy[near_wall, 1] >= 0.1 - 1e-9)

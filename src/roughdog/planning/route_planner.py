@@ -83,21 +83,41 @@ class RoutePlanner:
         return self.features.centre_of(cells[:, 0], cells[:, 1])
 
     def route_from(self, p_xy: np.ndarray) -> Route:
-        """The route from body position p: the descent, rounded, run on past the goal."""
+        """The route from body position p: the descent, rounded, run on past the goal. The
+        rounding is halved until it no longer cuts through a cell of infinite cost."""
         p = np.asarray(p_xy, dtype=float)[:2]
-        pts = np.vstack([p, self.cells_from(p)[1:]])
+        cells = np.vstack([p, self.cells_from(p)[1:]])
         sigma = self.config.smooth_m / self.features.resolution
-        if sigma > 0 and len(pts) > 2:
-            # Smooth with straight lead-in and run-out along the course direction, so that the
-            # route leaves the start, and reaches the goal, heading down the course.
-            pad = int(np.ceil(3 * sigma))
-            steps = np.arange(1, pad + 1)[:, None] * self.features.resolution * self.course.direction
-            ext = np.vstack([pts[0] - steps[::-1], pts, pts[-1] + steps])
-            pts = ndimage.gaussian_filter1d(ext, sigma, axis=0, mode="nearest")[pad:-pad]
+        pts = cells
+        while sigma >= 0.5 and len(cells) > 2:
+            pts = self._smoothed(cells, sigma)
+            if self._enterable(pts):
+                break
+            sigma, pts = sigma / 2, cells
         end = pts[-1] + self.config.past_goal_m * self.course.direction
         d = self.course.direction
         heading = float(np.arctan2(d[1], d[0])) if self.config.hold_heading else None
         return Route(np.vstack([pts, end]), heading)
+
+    def _smoothed(self, pts: np.ndarray, sigma_cells: float) -> np.ndarray:
+        """Gaussian smoothing with straight lead-in and run-out along the course direction, so
+        that the route leaves the start, and reaches the goal, heading down the course."""
+        pad = int(np.ceil(3 * sigma_cells))
+        steps = np.arange(1, pad + 1)[:, None] * self.features.resolution * self.course.direction
+        ext = np.vstack([pts[0] - steps[::-1], pts, pts[-1] + steps])
+        return ndimage.gaussian_filter1d(ext, sigma_cells, axis=0, mode="nearest")[pad:-pad]
+
+    def _enterable(self, pts: np.ndarray) -> bool:
+        """Every point of the polyline (sampled at half a cell) lies in a finite-cost cell."""
+        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        n = np.maximum(1, np.ceil(seg / (0.5 * self.features.resolution)).astype(int))
+        t = np.concatenate([np.arange(k) / k for k in n])
+        a = np.repeat(pts[:-1], n, axis=0)
+        b = np.repeat(pts[1:], n, axis=0)
+        j, i = self.features.cell_of(np.vstack([a + t[:, None] * (b - a), pts[-1:]]))
+        ny, nx = self.features.shape
+        inside = (j >= 0) & (j < ny) & (i >= 0) & (i < nx)
+        return bool(inside.all() and np.isfinite(self.cost[j, i]).all())
 
 
 __all__ = ["RouteConfig", "RoutePlanner"]
