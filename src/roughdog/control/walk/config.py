@@ -41,7 +41,7 @@ class WalkConfig:
     preload_m: float = 0.002  # stance feet are held this far into the ground
     max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down
     # Recovery.
-    recovery_margin_m: float = 0.01  # COG this far outside its support triangle triggers
+    recovery_margin_m: float = 0.02  # COG this far outside its support triangle triggers
     # recovery: noise and the static model make smaller excursions common and harmless
     recovery_lower_s: float = 0.3  # time to put a swinging foot down
     replan_tolerance_m: float = 0.015  # a background plan is reused if feet are within this
