@@ -154,7 +154,6 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
     diffs = [(e[None] - o) / scale for e, o, _ in steps]  # w.(phi' - phi'') <= -margin + xi
     margins = [config.margin * np.minimum(1.0, dist / config.footstep_margin_m)
                for _, _, dist in steps]
-    route_margin = lambda dev_m: config.margin * min(1.0, dev_m / config.route_margin_m)  # noqa
     generated: list[list[tuple[np.ndarray, float]]] = [[] for _ in demos.route_advice]
     v = cp.Variable(N_FOOTSTEP_FEATURES)
     xi = cp.Variable(len(steps), nonneg=True) if steps else None
@@ -182,17 +181,11 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
         weights = CostWeights.from_vector(w)
         added = 0
         for j, advice in enumerate(demos.route_advice):
-            c = courses[advice.course]
-            planner = RoutePlanner(c.course, weights, features=c.features)
-            path = planner.cells_from(expert_paths[j][0])
-            dev = _hausdorff_m(path, expert_paths[j])
-            if dev <= config.same_path_m:
-                continue  # the planner reproduces the expert's path
-            mu = c.features.path_counts(path)
-            slack = float(eta.value[j]) if eta is not None and eta.value is not None else 0.0
-            if w @ (expert_mu[j] - mu) > -route_margin(dev) + slack + config.tol and not any(
-                    np.allclose(mu, m) for m, _ in generated[j]):
-                generated[j].append((mu, route_margin(dev)))
+            slack = float(eta.value[j]) if eta.value is not None else 0.0
+            found = _beating_path(courses[advice.course], weights, expert_paths[j],
+                                  expert_mu[j], slack, config)
+            if found is not None and not any(np.allclose(found[0], m) for m, _ in generated[j]):
+                generated[j].append(found)
                 added += 1
         if added == 0:
             converged = True
@@ -204,6 +197,22 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
         footstep_slack=np.asarray(xi.value if xi is not None and xi.value is not None else []),
         route_slack=np.asarray(eta.value if eta is not None and eta.value is not None else []),
         objective=float(problem.value) if problem.value is not None else float("nan"))
+
+
+def _beating_path(course: _Course, weights: CostWeights, expert: np.ndarray,
+                  expert_mu: np.ndarray, slack: float,
+                  config: HalConfig) -> tuple[np.ndarray, float] | None:
+    """(feature counts, margin) of the route planner's path under `weights` from the expert's
+    start, if it violates its margin constraint beyond the current slack; else None."""
+    path = RoutePlanner(course.course, weights, features=course.features).cells_from(expert[0])
+    dev = _hausdorff_m(path, expert)
+    if dev <= config.same_path_m:
+        return None  # the planner reproduces the expert's path
+    mu = course.features.path_counts(path)
+    margin = config.margin * min(1.0, dev / config.route_margin_m)
+    if weights.to_vector() @ (expert_mu - mu) > -margin + slack + config.tol:
+        return mu, margin
+    return None
 
 
 def _feature_scale(steps, expert_mu, cells) -> np.ndarray:
