@@ -51,12 +51,13 @@ def edge_costs(cost: np.ndarray, cell_m: float,
     extra = np.zeros(8) if step_extra is None else np.asarray(step_extra, dtype=float)
     ny, nx = cost.shape
     padded = np.pad(cost, 1, constant_values=np.inf)
-    w = np.empty((ny, nx, 8))
+    w = np.empty((8, ny, nx))  # one contiguous plane per direction, then cell-major
     for k, (dj, di) in enumerate(NEIGHBOURS):
-        np.add(cost, padded[1 + dj:1 + dj + ny, 1 + di:1 + di + nx], out=w[..., k])
-        w[..., k] *= 0.5 * _STEP_CELLS[k] * cell_m
-        w[..., k] += extra[k]
-    return w
+        np.add(cost, padded[1 + dj:1 + dj + ny, 1 + di:1 + di + nx], out=w[k])
+        w[k] *= 0.5 * _STEP_CELLS[k] * cell_m
+        if extra[k]:
+            w[k] += extra[k]
+    return np.ascontiguousarray(w.transpose(1, 2, 0))
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
