@@ -68,8 +68,13 @@ def plot_course(course: HeightMap, path: str | Path, *,
 
 
 def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> None:
-    """Paper Fig. 14: height map with planned and executed footholds and the body path."""
+    """Paper Fig. 14: height map with the route, planned and executed footholds and the
+    body path."""
     fig, ax = _figure(course)
+    planner = getattr(controller, "planner", None)
+    route = getattr(planner, "route", None)
+    if route is not None:
+        ax.plot(*route.waypoints_xy.T, "--", color="white", lw=1.2, label="route (last)")
     planned = np.array(getattr(controller, "footholds_W", []) or np.zeros((0, 3)))
     executed = np.array(getattr(controller, "touchdowns_W", []) or np.zeros((0, 3)))
     if len(planned):
