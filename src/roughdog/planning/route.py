@@ -40,6 +40,8 @@ class Route:
             arr.setflags(write=False)
         object.__setattr__(self, "waypoints_xy", p)
         object.__setattr__(self, "s_m", s)
+        seg = np.diff(s)  # per segment: start, direction over squared length, length
+        object.__setattr__(self, "_seg", (p[:-1], np.diff(p, axis=0), seg * seg, seg))
 
     @classmethod
     def straight(cls, course: HeightMap, *, past_goal_m: float = 0.25) -> Route:
@@ -70,13 +72,12 @@ class Route:
     def nearest(self, p_xy: np.ndarray) -> tuple[float, np.ndarray]:
         """(s_m, point (2,)) of the route point nearest to p (first one on ties)."""
         p = np.asarray(p_xy, dtype=float)[:2]
-        a, b = self.waypoints_xy[:-1], self.waypoints_xy[1:]
-        ab = b - a
-        seg_len = np.diff(self.s_m)
-        t = np.clip(np.einsum("ij,ij->i", p - a, ab) / (seg_len * seg_len), 0.0, 1.0)
-        q = a + t[:, None] * ab
-        k = int(np.argmin(np.einsum("ij,ij->i", q - p, q - p)))
-        return float(self.s_m[k] + t[k] * seg_len[k]), q[k].copy()
+        a, ab, seg_sq, seg_len = self._seg
+        d = p - a
+        t = np.clip((d[:, 0] * ab[:, 0] + d[:, 1] * ab[:, 1]) / seg_sq, 0.0, 1.0)
+        ex, ey = d[:, 0] - t * ab[:, 0], d[:, 1] - t * ab[:, 1]
+        k = int(np.argmin(ex * ex + ey * ey))
+        return float(self.s_m[k] + t[k] * seg_len[k]), a[k] + t[k] * ab[k]
 
     def point_ahead(self, p_xy: np.ndarray, d_m: float) -> np.ndarray:
         """The point (2,) `d_m` further along the route than p's projection (clamped at the end)."""
