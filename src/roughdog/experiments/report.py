@@ -94,43 +94,52 @@ def _height_of(results: Sequence[TrialResult], terrain: str) -> float:
     return next(r.max_height_cm for r in results if r.terrain == terrain)
 
 
+def _table2_line(row: SummaryRow, h: float, paper) -> str | None:
+    ref = paper.TABLE2_SUCCESS.get((h, row.config))
+    return (f"| {h:g} | {row.config} | {row.success_pct:.0f} | "
+            f"{'-' if ref is None else f'{ref:.0f}'} |")
+
+
+def _table4_line(row: SummaryRow, h: float, paper) -> str | None:
+    ref = paper.TABLE4.get((h, row.config))
+    if ref is None:
+        return None
+    return (f"| {h:g} | {row.config} | {row.success_pct:.0f} / {ref['success']:.0f} | "
+            f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
+            f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
+            f"{_num(row.recoveries)} / {ref['rec']:.2f} |")
+
+
+def _table6_line(row: SummaryRow, h: float, paper) -> str | None:
+    ref = paper.TABLE6_TIME_S.get((h, row.config), "n/a")
+    ref_txt = "fell" if ref is None else (ref if ref == "n/a" else f"{ref:.2f}")
+    ours = _pm(row.time_s) if row.success_pct > 0 else "fell"
+    return f"| {row.terrain} | {row.config} | {row.success_pct:.0f} | {ours} | {ref_txt} |"
+
+
+# campaign name -> (header lines, one line per summary row or None to leave the row out)
+_PAPER_TABLES = {
+    "table2": (["| max height cm | config | success % (ours) | success % (paper) |",
+                "|---|---|---|---|"], _table2_line),
+    "table4": (["| max height cm | planner | success % ours / paper | speed cm/s ours / paper "
+                "| track cm ours / paper | recoveries ours / paper |", "|---|---|---|---|---|---|"],
+               _table4_line),
+    "table6": (["| board | weights | success % (ours) | crossing time s (ours) "
+                "| crossing time s (paper) |", "|---|---|---|---|---|"], _table6_line),
+}
+
+
 def paper_comparison(name: str, rows: Sequence[SummaryRow],
                      results: Sequence[TrialResult]) -> str:
     """A markdown table of ours beside the paper's, for the campaigns that reproduce one."""
     from roughdog.experiments import paper
 
-    if name == "table2":
-        lines = ["| max height cm | config | success % (ours) | success % (paper) |",
-                 "|---|---|---|---|"]
-        for row in rows:
-            h = round(_height_of(results, row.terrain), 1)
-            ref = paper.TABLE2_SUCCESS.get((h, row.config))
-            lines.append(f"| {h:g} | {row.config} | {row.success_pct:.0f} | "
-                         f"{'-' if ref is None else f'{ref:.0f}'} |")
-        return "\n".join(lines)
-    if name == "table4":
-        lines = ["| max height cm | planner | success % ours / paper | speed cm/s ours / paper "
-                 "| track cm ours / paper | recoveries ours / paper |", "|---|---|---|---|---|---|"]
-        for row in rows:
-            h = round(_height_of(results, row.terrain), 1)
-            ref = paper.TABLE4.get((h, row.config))
-            if ref is None:
-                continue
-            lines.append(
-                f"| {h:g} | {row.config} | {row.success_pct:.0f} / {ref['success']:.0f} | "
-                f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
-                f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
-                f"{_num(row.recoveries)} / {ref['rec']:.2f} |")
-        return "\n".join(lines)
-    if name == "table6":
-        lines = ["| board | weights | success % (ours) | crossing time s (ours) "
-                 "| crossing time s (paper) |", "|---|---|---|---|---|"]
-        for row in rows:
-            h = round(_height_of(results, row.terrain), 1)
-            ref = paper.TABLE6_TIME_S.get((h, row.config), "n/a")
-            ref_txt = "fell" if ref is None else (ref if ref == "n/a" else f"{ref:.2f}")
-            ours = _pm(row.time_s) if row.success_pct > 0 else "fell"
-            lines.append(f"| {row.terrain} | {row.config} | {row.success_pct:.0f} | {ours} | "
-                         f"{ref_txt} |")
-        return "\n".join(lines)
-    return ""
+    if name not in _PAPER_TABLES:
+        return ""
+    header, line_of = _PAPER_TABLES[name]
+    lines = list(header)
+    for row in rows:
+        line = line_of(row, round(_height_of(results, row.terrain), 1), paper)
+        if line is not None:
+            lines.append(line)
+    return "\n".join(lines)
