@@ -23,11 +23,11 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _write_atomic(path: str | Path, text: str) -> None:
+    from roughdog.files import write_text_atomic
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    write_text_atomic(path, text)
 
 
 def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
@@ -155,9 +155,7 @@ def cmd_learn_costs(args) -> int:
     out = Path(args.out)
     if not out.parent.is_dir():
         raise RoughdogError(f"-o {out}: directory {out.parent} does not exist")
-    tmp = out.with_name(out.name + ".part")
-    save_weights(result.weights, tmp)
-    os.replace(tmp, out)
+    save_weights(result.weights, out)
     n_steps, n_routes = len(demos.footstep_advice), len(demos.route_advice)
     print(f"learned from {n_steps} footstep and {n_routes} route advice: {result.status}, "
           f"{result.rounds} round(s) of constraint generation"

@@ -33,16 +33,15 @@ import dataclasses
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.jsonfile import read_json
 from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec
+from roughdog.files import read_json, write_text_atomic
 
 FORMAT = "roughdog-demos/1"
 
@@ -219,8 +218,6 @@ def save_demonstrations(demos: Demonstrations, path: str | os.PathLike) -> Path:
     """Write atomically (a temp file renamed over the target): a crash leaves the old file.
     File courses are written relative to the file's folder where they lie under it."""
     p = Path(path)
-    if not p.parent.is_dir():
-        raise RoughdogError(f"{p}: directory {p.parent} does not exist")
     doc = demos.to_json()
     for key, spec in demos.courses.items():
         if spec.is_file:
@@ -229,16 +226,7 @@ def save_demonstrations(demos: Demonstrations, path: str | os.PathLike) -> Path:
                 doc["courses"][key]["terrain"] = str(rel)
             except ValueError:
                 doc["courses"][key]["terrain"] = str(Path(spec.terrain).resolve())
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(json.dumps(doc, indent=1) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_text_atomic(p, json.dumps(doc, indent=1) + "\n")
     return p
 
 

@@ -30,7 +30,7 @@ from typing import Mapping
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.jsonfile import read_json
+from roughdog.files import read_json, write_text_atomic
 from roughdog.conventions import Leg
 from roughdog.terrain.features import FEATURE_NAMES as TERRAIN_NAMES
 from roughdog.terrain.features import FeatureMaps
@@ -118,8 +118,8 @@ class CostWeights:
 
 
 def save_weights(weights: CostWeights, path: str | pathlib.Path) -> None:
-    """Write `{"weights": {name: value}}` as JSON."""
-    pathlib.Path(path).write_text(json.dumps({"weights": weights.as_dict()}, indent=2) + "\n")
+    """Write `{"weights": {name: value}}` as JSON, atomically."""
+    write_text_atomic(path, json.dumps({"weights": weights.as_dict()}, indent=2) + "\n")
 
 
 def load_weights(path: str | pathlib.Path) -> CostWeights:
