@@ -8,7 +8,7 @@ from roughdog import RoughdogError
 from roughdog.conventions import WALK_CYCLE
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
-from roughdog.learning.hal import _course, expert_path, learn_costs
+from roughdog.learning.hal import advised_course, expert_path, learn_costs
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import FootstepPlanner
 from roughdog.planning.route import Route
@@ -51,7 +51,7 @@ def test_learned_weights_reproduce_the_advice(learned):
     demos, result = learned
     assert result.ok and result.converged
     w = result.weights.to_vector()
-    fp = _course(SPEC).footsteps
+    fp = advised_course(SPEC).footsteps
     for a in demos.footstep_advice:
         cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
         ok = np.flatnonzero(cand.feasible)
@@ -66,7 +66,7 @@ def test_learned_weights_reproduce_the_advice(learned):
 
 def test_every_constraint_is_accounted_for(learned):
     demos, result = learned
-    fp = _course(SPEC).footsteps
+    fp = advised_course(SPEC).footsteps
     for a, n in zip(demos.footstep_advice, result.footstep_constraints):
         cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
         assert n == cand.feasible.sum() - 1  # every other reachable candidate of the box
@@ -78,7 +78,7 @@ def test_every_constraint_is_accounted_for(learned):
 def test_uniform_weights_disagree_with_the_advice():
     """The check above can fail: weights that were not learned miss the advice."""
     demos = synthetic_demos(n_steps=8)
-    fp = _course(SPEC).footsteps
+    fp = advised_course(SPEC).footsteps
     w = CostWeights.only(const=1.0, dist_nominal_m=1.0).to_vector()
     misses = 0
     for a in demos.footstep_advice:
@@ -108,5 +108,5 @@ def test_bad_advice_is_refused_by_name():
     short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
     with pytest.raises(RoughdogError, match="does not reach the goal"):
         learn_costs(Demonstrations(demos.courses, (short,), ()))
-    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), _course(SPEC))
+    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC))
     assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])

@@ -76,7 +76,7 @@ class HalResult:
 
 
 # ----------------------------------------------------------------------------- per course
-class _Course:
+class AdvisedCourse:
     """A course's planners and route features, computed once."""
 
     def __init__(self, course: HeightMap):
@@ -86,12 +86,13 @@ class _Course:
 
 
 @functools.lru_cache(maxsize=8)
-def _course(spec: CourseSpec) -> _Course:
-    return _Course(load_course(spec))
+def advised_course(spec: CourseSpec) -> AdvisedCourse:
+    """The planners and route features of the course a spec names (cached)."""
+    return AdvisedCourse(load_course(spec))
 
 
 def footstep_rows(advice: FootstepAdvice,
-                  course: _Course) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                  course: AdvisedCourse) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(phi of the expert's foothold (25,), phi of every other reachable candidate (M, 25),
     their distances from the expert's (M,) m). The foothold is snapped to the nearest
     candidate of that step's search box."""
@@ -108,7 +109,7 @@ def footstep_rows(advice: FootstepAdvice,
     return cand.phi[k], cand.phi[others], d[others]
 
 
-def expert_path(advice: RouteAdvice, course: _Course) -> np.ndarray:
+def expert_path(advice: RouteAdvice, course: AdvisedCourse) -> np.ndarray:
     """The advised body path, cut where it first crosses the goal line."""
     p = advice.path_xy_m
     past = np.asarray(course.course.crossed_goal(p))
@@ -124,9 +125,10 @@ def expert_path(advice: RouteAdvice, course: _Course) -> np.ndarray:
     return np.vstack([p[:k], a + t * (b - a)])
 
 
-def route_counts(advice: RouteAdvice, course: _Course) -> np.ndarray:
+def route_counts(advice: RouteAdvice, course: AdvisedCourse, path: np.ndarray) -> np.ndarray:
+    """Feature counts of the advised path (`expert_path` of the advice)."""
     try:
-        return course.features.path_counts(expert_path(advice, course))
+        return course.features.path_counts(path)
     except RoughdogError as exc:
         raise RoughdogError(f"route advice on course {advice.course!r}: {exc}") from None
 
@@ -141,10 +143,11 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
     """Weights from the demonstrations' footstep and route advice (either may be empty)."""
     if not demos.footstep_advice and not demos.route_advice:
         raise RoughdogError("demonstrations: no advice to learn from")
-    courses = {name: _course(spec) for name, spec in demos.courses.items()}
+    courses = {name: advised_course(spec) for name, spec in demos.courses.items()}
     steps = [footstep_rows(a, courses[a.course]) for a in demos.footstep_advice]
-    expert_mu = [route_counts(a, courses[a.course]) for a in demos.route_advice]
     expert_paths = [expert_path(a, courses[a.course]) for a in demos.route_advice]
+    expert_mu = [route_counts(a, courses[a.course], path)
+                 for a, path in zip(demos.route_advice, expert_paths)]
     used = {a.course for a in demos.footstep_advice} | {a.course for a in demos.route_advice}
     s = config.cell_stride
     cells = np.vstack([c.features.mu[::s, ::s][c.features.valid[::s, ::s]]
@@ -199,7 +202,7 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
         objective=float(problem.value) if problem.value is not None else float("nan"))
 
 
-def _beating_path(course: _Course, weights: CostWeights, expert: np.ndarray,
+def _beating_path(course: AdvisedCourse, weights: CostWeights, expert: np.ndarray,
                   expert_mu: np.ndarray, slack: float,
                   config: HalConfig) -> tuple[np.ndarray, float] | None:
     """(feature counts, margin) of the route planner's path under `weights` from the expert's
@@ -226,5 +229,5 @@ def _feature_scale(steps, expert_mu, cells) -> np.ndarray:
     return np.where(spread > 1e-12, spread, 1.0)
 
 
-__all__ = ["HalConfig", "HalResult", "expert_path", "footstep_rows", "learn_costs",
+__all__ = ["AdvisedCourse", "HalConfig", "HalResult", "advised_course", "expert_path", "footstep_rows", "learn_costs",
            "route_counts"]

@@ -60,6 +60,9 @@ class RouteFeatures:
     def __post_init__(self) -> None:
         for a in (self.mu, self.valid):
             a.setflags(write=False)
+        mean = self.mu[self.valid].mean(axis=0) if self.valid.any() else np.zeros(self.mu.shape[-1])
+        mean.setflags(write=False)
+        object.__setattr__(self, "_mean_mu", mean)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -85,7 +88,7 @@ class RouteFeatures:
     @property
     def mean_mu(self) -> np.ndarray:
         """mu (25,) averaged over the valid cells: w . mean_mu is the map's mean cell cost."""
-        return self.mu[self.valid].mean(axis=0)
+        return self._mean_mu
 
     def lateral_m(self, d_xy: np.ndarray) -> np.ndarray:
         """Sideways part |d . n| of displacements (..., 2), n across the course direction."""

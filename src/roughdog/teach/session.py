@@ -15,7 +15,8 @@ from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import (Demonstrations, FootstepAdvice, RouteAdvice,
                                      load_demonstrations, save_demonstrations)
-from roughdog.learning.hal import _course, expert_path, footstep_rows, learn_costs
+from roughdog.learning.hal import (advised_course, expert_path, footstep_rows, learn_costs,
+                                   route_counts)
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.preview import PlannedStep, preview_crossing
 from roughdog.planning.stance import home_offsets_B
@@ -40,13 +41,13 @@ class TeachSession:
 
     # ----- planning -----
     def _replan(self) -> None:
-        preview = preview_crossing(self.course, self.weights, features=_course(self.spec).features)
+        preview = preview_crossing(self.course, self.weights,
+                                   features=advised_course(self.spec).features)
         self.route, self.steps, self._box_half = preview.route, preview.steps, preview.box_half_m
 
     # ----- what the page draws -----
     def state(self) -> dict[str, Any]:
         c = self.course
-        f = _course(self.spec).features
         mine = [a for a in self.demos.route_advice if a.course == self.label]
         return {
             "course": self.label,
@@ -63,7 +64,6 @@ class TeachSession:
             "expert_routes": [a.path_xy_m.round(4).tolist() for a in mine],
             "corrections": [a.foothold_xy_m.round(4).tolist()
                             for a in self.demos.footstep_advice if a.course == self.label],
-            "valid_fraction": float(f.valid.mean()),
             "message": self.message,
         }
 
@@ -91,9 +91,10 @@ class TeachSession:
         if p.ndim != 2 or p.shape[1] != 2 or len(p) < 2 or not np.isfinite(p).all():
             raise RoughdogError("a route needs at least two points (x, y)")
         advice = RouteAdvice(self.label, p)
-        cut = expert_path(advice, _course(self.spec))  # raises unless it reaches the goal line
+        course = advised_course(self.spec)
+        cut = expert_path(advice, course)  # raises unless it reaches the goal line
         try:
-            _course(self.spec).features.path_counts(cut)
+            route_counts(advice, course, cut)
         except RoughdogError:
             raise RoughdogError("the route leaves the positions the body can take") from None
         self._keep(self.demos.add(advice))
@@ -105,7 +106,7 @@ class TeachSession:
         s = self.steps[int(index)]
         advice = FootstepAdvice(self.label, Leg(s.leg), s.stance_W.copy(), s.box_centre_xy.copy(),
                                 float(s.box_yaw_rad), np.asarray(foothold_xy, dtype=float)[:2])
-        footstep_rows(advice, _course(self.spec))  # inside the search box?
+        footstep_rows(advice, advised_course(self.spec))  # inside the search box?
         self._keep(self.demos.add(advice))
         return f"footstep advice saved ({Leg(s.leg).name} of step {index})"
 
