@@ -116,7 +116,8 @@ def test_flat_ground_steps_to_nominal(leg):
 
 def test_horizon_three_branch_follows_walk_cycle():
     c = make_course("rocks", height_m=0.08, seed=1)
-    pl = FootstepPlanner(c, Route.straight(c))
+    # Without the slope limit, every node of this board has `branching` separated picks.
+    pl = FootstepPlanner(c, Route.straight(c), config=FootstepConfig(max_slope_deg=None))
     feet = stance_on(c, (0.9, 0.0))
     res = pl.plan(feet, Leg.FR)
     assert res.ok and res.branch_legs == (Leg.FR, Leg.BL, Leg.FL)

@@ -37,7 +37,7 @@ from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, fo
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import feature_maps
+from roughdog.terrain.features import feature_maps, foothold_slope
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -59,6 +59,10 @@ class FootstepConfig:
     relax_collision: bool = True  # ... unless no candidate of the box is collision-free
     reach_from_start: bool = False  # also: the candidate in the workspace of the start pose
     workspace_tol_m: float = 0.0
+    # No foothold where the ground within `slope_radius_m` of the spot is steeper than this
+    # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
+    max_slope_deg: float | None = 30.0
+    slope_radius_m: float = 0.005
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -154,6 +158,7 @@ class FootstepPlanner:
         self.course, self.route, self.config, self.weights, self.params = (
             course, route, config, weights, params)
         self.features = feature_maps(course)
+        self._slope = foothold_slope(course, config.slope_radius_m)
         self.checker = stance_checker(params, config.collision)
         self._home = home_offsets_B(params)[:, :2]
         self._w = weights.to_vector()
@@ -210,9 +215,19 @@ class FootstepPlanner:
         ok, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
             ok = self._reachable  # nothing collision-free: the collision feature's cost decides
+        ok = self._gentle(p_W, ok)
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
+
+    def _gentle(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
+        """`ok` without the spots on ground steeper than the limit (the gentlest if none is)."""
+        cfg = self.config
+        if cfg.max_slope_deg is None or not ok.any():
+            return ok
+        slope = self._slope[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
+        limit = max(math.tan(math.radians(cfg.max_slope_deg)), float(slope[ok].min()))
+        return ok & (slope <= limit)
 
     def _check(self, feet_before: np.ndarray, stances: np.ndarray, yaw0: float, yaw: float,
                moving: list[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -98,8 +98,48 @@ def compute_feature_maps(heights: np.ndarray, resolution: float,
     return FeatureMaps(out, float(resolution), np.array(origin, dtype=float))
 
 
-_CACHE: dict[int, tuple[HeightMap, FeatureMaps]] = {}
 _CACHE_SIZE = 8
+
+
+def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: float) -> np.ndarray:
+    """(ny, nx) steepest terrain slope (rise over run) within `radius_m` of each cell centre.
+
+    A foot sphere comes to rest where the ground meets it, which on a rock shoulder can be a
+    face steeper than the friction cone even when the centre cell is level; the steepest
+    edge of the height grid (the heightfield's triangles) near the spot bounds the contact's
+    tilt. Each cell takes the largest height step to its 4 neighbours; a disc maximum
+    spreads that over the radius."""
+    h = np.asarray(heights, dtype=float)
+    step = np.zeros_like(h)
+    dx, dy = np.abs(np.diff(h, axis=1)), np.abs(np.diff(h, axis=0))
+    step[:, :-1] = np.maximum(step[:, :-1], dx)
+    step[:, 1:] = np.maximum(step[:, 1:], dx)
+    step[:-1] = np.maximum(step[:-1], dy)
+    step[1:] = np.maximum(step[1:], dy)
+    r = int(np.ceil(radius_m / resolution))
+    u = np.arange(-r, r + 1)
+    disc = (u[:, None] ** 2 + u[None, :] ** 2) <= (radius_m / resolution) ** 2 + 1e-9
+    return ndimage.maximum_filter(step, footprint=disc, mode="nearest") / resolution
+
+
+_SLOPE_CACHE: dict[tuple[int, float], tuple[HeightMap, np.ndarray]] = {}
+
+
+def foothold_slope(hm: HeightMap, radius_m: float) -> np.ndarray:
+    """The cached `compute_foothold_slope` of a (frozen) height map (read-only)."""
+    key = (id(hm), float(radius_m))
+    hit = _SLOPE_CACHE.get(key)
+    if hit is not None and hit[0] is hm:
+        return hit[1]
+    out = compute_foothold_slope(hm.heights, hm.resolution, radius_m)
+    out.setflags(write=False)
+    if len(_SLOPE_CACHE) >= _CACHE_SIZE:
+        _SLOPE_CACHE.pop(next(iter(_SLOPE_CACHE)))
+    _SLOPE_CACHE[key] = (hm, out)
+    return out
+
+
+_CACHE: dict[int, tuple[HeightMap, FeatureMaps]] = {}
 
 
 def feature_maps(hm: HeightMap) -> FeatureMaps:
@@ -115,4 +155,4 @@ def feature_maps(hm: HeightMap) -> FeatureMaps:
 
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
-           "feature_maps"]
+           "compute_foothold_slope", "feature_maps", "foothold_slope"]

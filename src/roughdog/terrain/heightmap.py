@@ -135,6 +135,14 @@ class HeightMap:
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         return (x >= x_min) & (x <= x_max) & (y >= y_min) & (y <= y_max)
 
+    def nearest_cell(self, x: np.ndarray | float,
+                     y: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+        """(row j, column i) of the cell centre nearest each (x, y), clamped to the grid."""
+        u = (np.asarray(x, dtype=float) - self.origin[0]) / self.resolution
+        v = (np.asarray(y, dtype=float) - self.origin[1]) / self.resolution
+        return (np.clip(np.rint(v).astype(np.intp), 0, self.ny - 1),
+                np.clip(np.rint(u).astype(np.intp), 0, self.nx - 1))
+
     # Surface queries.
     def _cell(self, x: np.ndarray | float, y: np.ndarray | float):
         """Lower-left cell indices, fractions in it, and in-range masks for (x, y)."""
