@@ -15,16 +15,20 @@ from roughdog.robot.params import LITTLEDOG, LittleDogParams
 
 def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.ndarray,
                           weight_N: float) -> np.ndarray:
-    """Least-norm vertical forces (4,) on the stance feet that balance the weight at the COG."""
-    idx = np.flatnonzero(stance)
+    """Vertical forces (4,) on the stance feet that balance the weight at the COG, least
+    norm. `stance` is a mask, or per-foot weights in [0, 1] (the norm is sum f^2 / w): a
+    foot about to lift, or just down, takes a share that shrinks with its weight."""
+    w = np.asarray(stance, dtype=float)
+    idx = np.flatnonzero(w > 0)
     f = np.zeros(4)
     if idx.size == 0:
         return f
     # Rows: total force, moment about x, moment about y (relative to the COG).
     A = np.vstack([np.ones(idx.size), (p_xy_feet[idx] - cog_xy).T])
     b = np.array([weight_N, 0.0, 0.0])
-    sol, *_ = np.linalg.lstsq(A, b, rcond=None)
-    f[idx] = np.clip(sol, 0.0, None)
+    root_w = np.sqrt(w[idx])
+    sol, *_ = np.linalg.lstsq(A * root_w, b, rcond=None)
+    f[idx] = np.clip(root_w * sol, 0.0, None)
     if f.sum() > 0:
         f *= weight_N / f.sum()
     return f
@@ -32,7 +36,8 @@ def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.
 
 def gravity_torques(q: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray, stance: np.ndarray,
                     cog_W: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
-    """Feed-forward joint torques (4, 3) Nm for the stance legs."""
+    """Feed-forward joint torques (4, 3) Nm for the stance legs (`stance`: a mask or
+    per-foot load weights, as in `vertical_force_shares`)."""
     weight = params.total_mass_kg * GRAVITY_M_S2
     fz = vertical_force_shares(p_W_feet[:, :2], stance, cog_W[:2], weight)
     tau = np.zeros((4, 3))

@@ -30,15 +30,29 @@ class WalkConfig:
     branching: int = 3
     d_body_m: float = 0.07
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
+    # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
+    # fraction of the feet plane's tilt (planning.stance).
+    body_height_m: float = 0.135
+    tilt_gain: float = 1.0
     # Timing.
     shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
+    shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
     swing_speed_m_s: float = 0.45  # nominal foot speed along a swing's path
     # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
+    settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose
+    # to the desired one over this long (0: at once)
+    unload_s: float = 0.2  # the feed-forward moves a foot's load off it this long before its
+    # swing
+    load_gain_m_s_per_n: float = 0.01  # on four feet, the diagonal pair carrying less than its
+    # share is lowered (the other raised) at this rate per newton (0: off)
+    load_level_max_m: float = 0.01  # ... by at most this much
     preload_m: float = 0.002  # stance feet are held this far into the ground
+    liftoff_max_n: float = 3.0  # a swing waits (up to max_wait_s) for its foot's load to
+    # fall below this (0: lifts on time)
     max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down
     # Recovery.
     recovery_margin_m: float = 0.02  # COG this far outside its support triangle triggers

@@ -12,19 +12,22 @@ import dataclasses
 
 import numpy as np
 
-from roughdog.control.feedforward import gravity_torques
+from roughdog.control.feedforward import gravity_torques, vertical_force_shares
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
-from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE, Leg
+from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import inverse_transform_points, transform_points
 from roughdog.terrain import HeightMap
+
+
+_TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 
 
 class WalkController:
@@ -59,6 +62,8 @@ class WalkController:
         self._q_prev = estimate.q.copy()
         self._late_drop_m = 0.0
         self._press_m = np.zeros(4)
+        self._level_m = np.zeros(4)  # load balancing: each foot this far below its foothold
+        self._settle_s = np.zeros(4)  # time left of each foot's hand-over after touchdown
         self._wait_s = 0.0
         self._down_ticks = 0
         self._touched = set()
@@ -110,6 +115,8 @@ class WalkController:
             stance[moving] = False
 
         self._press_unloaded_feet(est, stance)
+        if cfg.load_gain_m_s_per_n > 0:
+            self._balance_loads(est, plan, stance)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
@@ -128,11 +135,19 @@ class WalkController:
             p_des = p_des + np.r_[shifted - cog_des[:2], 0.0]
 
         # 3. Stance feet in the body frame, blended toward T_des^-1 T_cur (paper eq. 2).
-        stance_cmd_W = self.stance_W - np.outer(self._press_m, [0.0, 0.0, 1.0])
+        stance_cmd_W = self.stance_W - np.outer(self._press_m + self._level_m, [0.0, 0.0, 1.0])
         feet_B = inverse_transform_points(p_des, R_des, stance_cmd_W)
         if cfg.stabilization:
             moved = inverse_transform_points(p_des, R_des, transform_points(est.p_WB, est.R_WB, feet_B))
             feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
+
+        # A foot that has just come down bears little weight yet: handed at once to the
+        # desired-pose command it would be dragged by the body's pose error and slide off a
+        # rock top, so its command starts from the current body pose and moves over.
+        if cfg.foot_feedback and self._settle_s.any():
+            w = (self._settle_s / cfg.settle_s)[stance, None]
+            held = inverse_transform_points(est.p_WB, est.R_WB, stance_cmd_W)
+            feet_B[stance] = w * held[stance] + (1.0 - w) * feet_B[stance]
 
         # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
         if moving is not None:
@@ -148,13 +163,49 @@ class WalkController:
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
         if cfg.feedforward:
-            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), stance,
+            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B),
+                                     self._load_weights(plan, stance),
                                      p_des + R_des @ cog_B(q, self.params), self.params)
         self._q_prev = q
+        self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
         self._advance(est, plan, k, tau, moving)
         return JointCommand(q_des=q, tau_ff=tau_ff)
+
+    def _load_weights(self, plan: StepPlan, stance: np.ndarray) -> np.ndarray:
+        """Per-foot weights of the feed-forward's load shares: a foot about to lift hands its
+        load over in the last `unload_s` before its swing, a foot just down takes it back
+        over `settle_s`; a step in the torques would jolt the body at each lift-off."""
+        cfg = self.config
+        w = stance.astype(float)
+        if cfg.settle_s > 0:
+            w *= 1.0 - self._settle_s / cfg.settle_s
+        if cfg.unload_s > 0:
+            for leg, t0 in zip(plan.legs, plan.swing_start_s):
+                if t0 > self.t_plan and stance[leg] and leg not in self._touched:
+                    w[leg] *= min((t0 - self.t_plan) / cfg.unload_s, 1.0)
+                    break  # only the next swing's foot
+        return np.clip(w, 0.05, 1.0) * stance
+
+    def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray) -> None:
+        """On four feet, twist the stance (one diagonal pair down, the other up) until the
+        feet carry their planned shares of the weight. Statics fix every other part of
+        the load distribution; this one is set by millimetres of height-map and servo
+        error, and a stiff stance on uneven ground otherwise rests on a diagonal pair, so
+        that lifting a foot drops the body onto feet that carried nothing."""
+        cfg = self.config
+        if not stance.all():
+            self._level_m[~stance] = 0.0
+            return
+        p_des, R_des = plan.body_pose(self.t_plan)
+        cog_xy = (p_des + R_des @ cog_B(self._q_prev, self.params))[:2]
+        weight = self.params.total_mass_kg * GRAVITY_M_S2
+        share = vertical_force_shares(self.stance_W[:, :2], self._load_weights(plan, stance),
+                                      cog_xy, weight)
+        twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
+        self._level_m = np.clip(self._level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S
+                                * twist * _TWIST, -cfg.load_level_max_m, cfg.load_level_max_m)
 
     def _press_unloaded_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
         """A stance foot that lost the ground is pressed down until it finds it again."""
@@ -181,6 +232,13 @@ class WalkController:
             return []
         return [i for i in range(4) if i != plan.legs[k] and not est.contact[i]]
 
+    def _still_loaded(self, est: StateEstimate, plan: StepPlan) -> bool:
+        """Before a swing starts: its foot still carries weight the others have not taken."""
+        k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
+        if k is None or tau >= CONTROL_DT_S - 1e-9 or self.config.liftoff_max_n <= 0:
+            return False
+        return float(est.f_W_feet[plan.legs[k], 2]) > self.config.liftoff_max_n
+
     def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
                  moving: int | None) -> None:
         cfg = self.config
@@ -204,6 +262,9 @@ class WalkController:
                 return  # hold the plan clock: a supporting foot is not down yet
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
             return
+        if self._still_loaded(est, plan) and self._wait_s < cfg.max_wait_s:
+            self._wait_s += dt
+            return  # hold the plan clock until the load has moved off the foot to lift
         self._wait_s = 0.0
         self.t_plan += dt
         if self.t_plan >= plan.duration_s - 1e-9:
@@ -221,6 +282,7 @@ class WalkController:
         elif leg in self.plan.legs:  # never touched: take the plan's foothold
             self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
         self.touchdowns_W.append(self.stance_W[leg].copy())
+        self._settle_s[leg] = self.config.settle_s
         if self.plan.kind in ("walk", "repair"):
             self.steps += 1
         if self.plan.kind == "walk":
@@ -268,8 +330,9 @@ class WalkController:
             spot = self.stance_W[moving].copy()  # the foothold it lifted from
         spot[2] -= self.config.preload_m
         lower = self.planner.put_down(p_now, spot, self.config.recovery_lower_s)
+        _, R_planned = plan.body_pose(self.t_plan)
         self.plan = self.planner.recovery(self.stance_W, moving, lower, est.p_WB, est.R_WB,
-                                          est.q)
+                                          est.q, R_planned)
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0

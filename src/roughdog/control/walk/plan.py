@@ -12,6 +12,7 @@ from typing import Protocol
 import numpy as np
 
 from roughdog.control.support import min_jerk
+from roughdog.robot.transforms import exp_so3, log_so3
 
 
 class Trajectory(Protocol):
@@ -77,16 +78,21 @@ class CogBody:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class ShiftedBody:
-    """Moves the body origin from one position to another, orientation held."""
+    """Moves the body origin from one position to another, and its orientation from `R_WB`
+    to `R_to_WB` (held if None) about a fixed axis."""
 
     p_from: np.ndarray
     p_to: np.ndarray
     R_WB: np.ndarray
     duration: float
+    R_to_WB: np.ndarray | None = None
 
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         s = min_jerk(t / self.duration) if self.duration > 0 else 1.0
-        return self.p_from + s * (self.p_to - self.p_from), self.R_WB
+        p = self.p_from + s * (self.p_to - self.p_from)
+        if self.R_to_WB is None:
+            return p, self.R_WB
+        return p, self.R_WB @ exp_so3(s * log_so3(self.R_WB.T @ self.R_to_WB))
 
     def velocity_xy(self, t: float) -> np.ndarray:
         return MinJerkLine(self.p_from, self.p_to, self.duration).velocity(t)[:2]

@@ -23,6 +23,7 @@ from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingCon
                                       motion_planner, plan_swing)
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
+from roughdog.planning.stance import StanceConfig
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
@@ -47,8 +48,10 @@ class WalkPlanner:
             route = self.route_planner.route_from(course.start[:2])
         self.route = route or Route.straight(course)
         self.route_replans = 0
+        stance = StanceConfig(body_height_m=config.body_height_m, tilt_gain=config.tilt_gain)
         fcfg = dataclasses.replace(FootstepConfig(), d_body_m=config.d_body_m,
-                                   horizon=config.horizon, branching=config.branching)
+                                   horizon=config.horizon, branching=config.branching,
+                                   stance=stance)
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
         self.motion = motion_planner(config.motion_planner)
@@ -60,7 +63,9 @@ class WalkPlanner:
         else:
             self.swing_config = dataclasses.replace(SwingConfig(),
                                                     speed_m_s=config.swing_speed_m_s)
-            self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m)
+            self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m,
+                                                  stance=stance,
+                                                  shift_speed_m_s=config.shift_speed_m_s)
             self.margin_m = config.cog_margin_m
             self.shift_s = config.shift_s
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
@@ -140,8 +145,8 @@ class WalkPlanner:
         if not cog.status.usable:
             return None
         n = cog.n_moves
-        starts = tuple(self.shift_s + sum(sw.duration for sw in swings[:k])
-                       for k in range(n))
+        shift_s = float(cog.knots[2])  # the COG planner may lengthen a long shift
+        starts = tuple(shift_s + sum(sw.duration for sw in swings[:k]) for k in range(n))
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
                         body=CogBody(cog), duration_s=float(cog.knots[-1]))
@@ -172,15 +177,16 @@ class WalkPlanner:
                            duration_s)
 
     def recovery(self, stance_W: np.ndarray, leg: int, lower: Trajectory, p_WB: np.ndarray,
-                 R_WB: np.ndarray, q: np.ndarray) -> StepPlan:
-        """Put `leg` down along `lower` while the COG moves back over the other three feet."""
+                 R_WB: np.ndarray, q: np.ndarray, R_to_WB: np.ndarray | None = None) -> StepPlan:
+        """Put `leg` down along `lower` while the COG moves back over the other three feet
+        and the body turns from `R_WB` to `R_to_WB` (the planned attitude; None: held)."""
         others = [i for i in range(4) if i != leg]
         cog_W = p_WB + R_WB @ cog_B(q, self.params)
         safe = project_into_polygon(cog_W[:2], stance_W[others, :2],
                                     inset_m=self.margin_m)
         p_to = p_WB + np.r_[safe - cog_W[:2], 0.0]
         return StepPlan((leg,), stance_W.copy(), np.asarray(lower.position(lower.duration))[None],
-                        (0.0,), (lower,), ShiftedBody(p_WB, p_to, R_WB, lower.duration),
+                        (0.0,), (lower,), ShiftedBody(p_WB, p_to, R_WB, lower.duration, R_to_WB),
                         lower.duration, kind="recovery")
 
     def close(self) -> None:

@@ -24,6 +24,7 @@ class CogConfig:
     margin_m: float = 0.015  # support triangle inset
     lambda_feas: float = 100.0
     entry_toward_centre: float = 0.5
+    shift_speed_m_s: float = 0.0  # the shift lasts at least distance / this (0: no minimum)
     swing_lift_m: float = 0.03  # arch assumed for a move given without its swing spline
     min_region_m2: float = 1e-6  # a smaller inset support region counts as empty
     workspace_faces: int = 12  # facets per foot point in the QP (all 24 if the solution
@@ -108,7 +109,27 @@ def _foot_on_swing(pb: CogProblem, j: int, t: np.ndarray, lift_m: float) -> np.n
 def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
     """The QP's named data, or None when a support region is empty."""
     n = len(pb.legs)
-    T = np.array((pb.shift_s,) + tuple(pb.swing_s[:n]), dtype=float)
+    # Support triangles: stance feet of each swing (the earlier movers at their targets).
+    halves, stance = [], pb.p_W_feet[:, :2].astype(float).copy()
+    for j, leg in enumerate(pb.legs):
+        others = [int(f) for f in LEGS if f != leg]
+        halves.append(triangle_halfplanes(stance[others], config.margin_m))
+        stance[int(leg)] = pb.p_W_targets[j][:2]
+    double = n == 2 and not pb.legs[0].is_front
+    entry_poly = clip_polygon(np.vstack([h[0] for h in halves[:1 + double]]),
+                              np.concatenate([h[1] for h in halves[:1 + double]]))
+    end_poly = entry_poly if double or n == 1 else clip_polygon(*halves[-1])
+    if min(polygon_area(entry_poly), polygon_area(end_poly)) < config.min_region_m2:
+        return None
+    entry = nearest_in_polygon(pb.p_W_cog_xy, entry_poly)
+    entry += config.entry_toward_centre * (polygon_centroid(entry_poly) - entry)
+    # A longer shift takes longer: a static walk's body must not swing (its inertia moves the
+    # zero-moment point out of the triangle it is balanced in).
+    shift_s = pb.shift_s
+    if config.shift_speed_m_s > 0:
+        dist = float(np.linalg.norm(entry - np.asarray(pb.p_W_cog_xy, dtype=float)))
+        shift_s = max(shift_s, dist / config.shift_speed_m_s)
+    T = np.array((shift_s,) + tuple(pb.swing_s[:n]), dtype=float)
     starts = np.concatenate([[0.0], np.cumsum(T)])  # phase boundaries
     frac = np.concatenate([[0.0, 0.5, 1.0], np.tile([1 / 3, 2 / 3, 1.0], n)])
     knots = starts[np.repeat(np.arange(n + 1), 3)] + frac * T[np.repeat(np.arange(n + 1), 3)]
@@ -127,26 +148,12 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
     s = knots / knots[-1]
     R = rotations(pb.yaw_rad, (1 - s)[:, None] * rp[0] + s[:, None] * rp[1])
     off = (R @ cog_B_home())[:, :2]
-    # Support triangles: stance feet of each swing (the earlier movers at their targets).
-    halves, stance = [], pb.p_W_feet[:, :2].astype(float).copy()
-    for j, leg in enumerate(pb.legs):
-        others = [int(f) for f in LEGS if f != leg]
-        halves.append(triangle_halfplanes(stance[others], config.margin_m))
-        stance[int(leg)] = pb.p_W_targets[j][:2]
-    double = n == 2 and not pb.legs[0].is_front
     tri_n = np.zeros((K, 3 * n, 2))
     tri_beta = np.full((K, 3 * n), -_INF)
     for j, (nj, bj) in enumerate(halves):
         first, last = (2, K - 2) if double or n == 1 else ((2, 5) if j == 0 else (5, K - 2))
         tri_n[:, 3 * j:3 * j + 3] = nj
         tri_beta[first:last + 1, 3 * j:3 * j + 3] = bj
-    entry_poly = clip_polygon(np.vstack([h[0] for h in halves[:1 + double]]),
-                              np.concatenate([h[1] for h in halves[:1 + double]]))
-    end_poly = entry_poly if double or n == 1 else clip_polygon(*halves[-1])
-    if min(polygon_area(entry_poly), polygon_area(end_poly)) < config.min_region_m2:
-        return None
-    entry = nearest_in_polygon(pb.p_W_cog_xy, entry_poly)
-    entry += config.entry_toward_centre * (polygon_centroid(entry_poly) - entry)
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
     z_body = (1 - s) * p0[2] + s * p1[2]
     return CogData(knots, np.asarray(pb.p_W_cog_xy) - off[0], np.asarray(pb.v_W_cog_xy, float),
