@@ -10,6 +10,7 @@ from roughdog.control.support import polygon_margin_m
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.robot.params import LITTLEDOG
+from roughdog.robot.transforms import Rx
 from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain import make_course
 from roughdog import RoughdogError
@@ -72,11 +73,20 @@ def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
     moving = ctrl.plan.legs[k]
     # Pretend the body slid 8 cm away from the swinging foot's side: outside the triangle.
     away = -np.sign(est.p_W_feet[moving, :2] - est.p_WB[:2])
-    slid = dataclasses.replace(est, p_WB=est.p_WB + np.r_[0.08 * away, 0.0])
+    tilted = est.R_WB @ Rx(0.2)  # ... and rolled by 11 degrees
+    slid = dataclasses.replace(est, p_WB=est.p_WB + np.r_[0.08 * away, 0.0], R_WB=tilted)
+    _, R_planned = ctrl.plan.body_pose(ctrl.t_plan)
     before = ctrl.recoveries
     ctrl(slid)
     assert ctrl.recoveries == before + 1
     assert ctrl.plan.kind == "recovery"
+    # The recovery turns the body from where it is back to the planned attitude.
+    _, R_start = ctrl.plan.body_pose(0.0)
+    _, R_mid = ctrl.plan.body_pose(0.5 * ctrl.plan.duration_s)
+    _, R_end = ctrl.plan.body_pose(ctrl.plan.duration_s)
+    np.testing.assert_allclose(R_end, R_planned, atol=1e-9)
+    assert np.linalg.norm(R_start - R_planned) > 0.05
+    np.testing.assert_allclose(R_mid @ R_mid.T, np.eye(3), atol=1e-12)
     without, est2 = _started(WalkConfig(recovery=False), 0.9)
     without(dataclasses.replace(est2, p_WB=est2.p_WB + np.r_[0.08 * away, 0.0]))
     assert without.recoveries == 0
@@ -114,3 +124,54 @@ def test_bad_walk_configs_are_refused():
         WalkConfig(motion_planner="teleport").validate()
     with pytest.raises(RoughdogError, match="alpha"):
         WalkConfig(alpha=2.0).validate()
+
+
+def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
+    """The measured load (N) on each walking foot in the cycle before it lifts."""
+    sim = Simulator(ROCKS, profile="ideal", seed=0)
+    ctrl = WalkController(config, ROCKS)
+    est = sim.estimate()
+    ctrl.reset(est)
+    loads, was = [], None
+    for _ in range(int(t_s / 0.01)):
+        before = est
+        est = sim.cycle(ctrl(est))
+        k, _ = ctrl.plan.swing_at(ctrl.t_plan)
+        moving = ctrl.plan.legs[k] if k is not None and ctrl.plan.kind == "walk" else None
+        if moving is not None and moving != was:
+            loads.append(float(before.f_W_feet[moving, 2]))
+        was = moving
+    return loads
+
+
+def test_a_foot_lifts_once_its_load_is_handed_over():
+    cfg = WalkConfig()
+    handed = np.array(_lift_off_loads(cfg))
+    abrupt = np.array(_lift_off_loads(dataclasses.replace(
+        cfg, unload_s=0.0, liftoff_max_n=0.0, load_gain_m_s_per_n=0.0)))
+    assert len(handed) >= 8 and len(abrupt) >= 8
+    # Each foot lifts carrying less than the limit, unless the wait for it ran out.
+    assert np.mean(handed <= cfg.liftoff_max_n + 0.5) > 0.8
+    assert np.median(handed) < 0.5 * np.median(abrupt)
+
+
+def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
+    ctrl, est = _started(WalkConfig(), 0.2)  # in the first shift, all four feet down
+    assert ctrl.plan.swing_at(ctrl.t_plan)[0] is None
+    f = np.zeros((4, 3))
+    f[[0, 3], 2] = 14.5  # FL and BR carry everything
+    diagonal = dataclasses.replace(est, f_W_feet=f)
+    for _ in range(200):
+        ctrl._balance_loads(diagonal, ctrl.plan, np.ones(4, dtype=bool))
+    cap = ctrl.config.load_level_max_m
+    np.testing.assert_allclose(ctrl._level_m, [-cap, cap, cap, -cap])  # FR, BL down
+    ctrl._balance_loads(diagonal, ctrl.plan, np.array([True, False, True, True]))
+    assert ctrl._level_m[1] == 0.0  # a lifted foot keeps no offset
+
+
+def test_the_body_pose_settings_reach_both_planners():
+    cfg = WalkConfig(body_height_m=0.145, tilt_gain=0.5, shift_speed_m_s=0.07, route="straight")
+    planner = WalkController(cfg, FLAT).planner
+    for stance in (planner.footsteps.config.stance, planner.cog_config.stance):
+        assert (stance.body_height_m, stance.tilt_gain) == (0.145, 0.5)
+    assert planner.cog_config.shift_speed_m_s == 0.07

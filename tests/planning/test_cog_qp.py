@@ -172,3 +172,18 @@ def test_repeat_solves_agree_regardless_of_warm_start():
     plan_cog(_problem(0.12, rng=np.random.default_rng(10)))
     b = plan_cog(_problem(0.05, rng=np.random.default_rng(9)))
     np.testing.assert_allclose(a.spline.x, b.spline.x, atol=5e-4)
+
+
+def test_a_long_shift_is_slowed_to_the_shift_speed():
+    from roughdog.planning.motion.cog_data import cog_data
+
+    pb = _problem(shift_s=0.3)
+    pb = dataclasses.replace(pb, p_W_cog_xy=pb.p_W_cog_xy + np.array([-0.05, 0.03]))
+    fast = cog_data(pb, CogConfig())
+    slow = cog_data(pb, CogConfig(shift_speed_m_s=0.05))
+    assert fast.knots[2] == pytest.approx(0.3)
+    dist = np.linalg.norm(slow.entry_xy + slow.off_xy[2] - pb.p_W_cog_xy)
+    assert slow.knots[2] == pytest.approx(dist / 0.05) and slow.knots[2] > 0.3
+    np.testing.assert_allclose(np.diff(slow.knots)[2:], np.diff(fast.knots)[2:])  # swings
+    plan = plan_cog(pb, config=CogConfig(shift_speed_m_s=0.05))
+    assert plan.status.usable and plan.knots[2] == pytest.approx(slow.knots[2])

@@ -14,6 +14,7 @@ from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
                                          box_offsets, next_leg, separated_best)
 from roughdog.planning.footsteps_async import AsyncFootstepPlanner
+from roughdog.terrain.features import foothold_slope
 from roughdog.planning.route import Route
 from roughdog.planning.stance import body_pose_over, home_feet_W
 from roughdog.robot.kinematics import feet_positions_B
@@ -226,3 +227,29 @@ def test_plan_times():
         out[h] = float(np.median(ts))
     print(f"plan time: horizon 1 {1e3 * out[1]:.2f} ms, horizon 3 {1e3 * out[3]:.1f} ms")
     assert out[1] < 0.01 and out[3] < 0.2  # generous: shared CI machines
+
+
+def test_no_foothold_on_ground_steeper_than_the_limit():
+    c = make_course("rocks", height_m=0.105, seed=2)
+    feet = stance_on(c, (1.0, 0.0))
+    slope = foothold_slope(c, FootstepConfig().slope_radius_m)
+    free = FootstepPlanner(c, Route.straight(c), config=FootstepConfig(max_slope_deg=None))
+    limited = FootstepPlanner(c, Route.straight(c))
+    tan30 = np.tan(np.radians(30.0))
+    for leg in LEGS:
+        every = free.evaluate(feet, leg)
+        kept = limited.evaluate(feet, leg)
+        s = slope[c.nearest_cell(kept.p_W[:, 0], kept.p_W[:, 1])]
+        assert not (kept.feasible & ~every.feasible).any()  # the limit only removes spots
+        if (every.feasible & (s <= tan30)).any():
+            assert (s[kept.feasible] <= tan30).all()
+            assert (kept.feasible == (every.feasible & (s <= tan30))).all()
+        res = limited.plan(feet, leg, horizon=1)
+        assert slope[c.nearest_cell(*res.p_W_target[:2])] <= max(tan30, s[every.feasible].min())
+    # Nothing is that gentle: the gentlest reachable spots are left, not none.
+    strict = FootstepPlanner(c, Route.straight(c), config=FootstepConfig(max_slope_deg=0.01))
+    every = free.evaluate(feet, Leg.FL)
+    kept = strict.evaluate(feet, Leg.FL)
+    s = slope[c.nearest_cell(kept.p_W[:, 0], kept.p_W[:, 1])]
+    assert kept.feasible.any()
+    np.testing.assert_allclose(s[kept.feasible], s[every.feasible].min())

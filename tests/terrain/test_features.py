@@ -7,6 +7,7 @@ import pytest
 
 from roughdog.terrain import make_course
 from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
+                                       compute_foothold_slope, foothold_slope,
                                        compute_feature_maps, feature_maps)
 
 
@@ -85,3 +86,36 @@ def test_full_map_is_fast():
         times.append(time.perf_counter() - t0)
     print(f"feature maps 440x160: median {1e3 * np.median(times):.1f} ms")
     assert np.median(times) < 0.5
+
+
+def test_foothold_slope_is_the_steepest_grid_step_within_the_radius():
+    rng = np.random.default_rng(3)
+    h = rng.uniform(0.0, 0.02, (14, 17))
+    res, radius = 0.005, 0.011
+    got = compute_foothold_slope(h, res, radius)
+    ny, nx = h.shape
+    for j in range(ny):
+        for i in range(nx):
+            worst = 0.0
+            for jj in range(ny):
+                for ii in range(nx):
+                    if ((jj - j) ** 2 + (ii - i) ** 2) * res * res > radius * radius + 1e-12:
+                        continue
+                    for dj, di in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+                        a, b = jj + dj, ii + di
+                        if 0 <= a < ny and 0 <= b < nx:
+                            worst = max(worst, abs(h[a, b] - h[jj, ii]) / res)
+            assert got[j, i] == pytest.approx(worst, abs=1e-12)
+
+
+def test_foothold_slope_of_a_plane_and_a_step():
+    x = np.arange(30) * 0.005
+    plane = np.tile(0.3 * x, (10, 1))  # a 0.3 slope everywhere
+    np.testing.assert_allclose(compute_foothold_slope(plane, 0.005, 0.01), 0.3, atol=1e-12)
+    step = np.where(x >= 0.075, 0.02, 0.0)[None].repeat(10, axis=0)
+    s = compute_foothold_slope(step, 0.005, 0.01)
+    cliff = 0.02 / 0.005
+    assert (s[:, 13:17] == cliff).all()  # within 1 cm of the riser
+    assert (s[:, :11] == 0.0).all() and (s[:, 19:] == 0.0).all()
+    c = make_course("rocks", height_m=0.08, seed=0)
+    assert foothold_slope(c, 0.005) is foothold_slope(c, 0.005)  # cached per map

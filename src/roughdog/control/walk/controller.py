@@ -4,6 +4,13 @@ Each cycle: check stability (COG over the support polygon of the estimated feet)
 by replanning if it has left; take the desired body pose from the plan; stabilise the body by
 blending the stance feet toward T_des^-1 T_cur; place the moving foot by IK from the current
 body pose; solve IK for all legs; handle touchdowns; advance the plan.
+
+Beyond the paper, the load is handed from foot to foot rather than switched: the
+feed-forward takes a foot's share off it before its swing, the swing waits until the foot
+has actually unloaded, on four feet the stance is twisted until each foot carries its share,
+and a foot just down is held from the current body pose while it takes load. Without this
+the stiff, position-controlled stance rests on a diagonal pair on uneven ground, and a lift
+drops the body onto feet that carried nothing.
 """
 
 from __future__ import annotations
