@@ -20,6 +20,8 @@ import numpy as np
 from roughdog.robot.kinematics import leg_constants
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.workspace import leg_workspaces
+from roughdog.terrain.cache import per_map
+from roughdog.terrain.features import disc_footprint
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -59,31 +61,20 @@ class CollisionSpec:
     shin_fractions: tuple[float, ...] = (0.15, 0.375, 0.6)  # along knee -> foot: the capsule
 
 
-_DILATED: dict[tuple[int, float], tuple[HeightMap, np.ndarray]] = {}
+_DILATED: dict = {}
 
 
 def dilated_heights(hm: HeightMap, radius_m: float) -> np.ndarray:
     """The highest terrain within `radius_m` of each cell (a grey dilation), cached per map."""
-    key = (id(hm), radius_m)
-    hit = _DILATED.get(key)
-    if hit is not None and hit[0] is hm:
-        return hit[1]
     from scipy.ndimage import maximum_filter
 
-    k = int(np.ceil(radius_m / hm.resolution))
-    yy, xx = np.mgrid[-k:k + 1, -k:k + 1]
-    disc = (xx * xx + yy * yy) * hm.resolution ** 2 <= radius_m ** 2
-    out = maximum_filter(np.asarray(hm.heights), footprint=disc, mode="nearest")
-    if len(_DILATED) > 8:
-        _DILATED.clear()
-    _DILATED[key] = (hm, out)
-    return out
+    return per_map(_DILATED, hm, radius_m, lambda: maximum_filter(
+        np.asarray(hm.heights), footprint=disc_footprint(radius_m, hm.resolution),
+        mode="nearest"))
 
 
 def _nearest_height(hm: HeightMap, H: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    i = np.clip(np.rint((x - hm.origin[0]) / hm.resolution).astype(int), 0, hm.nx - 1)
-    j = np.clip(np.rint((y - hm.origin[1]) / hm.resolution).astype(int), 0, hm.ny - 1)
-    return H[j, i]
+    return H[hm.nearest_cell(x, y)]
 
 
 class StanceChecker:

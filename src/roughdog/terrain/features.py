@@ -20,6 +20,7 @@ import dataclasses
 import numpy as np
 from scipy import ndimage
 
+from roughdog.terrain.cache import per_map
 from roughdog.terrain.heightmap import HeightMap
 
 WINDOWS_CELLS: tuple[int, ...] = (5, 7, 11, 21)
@@ -98,7 +99,12 @@ def compute_feature_maps(heights: np.ndarray, resolution: float,
     return FeatureMaps(out, float(resolution), np.array(origin, dtype=float))
 
 
-_CACHE_SIZE = 8
+def disc_footprint(radius_m: float, resolution_m: float) -> np.ndarray:
+    """Boolean (2k+1, 2k+1) footprint of the grid cells within `radius_m` of the centre one."""
+    r = radius_m / resolution_m
+    k = int(np.ceil(r))
+    u = np.arange(-k, k + 1)
+    return (u[:, None] ** 2 + u[None, :] ** 2) <= r * r + 1e-9
 
 
 def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: float) -> np.ndarray:
@@ -116,43 +122,28 @@ def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: flo
     step[:, 1:] = np.maximum(step[:, 1:], dx)
     step[:-1] = np.maximum(step[:-1], dy)
     step[1:] = np.maximum(step[1:], dy)
-    r = int(np.ceil(radius_m / resolution))
-    u = np.arange(-r, r + 1)
-    disc = (u[:, None] ** 2 + u[None, :] ** 2) <= (radius_m / resolution) ** 2 + 1e-9
+    disc = disc_footprint(radius_m, resolution)
     return ndimage.maximum_filter(step, footprint=disc, mode="nearest") / resolution
 
 
-_SLOPE_CACHE: dict[tuple[int, float], tuple[HeightMap, np.ndarray]] = {}
+_SLOPES: dict = {}
+_FEATURES: dict = {}
 
 
 def foothold_slope(hm: HeightMap, radius_m: float) -> np.ndarray:
     """The cached `compute_foothold_slope` of a (frozen) height map (read-only)."""
-    key = (id(hm), float(radius_m))
-    hit = _SLOPE_CACHE.get(key)
-    if hit is not None and hit[0] is hm:
-        return hit[1]
-    out = compute_foothold_slope(hm.heights, hm.resolution, radius_m)
-    out.setflags(write=False)
-    if len(_SLOPE_CACHE) >= _CACHE_SIZE:
-        _SLOPE_CACHE.pop(next(iter(_SLOPE_CACHE)))
-    _SLOPE_CACHE[key] = (hm, out)
-    return out
-
-
-_CACHE: dict[int, tuple[HeightMap, FeatureMaps]] = {}
+    def compute() -> np.ndarray:
+        out = compute_foothold_slope(hm.heights, hm.resolution, radius_m)
+        out.setflags(write=False)
+        return out
+    return per_map(_SLOPES, hm, float(radius_m), compute)
 
 
 def feature_maps(hm: HeightMap) -> FeatureMaps:
     """The cached `FeatureMaps` of a (frozen) height map, computed on first use."""
-    hit = _CACHE.get(id(hm))
-    if hit is not None and hit[0] is hm:
-        return hit[1]
-    fm = compute_feature_maps(hm.heights, hm.resolution, hm.origin)
-    if len(_CACHE) >= _CACHE_SIZE:
-        _CACHE.pop(next(iter(_CACHE)))  # oldest first
-    _CACHE[id(hm)] = (hm, fm)
-    return fm
+    return per_map(_FEATURES, hm, None,
+                   lambda: compute_feature_maps(hm.heights, hm.resolution, hm.origin))
 
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
-           "compute_foothold_slope", "feature_maps", "foothold_slope"]
+           "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope"]
