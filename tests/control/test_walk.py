@@ -161,11 +161,13 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     f = np.zeros((4, 3))
     f[[0, 3], 2] = 14.5  # FL and BR carry everything
     diagonal = dataclasses.replace(est, f_W_feet=f)
+    four = np.ones(4, dtype=bool)
     for _ in range(200):
-        ctrl._balance_loads(diagonal, ctrl.plan, np.ones(4, dtype=bool))
+        ctrl._balance_loads(diagonal, ctrl.plan, four, ctrl._load_weights(ctrl.plan, four))
     cap = ctrl.config.load_level_max_m
     np.testing.assert_allclose(ctrl._level_m, [-cap, cap, cap, -cap])  # FR, BL down
-    ctrl._balance_loads(diagonal, ctrl.plan, np.array([True, False, True, True]))
+    three = np.array([True, False, True, True])
+    ctrl._balance_loads(diagonal, ctrl.plan, three, ctrl._load_weights(ctrl.plan, three))
     assert ctrl._level_m[1] == 0.0  # a lifted foot keeps no offset
 
 

@@ -122,8 +122,9 @@ class WalkController:
             stance[moving] = False
 
         self._press_unloaded_feet(est, stance)
+        load_w = self._load_weights(plan, stance)
         if cfg.load_gain_m_s_per_n > 0:
-            self._balance_loads(est, plan, stance)
+            self._balance_loads(est, plan, stance, load_w)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
@@ -170,8 +171,7 @@ class WalkController:
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
         if cfg.feedforward:
-            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B),
-                                     self._load_weights(plan, stance),
+            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), load_w,
                                      p_des + R_des @ cog_B(q, self.params), self.params)
         self._q_prev = q
         self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
@@ -195,7 +195,8 @@ class WalkController:
                     break  # only the next swing's foot
         return np.clip(w, 0.05, 1.0) * stance
 
-    def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray) -> None:
+    def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray,
+                       load_w: np.ndarray) -> None:
         """On four feet, twist the stance (one diagonal pair down, the other up) until the
         feet carry their planned shares of the weight. Statics fix every other part of
         the load distribution; this one is set by millimetres of height-map and servo
@@ -208,8 +209,7 @@ class WalkController:
         p_des, R_des = plan.body_pose(self.t_plan)
         cog_xy = (p_des + R_des @ cog_B(self._q_prev, self.params))[:2]
         weight = self.params.total_mass_kg * GRAVITY_M_S2
-        share = vertical_force_shares(self.stance_W[:, :2], self._load_weights(plan, stance),
-                                      cog_xy, weight)
+        share = vertical_force_shares(self.stance_W[:, :2], load_w, cog_xy, weight)
         twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
         self._level_m = np.clip(self._level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S
                                 * twist * _TWIST, -cfg.load_level_max_m, cfg.load_level_max_m)
@@ -232,19 +232,22 @@ class WalkController:
         z = float(self.course.height(x, y)) + self.params.foot_radius_m - self.config.preload_m
         return np.array([x, y, min(z, float(p_W_foot[2]))])
 
-    def _unsupported(self, est: StateEstimate, plan: StepPlan) -> list[int]:
-        """Before a swing starts: the other feet that are not on the ground."""
+    def _starting_swing(self, plan: StepPlan) -> int | None:
+        """The leg whose swing starts with the next cycle, if one does."""
         k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
-        if k is None or tau >= CONTROL_DT_S - 1e-9:
-            return []
-        return [i for i in range(4) if i != plan.legs[k] and not est.contact[i]]
+        return None if k is None or tau >= CONTROL_DT_S - 1e-9 else plan.legs[k]
 
-    def _still_loaded(self, est: StateEstimate, plan: StepPlan) -> bool:
+    def _unsupported(self, est: StateEstimate, lifting: int | None) -> list[int]:
+        """Before a swing starts: the other feet that are not on the ground."""
+        if lifting is None:
+            return []
+        return [i for i in range(4) if i != lifting and not est.contact[i]]
+
+    def _still_loaded(self, est: StateEstimate, lifting: int | None) -> bool:
         """Before a swing starts: its foot still carries weight the others have not taken."""
-        k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
-        if k is None or tau >= CONTROL_DT_S - 1e-9 or self.config.liftoff_max_n <= 0:
+        if lifting is None or self.config.liftoff_max_n <= 0:
             return False
-        return float(est.f_W_feet[plan.legs[k], 2]) > self.config.liftoff_max_n
+        return float(est.f_W_feet[lifting, 2]) > self.config.liftoff_max_n
 
     def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
                  moving: int | None) -> None:
@@ -262,14 +265,15 @@ class WalkController:
                     self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
                     return  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
-        missing = self._unsupported(est, plan)
+        lifting = self._starting_swing(plan)
+        missing = self._unsupported(est, lifting)
         if missing:
             self._wait_s += dt
             if self._wait_s < cfg.max_wait_s:
                 return  # hold the plan clock: a supporting foot is not down yet
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
             return
-        if self._still_loaded(est, plan) and self._wait_s < cfg.max_wait_s:
+        if self._still_loaded(est, lifting) and self._wait_s < cfg.max_wait_s:
             self._wait_s += dt
             return  # hold the plan clock until the load has moved off the foot to lift
         self._wait_s = 0.0
