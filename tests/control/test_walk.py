@@ -99,6 +99,7 @@ def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
                       "no_clf": WalkConfig(foot_feedback=False),
                       "none": WalkConfig(stabilization=False, foot_feedback=False)}.items():
         ctrl, est = _started(cfg, 0.9)
+        ctrl._pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
         base = ctrl._tick(ctrl._filtered(est), check_stability=False).q_des
         ctrl2, est2 = _started(cfg, 0.9)
         est2 = pushed(est2)
@@ -177,3 +178,30 @@ def test_the_body_pose_settings_reach_both_planners():
     for stance in (planner.footsteps.config.stance, planner.cog_config.stance):
         assert (stance.body_height_m, stance.tilt_gain) == (0.145, 0.5)
     assert planner.cog_config.shift_speed_m_s == 0.07
+
+
+def _held_errors(config: WalkConfig, t_s: float) -> np.ndarray:
+    """How far each touching stance foot is from where the controller holds it, each cycle."""
+    sim = Simulator(FLAT, profile="ideal", seed=0)
+    ctrl = WalkController(config, FLAT)
+    est = sim.estimate()
+    ctrl.reset(est)
+    errors = []
+    for _ in range(int(t_s / 0.01)):
+        est = sim.cycle(ctrl(est))
+        k, _ = ctrl.plan.swing_at(ctrl.t_plan)
+        moving = ctrl.plan.legs[k] if k is not None else None
+        feet = sim.physics.foot_positions_W()
+        for leg in range(4):
+            if leg != moving and est.contact[leg]:
+                errors.append(np.linalg.norm((feet[leg] - ctrl.stance_W[leg])[:2]))
+    return np.array(errors)
+
+
+def test_held_stance_feet_roll_with_their_balls():
+    """A ball foot rolls as its lower leg turns; held where it came down, the controller's
+    foothold is soon a centimetre off the real one."""
+    rolling = _held_errors(WalkConfig(), 6.0)
+    fixed = _held_errors(WalkConfig(rolling_feet=False), 6.0)
+    assert np.percentile(fixed, 95) > 0.007
+    assert np.percentile(rolling, 95) < 0.6 * np.percentile(fixed, 95)

@@ -149,7 +149,8 @@ def test_no_feasible_is_a_status():
 
 def test_reach_from_start_is_stricter():
     c = make_course("rocks", height_m=0.108, seed=0)
-    exact = dataclasses.replace(FootstepConfig(), relax_collision=False)
+    # No fallbacks (to colliding or to the gentlest spots): they pick within what is left.
+    exact = dataclasses.replace(FootstepConfig(), relax_collision=False, max_slope_deg=None)
     loose = FootstepPlanner(c, Route.straight(c), config=exact)
     strict = FootstepPlanner(c, Route.straight(c),
                              config=dataclasses.replace(exact, reach_from_start=True))

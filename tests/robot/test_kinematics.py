@@ -19,6 +19,7 @@ from roughdog.robot.kinematics import (
     foot_position_B,
     leg_constants,
     leg_ik_B,
+    lower_leg_rotations_B,
 )
 from roughdog.robot.params import LITTLEDOG as P
 
@@ -102,6 +103,20 @@ def test_fk_matches_mujoco_sites_and_cog_matches_subtree_com():
         np.testing.assert_allclose(feet_positions_W(p_WB, R_WB, q), feet_mj, atol=1e-6)
         np.testing.assert_allclose(cog_W(p_WB, R_WB, q), com_mj, atol=1e-9)
     assert abs(float(model.body_subtreemass[model.body("base").id]) - P.total_mass_kg) < 1e-12
+
+
+def test_lower_leg_orientation_matches_mujoco_bodies():
+    model = build_test_model()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(4)
+    for q in _random_q(rng, 20):
+        data.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+        data.qpos[7:] = q.ravel()
+        mujoco.mj_kinematics(model, data)
+        R = lower_leg_rotations_B(q)
+        for leg in LEGS:
+            R_mj = data.body(f"{leg.name}_lower").xmat.reshape(3, 3)
+            np.testing.assert_allclose(R[int(leg)], R_mj, atol=1e-12)
 
 
 def _branch_samples(rng, n):

@@ -158,3 +158,24 @@ def test_push_profile_moves_the_robot():
 def test_unknown_profile_fails_listing_the_known():
     with pytest.raises(RoughdogError, match="ideal, hw"):
         get_profile("bumpy")
+
+
+def test_servo_law_damps_the_velocity_error_when_a_desired_velocity_is_sent():
+    """k (q_des - q) + b (qd_des - qd) + tau_ff, the SDK's PD law, within the torque limits."""
+    import mujoco
+
+    ph = Simulator(FLAT).physics
+    rng = np.random.default_rng(3)
+    qd = rng.uniform(-1.0, 1.0, (4, 3))
+    ph.data.qvel[ph.qvel_adr] = qd
+    q = ph.data.qpos[ph.qpos_adr].copy()
+    q_des = q + rng.uniform(-0.02, 0.02, (4, 3))
+    qd_des = rng.uniform(-1.0, 1.0, (4, 3))
+    tau_ff = rng.uniform(-0.1, 0.1, (4, 3))
+    kp, kd = np.array(LITTLEDOG.kp_nm_per_rad), np.array(LITTLEDOG.kd_nm_s_per_rad)
+    for sent, expected_damping in ((None, -kd * qd), (qd_des, kd * (qd_des - qd))):
+        ph.set_setpoints(q_des, tau_ff, sent)
+        mujoco.mj_forward(ph.model, ph.data)
+        applied = ph.data.actuator_force[ph.pd_adr] + ph.data.actuator_force[ph.ff_adr]
+        np.testing.assert_allclose(applied, kp * (q_des - q) + expected_damping + tau_ff,
+                                   atol=1e-9)

@@ -20,7 +20,7 @@ from roughdog.robot.transforms import Rz
 
 @dataclasses.dataclass(frozen=True)
 class StanceConfig:
-    body_height_m: float = 0.135  # body origin above the mean foot centre
+    body_height_m: float = 0.12  # body origin above the mean foot centre
     tilt_gain: float = 1.0  # body roll/pitch follow this fraction of the feet plane tilt
     max_tilt_rad: float = 0.35  # ... up to this
 

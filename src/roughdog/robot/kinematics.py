@@ -130,6 +130,20 @@ def feet_positions_W(p_WB: np.ndarray, R_WB: np.ndarray, q: np.ndarray,
     return feet_positions_B(q, params) @ np.asarray(R_WB).T + p_WB
 
 
+def lower_leg_rotations_B(q: np.ndarray) -> np.ndarray:
+    """Orientations (4, 3, 3) of the lower legs (and so of the ball feet) in B: Rx(q0) Ry(q1 + q2).
+
+    A stance foot rolls: its centre moves by r (dphi x n) as its lower leg turns by dphi."""
+    q = np.asarray(q, dtype=float)
+    a, b = q[:, 0], q[:, 1] + q[:, 2]
+    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+    R = np.empty((len(q), 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 0, 2] = cb, 0.0, sb
+    R[:, 1, 0], R[:, 1, 1], R[:, 1, 2] = sa * sb, ca, -sa * cb
+    R[:, 2, 0], R[:, 2, 1], R[:, 2, 2] = -ca * sb, sa, ca * cb
+    return R
+
+
 def _jac_rows(q: np.ndarray, c: LegConstants, sl) -> np.ndarray:
     s0, c0, ux, uz, lx, lz = _fk_parts(q, c, sl)
     wx, wz, dy = ux + lx, uz + lz, c.dy[sl]
@@ -257,6 +271,7 @@ __all__ = [
     "feet_ik_W",
     "feet_jacobians_B",
     "feet_positions_B",
+    "lower_leg_rotations_B",
     "feet_positions_W",
     "foot_jacobian_B",
     "foot_position_B",

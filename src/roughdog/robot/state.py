@@ -37,7 +37,10 @@ class StateEstimate:
 
 @dataclasses.dataclass(frozen=True)
 class JointCommand:
-    """Set-points for the on-board PD servos; they hold until the next command."""
+    """Set-points for the on-board PD servos; they hold until the next command.
+
+    The servo law is the SDK's: k (q_des - q) + b (qd_des - qd) + tau_ff."""
 
     q_des: np.ndarray  # (4, 3) rad
     tau_ff: np.ndarray | None = None  # (4, 3) Nm feed-forward torque, added to the PD torque
+    qd_des: np.ndarray | None = None  # (4, 3) rad/s desired joint velocities (None: zero)

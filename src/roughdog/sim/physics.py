@@ -27,6 +27,7 @@ class Physics:
         self.qvel_adr = np.array([[model.jnt_dofadr[jid(n)] for n in row] for row in names])
         self.pd_adr = np.array([[aid(f"{n}_pd") for n in row] for row in names])
         self.ff_adr = np.array([[aid(f"{n}_ff") for n in row] for row in names])
+        self._kv = -self.model.actuator_biasprm[self.pd_adr, 2]  # (4, 3) the servos' damping
         self.foot_geoms = np.array([gid(f"{leg.name}_foot") for leg in LEGS])
         self.trunk_geom = gid("trunk_geom")
         self.terrain_geom = gid("terrain")
@@ -56,9 +57,16 @@ class Physics:
         self.forward()
 
     # ----- commands -----
-    def set_setpoints(self, q_des: np.ndarray, tau_ff: np.ndarray | None = None) -> None:
+    def set_setpoints(self, q_des: np.ndarray, tau_ff: np.ndarray | None = None,
+                      qd_des: np.ndarray | None = None) -> None:
+        """The PD servos' set-points. MuJoCo's position actuator damps the joint velocity
+        itself; a desired velocity enters as b qd_des on the feed-forward actuator, which makes
+        the law b (qd_des - qd)."""
         self.data.ctrl[self.pd_adr] = q_des
-        self.data.ctrl[self.ff_adr] = 0.0 if tau_ff is None else tau_ff
+        ff = np.zeros(self.ff_adr.shape) if tau_ff is None else np.asarray(tau_ff, dtype=float)
+        if qd_des is not None:
+            ff = ff + self._kv * np.asarray(qd_des, dtype=float)
+        self.data.ctrl[self.ff_adr] = ff
 
     def set_foot_friction(self, mu: np.ndarray) -> None:
         """Sliding friction of each foot geom (4,); the terrain's is zero, so the foot's rules."""

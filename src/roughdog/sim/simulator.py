@@ -122,7 +122,7 @@ class Simulator:
         if len(self._pending) > self.profile.latency_cycles:
             self._last_command = self._pending.popleft()
         cmd = self._last_command
-        self.physics.set_setpoints(cmd.q_des, cmd.tau_ff)
+        self.physics.set_setpoints(cmd.q_des, cmd.tau_ff, cmd.qd_des)
         self.physics.push_body(self._push_force(self.physics.time_s))
         self.physics.step(PHYSICS_STEPS_PER_CONTROL)
         self._update_friction()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from roughdog.planning.stance import StanceConfig
+
 MOTION_PLANNERS = ("cso", "box")
 ROUTES = ("value", "straight")
 
@@ -20,6 +22,10 @@ class WalkConfig:
     pose_filter_s: float = 0.03  # low-pass time constant of the body pose used for feedback
     motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
     feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
+    velocity_setpoints: bool = False  # send the plan's joint velocities with the angles, so
+    # the servos damp the velocity error rather than the velocity: without them a foot lags its
+    # swing by kd/kp = 43 ms (about 1 cm at touchdown). Off by default: on the development
+    # boards the walk fell more often with them
     # Route: "value": greedy descent on the value function of the body cost map (paper
     # sec. 3.1), descended anew when the feet's centre drifts `route_replan_m` off it;
     # "straight": the line from start to goal.
@@ -32,8 +38,8 @@ class WalkConfig:
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
-    body_height_m: float = 0.135
-    tilt_gain: float = 1.0
+    body_height_m: float = StanceConfig.body_height_m
+    tilt_gain: float = StanceConfig.tilt_gain
     # Timing.
     shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
     shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
@@ -51,6 +57,8 @@ class WalkConfig:
     # share is lowered (the other raised) at this rate per newton (0: off)
     load_level_max_m: float = 0.01  # ... by at most this much
     preload_m: float = 0.002  # stance feet are held this far into the ground
+    rolling_feet: bool = True  # a stance foot's held position follows its ball rolling as its
+    # lower leg turns (about 1 cm over a stance); False: held where it came down
     liftoff_max_n: float = 3.0  # a swing waits (up to max_wait_s) for its foot's load to
     # fall below this (0: lifts on time)
     max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down

@@ -27,14 +27,16 @@ from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
-from roughdog.robot.kinematics import feet_ik_B
+from roughdog.robot.kinematics import feet_ik_B, feet_jacobians_B, lower_leg_rotations_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
-from roughdog.robot.transforms import inverse_transform_points, transform_points
+from roughdog.robot.transforms import inverse_transform_points, log_so3, transform_points
 from roughdog.terrain import HeightMap
 
 
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
+_DLS_DAMPING_M2 = 1e-4  # (1 cm)^2: damped least squares for the joint velocities
+_QD_MAX_RAD_S = 10.0
 
 
 class WalkController:
@@ -72,8 +74,10 @@ class WalkController:
         self._level_m = np.zeros(4)  # load balancing: each foot this far below its foothold
         self._settle_s = np.zeros(4)  # time left of each foot's hand-over after touchdown
         self._wait_s = 0.0
+        self._held = False  # the plan clock stood still last cycle
         self._down_ticks = 0
         self._touched = set()
+        self._roll_from: list[tuple[np.ndarray, np.ndarray] | None] = [None] * 4
         self._pose_filter = PoseFilter(self.config.pose_filter_s)
         self._pose_filter.reset(estimate.p_WB, estimate.R_WB)
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
@@ -121,6 +125,8 @@ class WalkController:
         if moving is not None:
             stance[moving] = False
 
+        if cfg.rolling_feet:
+            self._roll_stance_feet(est, stance)
         self._press_unloaded_feet(est, stance)
         load_w = self._load_weights(plan, stance)
         if cfg.load_gain_m_s_per_n > 0:
@@ -158,9 +164,11 @@ class WalkController:
             feet_B[stance] = w * held[stance] + (1.0 - w) * feet_B[stance]
 
         # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
+        v_W_feet = np.zeros((4, 3))  # planned foot velocities
         if moving is not None:
             swing = plan.swings[k]
             p_swing = np.asarray(swing.position(tau), dtype=float)
+            v_W_feet[moving] = swing.velocity(tau) if self._late_drop_m == 0 else 0.0
             if self._late_drop_m > 0:
                 p_swing = p_swing - np.array([0.0, 0.0, self._late_drop_m])
             pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
@@ -169,6 +177,9 @@ class WalkController:
             self._err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
+        qd = None
+        if cfg.velocity_setpoints and not self._held:
+            qd = self._joint_velocities(q, R_des, v_W_feet, plan.body.velocity_xy(self.t_plan))
         tau_ff = None
         if cfg.feedforward:
             tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), load_w,
@@ -178,7 +189,42 @@ class WalkController:
 
         # 5. Touchdowns, then advance the plan clock.
         self._advance(est, plan, k, tau, moving)
-        return JointCommand(q_des=q, tau_ff=tau_ff)
+        return JointCommand(q_des=q, tau_ff=tau_ff, qd_des=qd)
+
+    def _joint_velocities(self, q: np.ndarray, R_WB: np.ndarray, v_W_feet: np.ndarray,
+                          v_W_body_xy: np.ndarray) -> np.ndarray:
+        """Joint velocities (4, 3) that move the feet at their planned world velocities while
+        the body moves at its planned one (its turning neglected): a damped least-squares
+        solve per leg, so a leg near full stretch asks for no wild speeds."""
+        v_B = (v_W_feet - np.r_[np.asarray(v_W_body_xy, dtype=float)[:2], 0.0]) @ R_WB
+        J = feet_jacobians_B(q, self.params)
+        JJt = J @ J.transpose(0, 2, 1) + _DLS_DAMPING_M2 * np.eye(3)
+        qd = (J.transpose(0, 2, 1) @ np.linalg.solve(JJt, v_B[..., None]))[..., 0]
+        return np.clip(qd, -_QD_MAX_RAD_S, _QD_MAX_RAD_S)
+
+    def _roll_stance_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
+        """Move each stance foot's held position as its ball rolls: the centre of a ball that
+        rolls without slipping moves by r (dphi x n) when it turns by dphi. Over a stance the
+        lower leg turns by up to a radian, and a centre held where it came down would be out
+        by a centimetre, which the servos fight and the support triangle misplaces."""
+        R_W_lower = est.R_WB @ lower_leg_rotations_B(est.q)
+        for leg in range(4):
+            ref = self._roll_from[leg]
+            if not stance[leg] or not est.contact[leg]:
+                if not stance[leg]:
+                    self._roll_from[leg] = None
+                continue
+            if ref is None:
+                self._roll_from[leg] = (self.stance_W[leg].copy(), R_W_lower[leg])
+                continue
+            p0, R0 = ref
+            n = self.course.normal(float(p0[0]), float(p0[1]))
+            dphi = log_so3(R_W_lower[leg] @ R0.T)
+            self.stance_W[leg] = p0 + self.params.foot_radius_m * np.cross(dphi, n)
+
+    def _restart_rolling(self, leg: int) -> None:
+        """The held position of `leg` was set anew: roll on from there."""
+        self._roll_from[leg] = None
 
     def _load_weights(self, plan: StepPlan, stance: np.ndarray) -> np.ndarray:
         """Per-foot weights of the feed-forward's load shares: a foot about to lift hands its
@@ -221,6 +267,7 @@ class WalkController:
             if est.contact[leg]:
                 if self._press_m[leg] > 0:  # found the ground again: stand where it is
                     self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
+                    self._restart_rolling(leg)
                     self._press_m[leg] = 0.0
             else:
                 self._press_m[leg] = min(self._press_m[leg] + cfg.late_touchdown_speed_m_s
@@ -253,6 +300,7 @@ class WalkController:
                  moving: int | None) -> None:
         cfg = self.config
         dt = CONTROL_DT_S
+        self._held = True  # until the clock moves on below
         if moving is not None:
             swing = plan.swings[k]
             force = float(est.f_W_feet[moving, 2])
@@ -277,6 +325,7 @@ class WalkController:
             self._wait_s += dt
             return  # hold the plan clock until the load has moved off the foot to lift
         self._wait_s = 0.0
+        self._held = False
         self.t_plan += dt
         if self.t_plan >= plan.duration_s - 1e-9:
             for leg in plan.legs:  # any foot not yet down is taken as planned
@@ -292,6 +341,7 @@ class WalkController:
             self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
         elif leg in self.plan.legs:  # never touched: take the plan's foothold
             self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
+        self._restart_rolling(leg)
         self.touchdowns_W.append(self.stance_W[leg].copy())
         self._settle_s[leg] = self.config.settle_s
         if self.plan.kind in ("walk", "repair"):
@@ -330,6 +380,7 @@ class WalkController:
         self.events.append((est.t_s, "recovery"))
         if moving is None:  # all feet down already: replan the same steps from here
             self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
+            self._roll_from = [None] * 4
             self.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
             return
         plan = self.plan
