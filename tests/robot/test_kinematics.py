@@ -241,3 +241,15 @@ def test_so3_exp_and_log_are_inverse_and_match_rodrigues_by_scipy():
         R = exp_so3(r)
         np.testing.assert_allclose(R, Rotation.from_rotvec(r).as_matrix(), atol=1e-12)
         np.testing.assert_allclose(log_so3(R), r, atol=1e-9)
+
+
+def test_batched_so3_log_matches_scipy_including_the_identity():
+    from scipy.spatial.transform import Rotation
+
+    from roughdog.robot.transforms import log_so3_batch
+
+    rng = np.random.default_rng(5)
+    axes = rng.normal(size=(40, 3))
+    r = axes / np.linalg.norm(axes, axis=1, keepdims=True) * rng.uniform(0.0, 3.0, (40, 1))
+    r[0] = 0.0
+    np.testing.assert_allclose(log_so3_batch(Rotation.from_rotvec(r).as_matrix()), r, atol=1e-9)

@@ -131,3 +131,16 @@ def log_so3(R: np.ndarray) -> np.ndarray:
     if angle < 1e-9:
         return 0.5 * w
     return angle / (2.0 * np.sin(angle)) * w
+
+
+def log_so3_batch(R: np.ndarray) -> np.ndarray:
+    """Rotation vectors (n, 3) of rotation matrices (n, 3, 3) (angles below pi)."""
+    R = np.asarray(R, dtype=float)
+    w = 0.5 * np.column_stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0],
+                               R[:, 1, 0] - R[:, 0, 1]])  # sin(angle) * axis
+    s = np.sqrt((w * w).sum(axis=1))
+    angle = np.arctan2(s, 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0))
+    scale = np.ones_like(s)
+    big = s > 1e-12
+    scale[big] = angle[big] / s[big]
+    return scale[:, None] * w

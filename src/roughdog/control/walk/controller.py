@@ -30,7 +30,7 @@ from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, feet_jacobians_B, lower_leg_rotations_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
-from roughdog.robot.transforms import inverse_transform_points, log_so3, transform_points
+from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
 from roughdog.terrain import HeightMap
 
 
@@ -77,7 +77,9 @@ class WalkController:
         self._held = False  # the plan clock stood still last cycle
         self._down_ticks = 0
         self._touched = set()
-        self._roll_from: list[tuple[np.ndarray, np.ndarray] | None] = [None] * 4
+        self._roll_on = np.zeros(4, dtype=bool)  # rolling from the reference below
+        self._roll_p0, self._roll_n = np.zeros((4, 3)), np.zeros((4, 3))
+        self._roll_R0 = np.zeros((4, 3, 3))
         self._pose_filter = PoseFilter(self.config.pose_filter_s)
         self._pose_filter.reset(estimate.p_WB, estimate.R_WB)
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
@@ -207,24 +209,30 @@ class WalkController:
         rolls without slipping moves by r (dphi x n) when it turns by dphi. Over a stance the
         lower leg turns by up to a radian, and a centre held where it came down would be out
         by a centimetre, which the servos fight and the support triangle misplaces."""
+        self._roll_on &= stance
+        start = stance & est.contact & ~self._roll_on
+        rolling = self._roll_on & est.contact
+        if not (start.any() or rolling.any()):
+            return
         R_W_lower = est.R_WB @ lower_leg_rotations_B(est.q)
-        for leg in range(4):
-            ref = self._roll_from[leg]
-            if not stance[leg] or not est.contact[leg]:
-                if not stance[leg]:
-                    self._roll_from[leg] = None
-                continue
-            if ref is None:
-                self._roll_from[leg] = (self.stance_W[leg].copy(), R_W_lower[leg])
-                continue
-            p0, R0 = ref
-            n = self.course.normal(float(p0[0]), float(p0[1]))
-            dphi = log_so3(R_W_lower[leg] @ R0.T)
-            self.stance_W[leg] = p0 + self.params.foot_radius_m * np.cross(dphi, n)
+        if start.any():  # the first cycle on the ground: roll on from here
+            self._roll_p0[start] = self.stance_W[start]
+            self._roll_R0[start] = R_W_lower[start]
+            self._roll_n[start] = self.course.normal(self.stance_W[start, 0],
+                                                     self.stance_W[start, 1])
+            self._roll_on |= start
+        if rolling.any():
+            M = R_W_lower[rolling] @ self._roll_R0[rolling].transpose(0, 2, 1)
+            dphi = log_so3_batch(M)
+            n = self._roll_n[rolling]
+            r_x_n = np.column_stack([dphi[:, 1] * n[:, 2] - dphi[:, 2] * n[:, 1],
+                                     dphi[:, 2] * n[:, 0] - dphi[:, 0] * n[:, 2],
+                                     dphi[:, 0] * n[:, 1] - dphi[:, 1] * n[:, 0]])
+            self.stance_W[rolling] = self._roll_p0[rolling] + self.params.foot_radius_m * r_x_n
 
-    def _restart_rolling(self, leg: int) -> None:
+    def _restart_rolling(self, leg: int | slice) -> None:
         """The held position of `leg` was set anew: roll on from there."""
-        self._roll_from[leg] = None
+        self._roll_on[leg] = False
 
     def _load_weights(self, plan: StepPlan, stance: np.ndarray) -> np.ndarray:
         """Per-foot weights of the feed-forward's load shares: a foot about to lift hands its
@@ -380,7 +388,7 @@ class WalkController:
         self.events.append((est.t_s, "recovery"))
         if moving is None:  # all feet down already: replan the same steps from here
             self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
-            self._roll_from = [None] * 4
+            self._restart_rolling(slice(None))
             self.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
             return
         plan = self.plan
