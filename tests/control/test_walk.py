@@ -205,3 +205,23 @@ def test_held_stance_feet_roll_with_their_balls():
     fixed = _held_errors(WalkConfig(rolling_feet=False), 6.0)
     assert np.percentile(fixed, 95) > 0.007
     assert np.percentile(rolling, 95) < 0.6 * np.percentile(fixed, 95)
+
+
+def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
+    from roughdog.robot.kinematics import feet_jacobians_B
+
+    ctrl, est = _started(WalkConfig(velocity_setpoints=True), 0.9)
+    plan, t = ctrl.plan, ctrl.t_plan
+    k, tau = plan.swing_at(t)
+    assert k is not None, "expected to be in a swing"
+    cmd = ctrl(est)
+    assert cmd.qd_des is not None
+    _, R_des = plan.body_pose(t)
+    v_body = np.r_[plan.body.velocity_xy(t), 0.0]
+    v_rel_B = np.tile(-v_body, (4, 1))
+    v_rel_B[plan.legs[k]] += plan.swings[k].velocity(tau)
+    v_rel_B = v_rel_B @ R_des
+    J = feet_jacobians_B(cmd.q_des)
+    np.testing.assert_allclose(np.einsum("lij,lj->li", J, cmd.qd_des), v_rel_B,
+                               atol=0.05 * np.abs(v_rel_B).max())
+    assert np.abs(v_rel_B[plan.legs[k]]).max() > 0.05  # a swing under way, not a standstill
