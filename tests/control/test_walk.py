@@ -113,11 +113,14 @@ def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
 
 
 def test_same_seed_same_walk():
-    def run(seed):
-        sim = Simulator(ROCKS, profile="hw", seed=seed)
-        r = sim.run(WalkController(WalkConfig(), ROCKS), time_limit_s=4.0)
-        return r.qpos
-    np.testing.assert_array_equal(run(2), run(2))
+    """Whatever ran before in the process (solvers stay warm between runs) and however the
+    background search is timed."""
+    def run(course, seed, t_s=8.0):
+        sim = Simulator(course, profile="hw", seed=seed)
+        return sim.run(WalkController(WalkConfig(), course), time_limit_s=t_s).qpos
+    first = run(ROCKS, 2)
+    run(FLAT, 5, 6.0)
+    np.testing.assert_array_equal(run(ROCKS, 2), first)
 
 
 def test_bad_walk_configs_are_refused():

@@ -82,6 +82,7 @@ class WalkController:
         self._roll_R0 = np.zeros((4, 3, 3))
         self._pose_filter = PoseFilter(self.config.pose_filter_s)
         self._pose_filter.reset(estimate.p_WB, estimate.R_WB)
+        self.planner.reset()
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
         self.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
 

@@ -21,6 +21,7 @@ from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
                                       motion_planner, plan_swing)
+from roughdog.planning.motion.qp import reset_warm_starts
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
 from roughdog.planning.stance import StanceConfig
@@ -71,6 +72,26 @@ class WalkPlanner:
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
         self.plan_times_s: list[float] = []
+        self._route0 = self.route
+
+    def reset(self) -> None:
+        """Back to a new planner's state, solvers included: a run depends on its course,
+        configuration and seed only, not on what ran before it in the process."""
+        self._settle()
+        self._pending = None
+        self.route = self.footsteps.route = self._route0
+        self.route_replans = 0
+        self.plan_times_s = []
+        reset_warm_starts()
+
+    def _settle(self) -> None:
+        """Let a background search finish before the foreground plans: both use the route and
+        the footstep planner's scratch state, and a run must not depend on thread timing."""
+        if self._pending is not None:
+            feet, legs, future = self._pending
+            done: cf.Future = cf.Future()
+            done.set_result(future.result())
+            self._pending = (feet, legs, done)
 
     # ----- footsteps -----
     def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
@@ -106,7 +127,6 @@ class WalkPlanner:
             feet, plegs, future = pending
             if plegs == legs and np.abs(feet - stance_W).max() <= self.config.replan_tolerance_m:
                 return future.result()
-            future.cancel()
             horizon = 1  # the step did not go as assumed: replan now, one step deep
         return self._search(stance_W, legs, horizon)
 
@@ -116,6 +136,7 @@ class WalkPlanner:
              horizon: int | None, fresh: bool = False) -> StepPlan | None:
         """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible.
         `fresh`: an out-of-turn step, searched now, leaving any background search alone."""
+        self._settle()
         self._follow_route(stance_W)
         targets = self._footholds(stance_W, legs, horizon, fresh)
         legs = legs[:len(targets)]

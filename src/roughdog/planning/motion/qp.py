@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import weakref
 
 import numpy as np
 import osqp
@@ -76,6 +77,16 @@ def _pattern(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return rows, cols, indptr
 
 
+_LIVE: weakref.WeakSet = weakref.WeakSet()
+
+
+def reset_warm_starts() -> None:
+    """Forget every cached solver's warm start and adapted step size, so that what a run
+    plans does not depend on what was solved before it in the same process."""
+    for qp in list(_LIVE):
+        qp.reset()
+
+
 class StructuredQp:
     """min 1/2 x'Px + q'x s.t. l <= Ax <= u for a fixed sparsity pattern, warm-started."""
 
@@ -91,6 +102,11 @@ class StructuredQp:
         self._settings = settings
         self._solver: osqp.OSQP | None = None
         self._cold = False  # after a failure, restart from x0 / zero duals
+        _LIVE.add(self)
+
+    def reset(self) -> None:
+        """Drop the solver: the next solve sets it up afresh, as if it were the first."""
+        self._solver, self._cold = None, False
 
     def solve(self, P: np.ndarray, q: np.ndarray, A: np.ndarray, l: np.ndarray,
               u: np.ndarray, x0: np.ndarray | None = None) -> QpResult:
@@ -139,4 +155,4 @@ class StructuredQp:
         return float(max((l - r).max(), (r - u).max(), 0.0))
 
 
-__all__ = ["PlanStatus", "QpResult", "QpSettings", "StructuredQp"]
+__all__ = ["PlanStatus", "QpResult", "QpSettings", "StructuredQp", "reset_warm_starts"]
