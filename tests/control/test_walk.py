@@ -31,7 +31,8 @@ def test_crosses_flat_ground_under_the_hw_profile(flat_crossing):
     assert r.outcome is Outcome.CROSSED
     assert ctrl.recoveries == 0
     assert ctrl.steps > 20
-    assert ctrl.foot_tracking_error_m < 0.02
+    # The position servos lag the swing by kd/kp = 43 ms: about 2 cm on 0.25 s swings.
+    assert ctrl.foot_tracking_error_m < 0.025
 
 
 def test_footholds_lie_on_the_terrain_and_the_cog_stays_supported(flat_crossing):
@@ -213,10 +214,19 @@ def test_held_stance_feet_roll_with_their_balls():
 def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
     from roughdog.robot.kinematics import feet_jacobians_B
 
-    ctrl, est = _started(WalkConfig(velocity_setpoints=True), 0.9)
-    plan, t = ctrl.plan, ctrl.t_plan
-    k, tau = plan.swing_at(t)
-    assert k is not None, "expected to be in a swing"
+    sim = Simulator(FLAT, profile="ideal", seed=0)
+    ctrl = WalkController(WalkConfig(velocity_setpoints=True), FLAT)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(300):  # on to the middle of a swing whose clock runs
+        t_before = ctrl.t_plan
+        est = sim.cycle(ctrl(est))
+        plan, t = ctrl.plan, ctrl.t_plan
+        k, tau = plan.swing_at(t)
+        if k is not None and t > t_before and 0.3 < tau / plan.swings[k].duration < 0.7:
+            break
+    else:
+        pytest.fail("no running swing in the first 3 s")
     cmd = ctrl(est)
     assert cmd.qd_des is not None
     _, R_des = plan.body_pose(t)

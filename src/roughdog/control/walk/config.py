@@ -34,16 +34,17 @@ class WalkConfig:
     # Footstep planning.
     horizon: int = 3
     branching: int = 3
-    d_body_m: float = 0.07
+    d_body_m: float = 0.09  # target centre this far ahead: a stride of about 14 cm
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
     tilt_gain: float = StanceConfig.tilt_gain
     # Timing.
-    shift_s: float = 0.45  # COG shift into the (double) support triangle before a swing pair
+    shift_s: float = 0.3  # COG shift into the (double) support triangle before a swing pair
     shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
-    swing_speed_m_s: float = 0.45  # nominal foot speed along a swing's path
+    swing_speed_m_s: float = 1.0  # nominal foot speed along a swing's path (most swings
+    # then take the swing planner's minimum of 0.25 s)
     # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
