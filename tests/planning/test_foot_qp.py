@@ -170,6 +170,32 @@ def test_structure_is_built_once_per_waypoint_count():
     assert not np.allclose(first.spline.x, second.spline.x)
 
 
+def test_a_reset_solver_solves_as_the_first_time():
+    """Warm starts carry over between solves; after `reset_warm_starts` a solve is exactly
+    what it was the first time, whatever was solved in between."""
+    from roughdog.planning.motion.qp import reset_warm_starts
+
+    rng = np.random.default_rng(3)
+    n, m = 12, 20
+    M = rng.normal(size=(n, n))
+    P, A = M @ M.T + 0.1 * np.eye(n), rng.normal(size=(m, n))
+    qp = StructuredQp(np.ones((n, n), dtype=bool), np.ones((m, n), dtype=bool), QpSettings())
+
+    def solve(q):
+        return qp.solve(P, q, A, -np.ones(m), np.ones(m))
+
+    q1, q2 = rng.normal(size=n), rng.normal(size=n)
+    first = solve(q1)
+    solve(q2)
+    warm = solve(q1)
+    reset_warm_starts()
+    again = solve(q1)
+    assert first.status is PlanStatus.SOLVED
+    assert again.iterations == first.iterations
+    np.testing.assert_array_equal(again.x, first.x)
+    assert warm.iterations != first.iterations  # the carried-over state the reset removes
+
+
 def test_duration_and_fallback_on_easy_swing():
     course = make_course("flat", height_m=0.05, seed=0)
     start, target = _foothold(course, 0.3, 0.1), _foothold(course, 0.4, 0.1)
