@@ -88,10 +88,7 @@ class WalkPlanner:
         """Let a background search finish before the foreground plans: both use the route and
         the footstep planner's scratch state, and a run must not depend on thread timing."""
         if self._pending is not None:
-            feet, legs, future = self._pending
-            done: cf.Future = cf.Future()
-            done.set_result(future.result())
-            self._pending = (feet, legs, done)
+            self._pending[2].result()  # a finished search keeps its result for `_footholds`
 
     # ----- footsteps -----
     def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
