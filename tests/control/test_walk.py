@@ -238,3 +238,35 @@ def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
     np.testing.assert_allclose(np.einsum("lij,lj->li", J, cmd.qd_des), v_rel_B,
                                atol=0.05 * np.abs(v_rel_B).max())
     assert np.abs(v_rel_B[plan.legs[k]]).max() > 0.05  # a swing under way, not a standstill
+
+
+def _swing_end_heights(config: WalkConfig, t_s: float) -> np.ndarray:
+    """How far above its planned foothold each moving foot really is as its swing's time is
+    up (the foot not yet down)."""
+    from roughdog.experiments.courses import CourseSpec, load_course
+
+    course = load_course(CourseSpec("rocks", 6.4, 0, "A"))
+    sim = Simulator(course, profile="hw", seed=0)
+    ctrl = WalkController(config, course)
+    est = sim.estimate()
+    ctrl.reset(est)
+    heights, last = [], None
+    for _ in range(int(t_s / 0.01)):
+        plan, (k, tau) = ctrl.plan, ctrl.plan.swing_at(ctrl.t_plan)
+        if (k is not None and plan.kind == "walk" and plan.legs[k] not in ctrl._touched
+                and tau + 0.01 >= plan.swings[k].duration and last != (id(plan), k)):
+            last = (id(plan), k)
+            heights.append(sim.physics.foot_positions_W()[plan.legs[k], 2] - plan.targets_W[k][2])
+        est = sim.cycle(ctrl(est))
+    return np.array(heights)
+
+
+def test_a_swing_lead_makes_up_for_the_servo_lag():
+    """The hw servos lag a swing's descent onto a rock, so a foot commanded along its plan is
+    still well above its foothold when the swing's time is up, and the plan waits while it is
+    lowered; commanded ahead of the plan, it is nearly there."""
+    plain = _swing_end_heights(WalkConfig(), 14.0)
+    led = _swing_end_heights(WalkConfig(swing_lead_s=0.08), 14.0)
+    assert len(plain) > 10 and len(led) > 10
+    assert np.median(plain) > 0.01
+    assert np.median(led) < 0.4 * np.median(plain)

@@ -187,3 +187,23 @@ def test_a_long_shift_is_slowed_to_the_shift_speed():
     np.testing.assert_allclose(np.diff(slow.knots)[2:], np.diff(fast.knots)[2:])  # swings
     plan = plan_cog(pb, config=CogConfig(shift_speed_m_s=0.05))
     assert plan.status.usable and plan.knots[2] == pytest.approx(slow.knots[2])
+
+
+def test_a_given_start_attitude_and_height_begin_the_plan():
+    """A plan can start the body where the last one left it, however the feet came down; the
+    end is the nominal pose over the final stance either way."""
+    from roughdog.robot.transforms import Rx, Ry
+
+    pb = _problem()
+    nominal = plan_cog(pb)
+    R0 = Ry(-0.1) @ Rx(0.15)  # pitch then roll, as the planner parametrises attitude
+    p_end, R_end = nominal.pose(nominal.knots[-1])
+    given = plan_cog(dataclasses.replace(pb, R_W_body0=R0, z_body0_m=float(p_end[2]) + 0.02))
+    assert given.status is PlanStatus.SOLVED
+    p0, R = given.pose(0.0)
+    np.testing.assert_allclose(R, R0, atol=1e-9)
+    assert p0[2] == pytest.approx(p_end[2] + 0.02)
+    p1, R1 = given.pose(given.knots[-1])
+    np.testing.assert_allclose(R1, R_end, atol=1e-9)
+    assert p1[2] == pytest.approx(p_end[2])
+    assert not np.allclose(nominal.pose(0.0)[1], R0, atol=0.05)

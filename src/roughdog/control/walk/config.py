@@ -40,9 +40,15 @@ class WalkConfig:
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
     tilt_gain: float = StanceConfig.tilt_gain
+    continuous_body: bool = False  # a plan starts the body's attitude and height where the
+    # last one left them (else at the nominal pose over the feet as they came down, which
+    # can step the desired roll by 10 degrees); off by default: on the development boards
+    # the walk fell more often with it (10.5 cm: 16/64 against 21/64)
     # Timing.
     shift_s: float = 0.3  # COG shift into the (double) support triangle before a swing pair
     shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
+    swing_lead_s: float = 0.0  # command a swinging foot where its plan will be this much
+    # later, so the lagging servos put it where the plan is now (0: no lead)
     swing_speed_m_s: float = 1.0  # nominal foot speed along a swing's path (most swings
     # then take the swing planner's minimum of 0.25 s)
     # Touchdown.

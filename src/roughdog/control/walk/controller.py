@@ -170,13 +170,14 @@ class WalkController:
         v_W_feet = np.zeros((4, 3))  # planned foot velocities
         if moving is not None:
             swing = plan.swings[k]
-            p_swing = np.asarray(swing.position(tau), dtype=float)
-            v_W_feet[moving] = swing.velocity(tau) if self._late_drop_m == 0 else 0.0
-            if self._late_drop_m > 0:
-                p_swing = p_swing - np.array([0.0, 0.0, self._late_drop_m])
+            t_cmd = min(tau + cfg.swing_lead_s, swing.duration)  # ahead of the servo lag
+            drop = np.array([0.0, 0.0, self._late_drop_m])
+            p_plan = np.asarray(swing.position(tau), dtype=float) - drop
+            p_swing = np.asarray(swing.position(t_cmd), dtype=float) - drop
+            v_W_feet[moving] = swing.velocity(t_cmd) if self._late_drop_m == 0 else 0.0
             pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
             feet_B[moving] = inverse_transform_points(*pose, p_swing)
-            self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_swing))
+            self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_plan))
             self._err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)

@@ -155,7 +155,8 @@ class WalkPlanner:
             p_W_feet=stance_W.copy(), legs=tuple(Leg(g) for g in legs), p_W_targets=targets,
             p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
             yaw_rad=self.route.heading_at(s0), shift_s=self.shift_s,
-            swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings))
+            swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings),
+            **self._body_start(p_WB, R_WB))
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
             problem = problem.single_step()
@@ -168,6 +169,11 @@ class WalkPlanner:
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
                         body=CogBody(cog), duration_s=float(cog.knots[-1]))
+
+    def _body_start(self, p_WB: np.ndarray, R_WB: np.ndarray) -> dict:
+        if not self.config.continuous_body:
+            return {}
+        return {"R_W_body0": np.asarray(R_WB, dtype=float), "z_body0_m": float(p_WB[2])}
 
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""

@@ -46,6 +46,12 @@ class CogProblem:
     shift_s: float = 0.5
     swing_s: tuple[float, ...] = (0.4, 0.4)
     swings: tuple[CubicSpline | None, ...] = ()  # foot splines, t from each swing's start
+    # The body's attitude and height when the plan starts (the last plan's end), so that the
+    # desired pose is continuous from plan to plan; None: the nominal pose over p_W_feet.
+    # Feet rarely come down exactly where planned, and the nominal pose over where they did
+    # can be 10 degrees of roll away from where the last plan left the body.
+    R_W_body0: np.ndarray | None = None
+    z_body0_m: float | None = None
 
     def single_step(self) -> CogProblem:
         return dataclasses.replace(self, legs=self.legs[:1], p_W_targets=self.p_W_targets[:1],
@@ -144,6 +150,9 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         after[int(leg)] = pb.p_W_targets[j]
     (p0, R0), (p1, R1) = (body_pose_over(f, pb.yaw_rad, config.stance) for f in (pb.p_W_feet,
                                                                                      after))
+    if pb.R_W_body0 is not None:
+        R0 = np.asarray(pb.R_W_body0, dtype=float)
+    z0 = float(p0[2]) if pb.z_body0_m is None else float(pb.z_body0_m)
     rp = np.array([_roll_pitch(R0, pb.yaw_rad), _roll_pitch(R1, pb.yaw_rad)])
     s = knots / knots[-1]
     R = rotations(pb.yaw_rad, (1 - s)[:, None] * rp[0] + s[:, None] * rp[1])
@@ -155,7 +164,7 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         tri_n[:, 3 * j:3 * j + 3] = nj
         tri_beta[first:last + 1, 3 * j:3 * j + 3] = bj
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
-    z_body = (1 - s) * p0[2] + s * p1[2]
+    z_body = (1 - s) * z0 + s * p1[2]
     return CogData(knots, np.asarray(pb.p_W_cog_xy) - off[0], np.asarray(pb.v_W_cog_xy, float),
                    entry - off[2], end - off[-1], off, z_body, R, feet, tri_n, tri_beta, rp,
                    float(pb.yaw_rad), config.lambda_feas)
