@@ -232,7 +232,8 @@ def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
     _, R_des = plan.body_pose(t)
     v_body = np.r_[plan.body.velocity_xy(t), 0.0]
     v_rel_B = np.tile(-v_body, (4, 1))
-    v_rel_B[plan.legs[k]] += plan.swings[k].velocity(tau)
+    t_cmd = min(tau + ctrl.config.swing_lead_s, plan.swings[k].duration)  # the swing lead
+    v_rel_B[plan.legs[k]] += plan.swings[k].velocity(t_cmd)
     v_rel_B = v_rel_B @ R_des
     J = feet_jacobians_B(cmd.q_des)
     np.testing.assert_allclose(np.einsum("lij,lj->li", J, cmd.qd_des), v_rel_B,
@@ -265,7 +266,7 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
     """The hw servos lag a swing's descent onto a rock, so a foot commanded along its plan is
     still well above its foothold when the swing's time is up, and the plan waits while it is
     lowered; commanded ahead of the plan, it is nearly there."""
-    plain = _swing_end_heights(WalkConfig(), 14.0)
+    plain = _swing_end_heights(WalkConfig(swing_lead_s=0.0), 14.0)
     led = _swing_end_heights(WalkConfig(swing_lead_s=0.08), 14.0)
     assert len(plain) > 10 and len(led) > 10
     assert np.median(plain) > 0.01
