@@ -43,11 +43,15 @@ def test_footholds_lie_on_the_terrain_and_the_cog_stays_supported(flat_crossing)
     done = np.array(ctrl.touchdowns_W)
     assert np.abs(done[:, 2] - (FLAT.height(done[:, 0], done[:, 1])
                                 + LITTLEDOG.foot_radius_m)).max() < 0.005
-    # Whenever exactly three feet touch, the true COG is over their triangle.
-    three = r.contact.sum(axis=1) == 3
-    margins = [polygon_margin_m(c[:2], f[m][:, :2])
-               for c, f, m in zip(r.cog_W[three], r.p_W_feet[three], r.contact[three])]
-    assert np.mean(np.array(margins) > 0) > 0.99
+    # Whenever exactly three feet stand (the same three for at least 50 ms: not a foot
+    # bouncing at touchdown or lift-off), the true COG is over their triangle.
+    c = r.contact
+    run = np.cumsum(np.r_[True, (c[1:] != c[:-1]).any(axis=1)])  # contact-set run ids
+    three = (c.sum(axis=1) == 3) & (np.bincount(run)[run] >= 5)
+    assert three.sum() > 500
+    margins = [polygon_margin_m(p[:2], f[m][:, :2])
+               for p, f, m in zip(r.cog_W[three], r.p_W_feet[three], c[three])]
+    assert min(margins) > 0.0
 
 
 def test_crosses_low_rocks():
@@ -67,10 +71,24 @@ def _started(config: WalkConfig, t_s: float = 1.0):
     return ctrl, est
 
 
+def _in_swing(config: WalkConfig):
+    """A controller and simulator stepped on to early in the first swing whose clock runs."""
+    sim = Simulator(FLAT, profile="ideal", seed=0)
+    ctrl = WalkController(config, FLAT)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(300):
+        t_before = ctrl.t_plan
+        est = sim.cycle(ctrl(est))
+        k, tau = ctrl.plan.swing_at(ctrl.t_plan)
+        if k is not None and ctrl.t_plan > t_before and tau > 0.2 * ctrl.plan.swings[k].duration:
+            return ctrl, est
+    pytest.fail("no running swing in the first 3 s")
+
+
 def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
-    ctrl, est = _started(WalkConfig(), 0.9)
+    ctrl, est = _in_swing(WalkConfig())
     k, _ = ctrl.plan.swing_at(ctrl.t_plan)
-    assert k is not None, "expected to be in a swing"
     moving = ctrl.plan.legs[k]
     # Pretend the body slid 8 cm away from the swinging foot's side: outside the triangle.
     away = -np.sign(est.p_W_feet[moving, :2] - est.p_WB[:2])
@@ -88,7 +106,7 @@ def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
     np.testing.assert_allclose(R_end, R_planned, atol=1e-9)
     assert np.linalg.norm(R_start - R_planned) > 0.05
     np.testing.assert_allclose(R_mid @ R_mid.T, np.eye(3), atol=1e-12)
-    without, est2 = _started(WalkConfig(recovery=False), 0.9)
+    without, est2 = _in_swing(WalkConfig(recovery=False))
     without(dataclasses.replace(est2, p_WB=est2.p_WB + np.r_[0.08 * away, 0.0]))
     assert without.recoveries == 0
 

@@ -40,10 +40,10 @@ class WalkConfig:
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
     tilt_gain: float = StanceConfig.tilt_gain
-    continuous_body: bool = False  # a plan starts the body's attitude and height where the
-    # last one left them (else at the nominal pose over the feet as they came down, which
-    # can step the desired roll by 10 degrees); off by default: on the development boards
-    # the walk fell more often with it (10.5 cm: 16/64 against 21/64)
+    continuous_body: bool = True  # a plan starts the body's attitude and height where the
+    # last one left them (False: at the nominal pose over the feet as they came down, which
+    # can step the desired roll by 10 degrees). On the development boards, with the swing
+    # lead: 10.5 cm 47/128 against 32/128, 8 cm 53/64 against 54/64, 6.4 cm 29/30 against 27/30
     # Timing.
     shift_s: float = 0.3  # COG shift into the (double) support triangle before a swing pair
     shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
