@@ -31,7 +31,8 @@ def test_crosses_flat_ground_under_the_hw_profile(flat_crossing):
     assert r.outcome is Outcome.CROSSED
     assert ctrl.recoveries == 0
     assert ctrl.steps > 20
-    # The position servos lag the swing by kd/kp = 43 ms: about 2 cm on 0.25 s swings.
+    # Loose enough for the servos' lag (kd/kp = 43 ms, about 2 cm on a 0.25 s swing) even
+    # without the swing lead that makes up for it.
     assert ctrl.foot_tracking_error_m < 0.025
 
 
@@ -60,28 +61,33 @@ def test_crosses_low_rocks():
     assert sim.run(ctrl, time_limit_s=90.0).outcome is Outcome.CROSSED
 
 
-def _started(config: WalkConfig, t_s: float = 1.0):
-    """A controller and simulator some way into the walk (into the first swing)."""
-    sim = Simulator(FLAT, profile="ideal", seed=0)
-    ctrl = WalkController(config, FLAT)
+def _walker(config: WalkConfig, course=FLAT, profile: str = "ideal"):
+    """A simulator, and a controller reset on its first estimate."""
+    sim = Simulator(course, profile=profile, seed=0)
+    ctrl = WalkController(config, course)
     est = sim.estimate()
     ctrl.reset(est)
+    return sim, ctrl, est
+
+
+def _started(config: WalkConfig, t_s: float = 1.0):
+    """A controller and simulator some way into the walk (into the first swing)."""
+    sim, ctrl, est = _walker(config)
     for _ in range(int(t_s / 0.01)):
         est = sim.cycle(ctrl(est))
     return ctrl, est
 
 
-def _in_swing(config: WalkConfig):
-    """A controller and simulator stepped on to early in the first swing whose clock runs."""
-    sim = Simulator(FLAT, profile="ideal", seed=0)
-    ctrl = WalkController(config, FLAT)
-    est = sim.estimate()
-    ctrl.reset(est)
+def _in_swing(config: WalkConfig, phase: tuple[float, float] = (0.2, 1.0)):
+    """A controller and simulator stepped on to the first swing whose clock runs and which is
+    within `phase` (fractions of its duration)."""
+    sim, ctrl, est = _walker(config)
     for _ in range(300):
         t_before = ctrl.t_plan
         est = sim.cycle(ctrl(est))
         k, tau = ctrl.plan.swing_at(ctrl.t_plan)
-        if k is not None and ctrl.t_plan > t_before and tau > 0.2 * ctrl.plan.swings[k].duration:
+        if (k is not None and ctrl.t_plan > t_before
+                and phase[0] < tau / ctrl.plan.swings[k].duration < phase[1]):
             return ctrl, est
     pytest.fail("no running swing in the first 3 s")
 
@@ -151,10 +157,7 @@ def test_bad_walk_configs_are_refused():
 
 def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
     """The measured load (N) on each walking foot in the cycle before it lifts."""
-    sim = Simulator(ROCKS, profile="ideal", seed=0)
-    ctrl = WalkController(config, ROCKS)
-    est = sim.estimate()
-    ctrl.reset(est)
+    sim, ctrl, est = _walker(config, ROCKS)
     loads, was = [], None
     for _ in range(int(t_s / 0.01)):
         before = est
@@ -204,10 +207,7 @@ def test_the_body_pose_settings_reach_both_planners():
 
 def _held_errors(config: WalkConfig, t_s: float) -> np.ndarray:
     """How far each touching stance foot is from where the controller holds it, each cycle."""
-    sim = Simulator(FLAT, profile="ideal", seed=0)
-    ctrl = WalkController(config, FLAT)
-    est = sim.estimate()
-    ctrl.reset(est)
+    sim, ctrl, est = _walker(config)
     errors = []
     for _ in range(int(t_s / 0.01)):
         est = sim.cycle(ctrl(est))
@@ -232,19 +232,9 @@ def test_held_stance_feet_roll_with_their_balls():
 def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
     from roughdog.robot.kinematics import feet_jacobians_B
 
-    sim = Simulator(FLAT, profile="ideal", seed=0)
-    ctrl = WalkController(WalkConfig(velocity_setpoints=True), FLAT)
-    est = sim.estimate()
-    ctrl.reset(est)
-    for _ in range(300):  # on to the middle of a swing whose clock runs
-        t_before = ctrl.t_plan
-        est = sim.cycle(ctrl(est))
-        plan, t = ctrl.plan, ctrl.t_plan
-        k, tau = plan.swing_at(t)
-        if k is not None and t > t_before and 0.3 < tau / plan.swings[k].duration < 0.7:
-            break
-    else:
-        pytest.fail("no running swing in the first 3 s")
+    ctrl, est = _in_swing(WalkConfig(velocity_setpoints=True), (0.3, 0.7))
+    plan, t = ctrl.plan, ctrl.t_plan
+    k, tau = plan.swing_at(t)
     cmd = ctrl(est)
     assert cmd.qd_des is not None
     _, R_des = plan.body_pose(t)
@@ -264,11 +254,7 @@ def _swing_end_heights(config: WalkConfig, t_s: float) -> np.ndarray:
     up (the foot not yet down)."""
     from roughdog.experiments.courses import CourseSpec, load_course
 
-    course = load_course(CourseSpec("rocks", 6.4, 0, "A"))
-    sim = Simulator(course, profile="hw", seed=0)
-    ctrl = WalkController(config, course)
-    est = sim.estimate()
-    ctrl.reset(est)
+    sim, ctrl, est = _walker(config, load_course(CourseSpec("rocks", 6.4, 0, "A")), "hw")
     heights, last = [], None
     for _ in range(int(t_s / 0.01)):
         plan, (k, tau) = ctrl.plan, ctrl.plan.swing_at(ctrl.t_plan)
