@@ -254,3 +254,29 @@ def test_no_foothold_on_ground_steeper_than_the_limit():
     s = slope[c.nearest_cell(kept.p_W[:, 0], kept.p_W[:, 1])]
     assert kept.feasible.any()
     np.testing.assert_allclose(s[kept.feasible], s[every.feasible].min())
+
+
+def test_candidate_feet_rest_on_the_rocks_and_enter_them_nowhere():
+    """Each candidate's centre is where the foot sphere rests on the heightfield (touching a
+    rock's edge beside it, not sunk into it): its least clearance over the grid nodes within
+    its radius is zero, to the interpolation between cell centres."""
+    course = make_course("rocks", height_m=0.105, seed=2)
+    fp = FootstepPlanner(course, Route.straight(course))
+    H, res, org = np.asarray(course.heights), course.resolution, np.asarray(course.origin)
+    k = int(np.ceil(R_FOOT / res)) + 1
+    worst, sunk_before = [], 0
+    for x in (0.7, 0.9, 1.1, 1.3):
+        c = fp.evaluate(stance_on(course, (x, 0.0)), Leg.FL)
+        for p in c.p_W:
+            i0, j0 = np.round((p[:2] - org) / res).astype(int)
+            ii, jj = np.meshgrid(np.arange(i0 - k, i0 + k + 1), np.arange(j0 - k, j0 + k + 1))
+            d2 = ((org[0] + res * ii - p[0]) ** 2 + (org[1] + res * jj - p[1]) ** 2).ravel()
+            near = d2 <= R_FOOT ** 2
+            h = H[jj.ravel()[near], ii.ravel()[near]]
+            lift = np.sqrt(R_FOOT ** 2 - d2[near])
+            worst.append(np.min(p[2] - lift - h))
+            plain_z = course.height(p[0], p[1]) + R_FOOT  # the centre over the ground beneath
+            sunk_before += np.min(plain_z - lift - h) < -0.005
+    worst = np.array(worst)
+    assert worst.min() > -0.003 and np.abs(worst).max() < 0.003
+    assert sunk_before > 0  # the check bites: the plain offset would sink some feet 5 mm in

@@ -8,7 +8,8 @@ import pytest
 from roughdog.terrain import make_course
 from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
                                        compute_foothold_slope, foothold_slope,
-                                       compute_feature_maps, feature_maps)
+                                       compute_feature_maps, feature_maps, sphere_rest_z)
+from roughdog.terrain.heightmap import HeightMap
 
 
 def brute_force(h: np.ndarray, res: float) -> np.ndarray:
@@ -119,3 +120,40 @@ def test_foothold_slope_of_a_plane_and_a_step():
     assert (s[:, :11] == 0.0).all() and (s[:, 19:] == 0.0).all()
     c = make_course("rocks", height_m=0.08, seed=0)
     assert foothold_slope(c, 0.005) is foothold_slope(c, 0.005)  # cached per map
+
+
+def _grid(h: np.ndarray, res: float) -> HeightMap:
+    ny, nx = h.shape
+    return HeightMap(h, res, np.zeros(2), np.array([0.01, res * ny / 2, 0.0]),
+                     np.array([res * (nx - 1), res * ny / 2]))
+
+
+def test_a_resting_sphere_touches_the_grid_and_enters_it_nowhere():
+    rng = np.random.default_rng(3)
+    res, r = 0.005, 0.0103
+    hm = _grid(rng.uniform(0.0, 0.03, (14, 16)), res)
+    H = np.asarray(hm.heights)
+    x, y = rng.uniform(0.02, 0.055, 200), rng.uniform(0.02, 0.045, 200)
+    z = sphere_rest_z(hm, x, y, r)
+    j, i = np.mgrid[0:H.shape[0], 0:H.shape[1]]
+    for xk, yk, zk in zip(x, y, z):
+        d2 = (res * i - xk) ** 2 + (res * j - yk) ** 2
+        near = d2 <= r * r
+        gaps = zk - np.sqrt(r * r - d2[near]) - H[near]
+        surface_gap = zk - r - float(hm.height(xk, yk))
+        assert min(gaps.min(), surface_gap) == pytest.approx(0.0, abs=1e-12)  # touches
+        assert gaps.min() >= -1e-12 and surface_gap >= -1e-12  # enters nowhere
+
+
+def test_beside_a_step_the_foot_rests_on_its_edge():
+    res, r = 0.005, 0.0103
+    h = np.zeros((9, 12))
+    h[:, 6:] = 0.02  # a 2 cm step from x = 3 cm on
+    hm = _grid(h, res)
+    x = np.array([0.005, 0.0175, 0.02, 0.025, 0.04])
+    z = sphere_rest_z(hm, x, np.full(5, 0.02), r)
+    assert z[0] == pytest.approx(r)  # more than r from the edge: on the low ground
+    assert z[1] == pytest.approx(r)  # the edge's node is 1.25 cm off, beyond the radius
+    assert z[2] == pytest.approx(0.02 + np.sqrt(r * r - 0.01 ** 2))  # 1 cm off: on the edge
+    assert z[3] == pytest.approx(0.02 + np.sqrt(r * r - 0.005 ** 2))
+    assert z[4] == pytest.approx(0.02 + r)

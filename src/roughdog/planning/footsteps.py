@@ -37,7 +37,7 @@ from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, fo
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import feature_maps, foothold_slope
+from roughdog.terrain.features import feature_maps, foothold_slope, sphere_rest_z
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -166,6 +166,11 @@ class FootstepPlanner:
         self._trot_box = box_offsets(config.trot_half_fore_m, config.trot_half_lat_m,
                                      config.spacing_m)
 
+    def foot_centre_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """Where a foot's centre comes to rest over (x, y): on a rock's edge when one is
+        within the foot's radius, not the terrain there plus the radius."""
+        return sphere_rest_z(self.course, x, y, self.params.foot_radius_m)
+
     # ------------------------------------------------------------------ one search box
     def _frame(self, p_W_feet: np.ndarray, d_m: float) -> tuple[np.ndarray, float, float]:
         """(target centre xy, yaw there, yaw at the current centre)."""
@@ -184,7 +189,7 @@ class FootstepPlanner:
         cfg = self.config
         target, yaw, _ = self._frame(feet, cfg.trot_d_body_m if trot else cfg.d_body_m)
         xy = target + _rot2(yaw) @ self._home[int(leg)]
-        return np.r_[xy, self.course.height(*xy) + self.params.foot_radius_m]
+        return np.r_[xy, self.foot_centre_z(*xy)]
 
     def evaluate(self, p_W_feet: np.ndarray, leg: Leg, *, trot: bool = False,
                  p_W_stance: np.ndarray | None = None, d_body_m: float | None = None,
@@ -206,7 +211,7 @@ class FootstepPlanner:
         nominal_xy = target + R2 @ self._home[int(leg)]
         xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T
         xy = np.vstack([xy, nominal_xy])
-        z = self.course.height(xy[:, 0], xy[:, 1]) + self.params.foot_radius_m
+        z = self.foot_centre_z(xy[:, 0], xy[:, 1])
         p_W = np.column_stack([xy, z])
         p_W, p_nom = p_W[:-1], p_W[-1]
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)

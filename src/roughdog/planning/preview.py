@@ -43,7 +43,7 @@ def preview_crossing(course: HeightMap, weights: CostWeights = CostWeights(), *,
     route = RoutePlanner(course, weights, features=features).route_from(course.start[:2])
     fp = FootstepPlanner(course, route, weights=weights)
     feet = home_feet_W(course.start[:2], 0.0, float(course.start[2]))
-    feet[:, 2] = course.height(feet[:, 0], feet[:, 1]) + fp.params.foot_radius_m
+    feet[:, 2] = fp.foot_centre_z(feet[:, 0], feet[:, 1])
     steps: list[PlannedStep] = []
     reached = False
     for k in range(MAX_STEPS):

@@ -126,6 +126,27 @@ def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: flo
     return ndimage.maximum_filter(step, footprint=disc, mode="nearest") / resolution
 
 
+def sphere_rest_z(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
+                  radius_m: float) -> np.ndarray:
+    """Height of the centre of a sphere of `radius_m` resting on the terrain over (x, y): the
+    highest of h + sqrt(r^2 - d^2) over the grid nodes within r, and of the surface below
+    the centre + r. Beside a rock the sphere rests on its edge, not at the ground's height
+    there plus r. (The faces between nodes are not tested: by a steep one the sphere can
+    rest a little higher.)"""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    res, H = hm.resolution, np.asarray(hm.heights)
+    k = int(np.ceil(radius_m / res))
+    u = np.arange(-k, k + 1)
+    i = np.rint((x - hm.origin[0]) / res).astype(int)[..., None, None] + u[None, :]
+    j = np.rint((y - hm.origin[1]) / res).astype(int)[..., None, None] + u[:, None]
+    d2 = ((hm.origin[0] + res * i - x[..., None, None]) ** 2
+          + (hm.origin[1] + res * j - y[..., None, None]) ** 2)
+    h = H[np.clip(j, 0, H.shape[0] - 1), np.clip(i, 0, H.shape[1] - 1)]
+    z = np.where(d2 <= radius_m * radius_m,
+                 h + np.sqrt(np.maximum(radius_m * radius_m - d2, 0.0)), -np.inf)
+    return np.maximum(z.max(axis=(-2, -1)), hm.height(x, y) + radius_m)
+
+
 _SLOPES: dict = {}
 _FEATURES: dict = {}
 
@@ -146,4 +167,5 @@ def feature_maps(hm: HeightMap) -> FeatureMaps:
 
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
-           "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope"]
+           "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope",
+           "sphere_rest_z"]
