@@ -153,6 +153,12 @@ def test_bad_walk_configs_are_refused():
         WalkConfig(motion_planner="teleport").validate()
     with pytest.raises(RoughdogError, match="alpha"):
         WalkConfig(alpha=2.0).validate()
+    with pytest.raises(RoughdogError, match="max_foothold_slope_deg"):
+        WalkConfig(max_foothold_slope_deg=0.0).validate()
+    with pytest.raises(RoughdogError, match="swing_ramp_cone_m"):
+        WalkConfig(swing_ramp_cone_m=-0.01).validate()
+    with pytest.raises(RoughdogError, match="early_touchdown_radius_m"):
+        WalkConfig(early_touchdown_radius_m=-1.0).validate()
 
 
 def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
@@ -275,3 +281,29 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
     assert len(plain) > 10 and len(led) > 10
     assert np.median(plain) > 0.01
     assert np.median(led) < 0.4 * np.median(plain)
+
+
+def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):
+    """Feed `ticks` estimates with the swinging foot pressed on the ground at its foothold
+    plus `offset_W`; the number of touchdowns the controller counted meanwhile."""
+    k, _ = ctrl.plan.swing_at(ctrl.t_plan)
+    leg = ctrl.plan.legs[k]
+    feet, contact, f = est.p_W_feet.copy(), est.contact.copy(), est.f_W_feet.copy()
+    feet[leg] = ctrl.plan.targets_W[k] + offset_W
+    contact[leg] = True
+    f[leg] = (0.0, 0.0, 5.0)
+    before = ctrl.steps
+    for _ in range(ticks):
+        ctrl(dataclasses.replace(est, p_W_feet=feet, contact=contact, f_W_feet=f))
+    return ctrl.steps - before
+
+
+def test_a_knock_on_the_way_is_not_a_touchdown():
+    """Late in a swing, contact 2.5 cm from the foothold (a rock's edge 2 cm above it, say)
+    lets the swing go on; contact at the foothold ends it; radius 0 takes any contact."""
+    knock = np.array([0.015, 0.0, 0.02])
+    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))
+    assert _touch(ctrl, est, knock) == 0
+    assert _touch(ctrl, est, np.zeros(3)) == 1
+    ctrl, est = _in_swing(WalkConfig(early_touchdown_radius_m=0.0), phase=(0.7, 0.8))
+    assert _touch(ctrl, est, knock) == 1

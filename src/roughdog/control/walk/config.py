@@ -36,6 +36,9 @@ class WalkConfig:
     branching: int = 3
     d_body_m: float = 0.09  # target centre this far ahead: a stride of about 14 cm
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
+    zmp: bool = False  # ... and the zero-moment point of the planned motion as well
+    max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
+    foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
@@ -53,11 +56,16 @@ class WalkConfig:
     # plan waits while it is lowered: on the development boards the lead makes the walk
     # about 10 % faster at the same success (6.4, 8 and 10.5 cm: 27/30, 54/64 and 16/64
     # against 29/30, 54/64 and 21/64)
+    swing_ramp_cone_m: float = 0.03  # a swing's last (first) ramp waypoint lies this close
+    # horizontally to its foothold (start): the descent's steepness
     swing_speed_m_s: float = 1.0  # nominal foot speed along a swing's path (most swings
     # then take the swing planner's minimum of 0.25 s)
     # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
+    early_touchdown_radius_m: float = 0.01  # ... if the foot is this close to its foothold;
+    # further off, the contact is a knock against a rock on the way (the lagging foot cuts
+    # the swing's corner) and the swing goes on (0: any contact ends it)
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
     settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose
@@ -92,3 +100,12 @@ class WalkConfig:
             raise RoughdogError(f"alpha must be in [0, 1], got {self.alpha}")
         if self.horizon < 1 or self.branching < 1:
             raise RoughdogError("horizon and branching must be at least 1")
+        if not 0.0 < self.max_foothold_slope_deg <= 90.0:
+            raise RoughdogError(f"max_foothold_slope_deg must be in (0, 90], "
+                                f"got {self.max_foothold_slope_deg}")
+        for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
+            if not getattr(self, name) > 0.0:
+                raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
+        if self.early_touchdown_radius_m < 0.0:
+            raise RoughdogError(f"early_touchdown_radius_m must be at least 0, "
+                                f"got {self.early_touchdown_radius_m}")

@@ -286,7 +286,7 @@ class WalkController:
     def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
         """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
         x, y = float(p_W_foot[0]), float(p_W_foot[1])
-        z = float(self.course.height(x, y)) + self.params.foot_radius_m - self.config.preload_m
+        z = float(self.planner.footsteps.foot_centre_z(x, y)) - self.config.preload_m
         return np.array([x, y, min(z, float(p_W_foot[2]))])
 
     def _starting_swing(self, plan: StepPlan) -> int | None:
@@ -316,9 +316,11 @@ class WalkController:
             force = float(est.f_W_feet[moving, 2])
             down = est.contact[moving] and force > cfg.touchdown_force_n
             self._down_ticks = self._down_ticks + 1 if down else 0
-            if self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
+            ending = tau + dt >= swing.duration
+            if (self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration
+                    and (ending or self._near_foothold(est, plan, k))):
                 self._touchdown(est, moving)
-            elif tau + dt >= swing.duration:  # the swing ends without contact: keep lowering
+            elif ending:  # the swing ends without contact: keep lowering
                 if self._late_drop_m < cfg.late_touchdown_depth_m:
                     self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
                     return  # hold the plan clock until the foot is down
@@ -342,6 +344,13 @@ class WalkController:
                 if leg not in self._touched:
                     self._touchdown(est, leg)
             self._finish_plan(est)
+
+    def _near_foothold(self, est: StateEstimate, plan: StepPlan, k: int) -> bool:
+        """Whether swing k's foot is close enough to its foothold for an early contact to be
+        its touchdown."""
+        radius = self.config.early_touchdown_radius_m
+        return radius <= 0 or float(np.linalg.norm(est.p_W_feet[plan.legs[k]]
+                                                   - plan.targets_W[k])) <= radius
 
     def _touchdown(self, est: StateEstimate, leg: int) -> None:
         self._touched.add(leg)

@@ -52,6 +52,8 @@ class WalkPlanner:
         stance = StanceConfig(body_height_m=config.body_height_m, tilt_gain=config.tilt_gain)
         fcfg = dataclasses.replace(FootstepConfig(), d_body_m=config.d_body_m,
                                    horizon=config.horizon, branching=config.branching,
+                                   max_slope_deg=config.max_foothold_slope_deg,
+                                   slope_radius_m=config.foothold_slope_radius_m,
                                    stance=stance)
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
@@ -63,8 +65,10 @@ class WalkPlanner:
             self.shift_s = max(config.shift_s, BOX_SHIFT_S)
         else:
             self.swing_config = dataclasses.replace(SwingConfig(),
-                                                    speed_m_s=config.swing_speed_m_s)
+                                                    speed_m_s=config.swing_speed_m_s,
+                                                    ramp_cone_m=config.swing_ramp_cone_m)
             self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m,
+                                                  zmp=config.zmp,
                                                   stance=stance,
                                                   shift_speed_m_s=config.shift_speed_m_s)
             self.margin_m = config.cog_margin_m
