@@ -6,6 +6,7 @@ Exit codes: 0 ok (crossed / behaviour finished), 1 behaviour failed, 2 bad input
 from __future__ import annotations
 
 import argparse
+import collections
 import os
 import sys
 from pathlib import Path
@@ -205,9 +206,14 @@ def cmd_campaign(args) -> int:
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
-    order = {(c.label, k.name): i for i, (c, k) in enumerate(
-        (c, k) for c in spec.courses for k in spec.configs)}
-    rows = sorted(summarize(mine), key=lambda row: order[(row.terrain, row.config)])
+    kinds = collections.Counter((c.terrain, c.family, c.height_cm) for c in spec.courses)
+    pool = {c.label: c.pool_label(kinds[(c.terrain, c.family, c.height_cm)])
+            for c in spec.courses}
+    order: dict = {}
+    for c in spec.courses:
+        for k in spec.configs:
+            order.setdefault((pool[c.label], k.name), len(order))
+    rows = sorted(summarize(mine, pool), key=lambda row: order[(row.terrain, row.config)])
     print(text_table(rows))
     _write_atomic(out / "report.md", campaign_report(
         spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine))

@@ -96,6 +96,10 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
     ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nhold_s='long'", "must be float"),
     ("seeds = 1\n[[courses]]\nterrain='flat'\ncolour='red'\n[configs.a]", "unknown key"),
     ("seeds = [0\n", "not valid TOML"),
+    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=1\nboard_seeds=2\n[configs.a]",
+     "not both"),
+    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=0\n[configs.a]",
+     "'board_seeds' must be"),
 ])
 def test_bad_specs_are_refused_with_a_reason(bad, message):
     with pytest.raises(RoughdogError, match=message):
@@ -148,3 +152,28 @@ def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():
     assert cells == 2
     assert [s for _, s, _ in order[:cells]] == [0] * cells
     assert {k.name for _, _, k in order[:cells]} == {"other", "quick"}
+
+
+def test_board_seeds_give_one_course_per_board():
+    spec = parse_spec("seeds = [0]\n[[courses]]\nterrain = 'rocks'\nheight_cm = 8.0\n"
+                      "board_seeds = 3\n[[courses]]\nterrain = 'rocks'\nfamily = 'B'\n"
+                      "board_seeds = [5, 9]\n[configs.a]\nbehaviour = 'stand'\n")
+    assert [(c.board_seed, c.family, c.height_cm) for c in spec.courses] == [
+        (0, "A", 8.0), (1, "A", 8.0), (2, "A", 8.0), (5, "B", 6.4), (9, "B", 6.4)]
+    assert len({c.label for c in spec.courses}) == 5  # each board its own row of the report
+
+
+def test_boards_of_one_kind_pool_into_one_row():
+    spec = parse_spec("seeds = [0]\n[[courses]]\nterrain = 'rocks'\nboard_seeds = 3\n"
+                      "[[courses]]\nterrain = 'rocks'\nboard_seed = 7\nheight_cm = 8.0\n"
+                      "[configs.a]\nbehaviour = 'stand'\n")
+    assert [c.pool_label(3) for c in spec.courses[:3]] == ["rocks-Ax3-6.4cm"] * 3
+    assert spec.courses[3].pool_label(1) == spec.courses[3].label == "rocks-A7-8cm"
+    base = dict(terrain_id="rocks", max_height_cm=6.4, config="a", fell=False, timeout=False,
+                time_s=10.0, distance_m=0.7, speed_cm_s=7.0, recoveries=0,
+                foot_tracking_error_cm=None, steps=10, wall_s=1.0, realtime_factor=10.0)
+    rs = [TrialResult(terrain=c.label, seed=0, success=k != 1, **base)
+          for k, c in enumerate(spec.courses[:3])]
+    (row,) = summarize(rs, {c.label: c.pool_label(3) for c in spec.courses[:3]})
+    assert row.terrain == "rocks-Ax3-6.4cm" and row.n == 3
+    assert row.success_pct == pytest.approx(200 / 3)

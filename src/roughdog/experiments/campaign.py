@@ -8,7 +8,8 @@ loses at most the trials still running; a torn last line is dropped on resume. T
     [[courses]]
     terrain = "rocks"          # a terrain class, or a path to a .npz course
     height_cm = 6.4
-    board_seed = 0             # optional, default 0
+    board_seed = 0             # optional, default 0; or board_seeds = n (boards 0..n-1) or a
+                               # list: one course per board, e.g. for development statistics
     family = "A"               # optional, "A" (development) or "B" (evaluation)
     [configs.ideal]
     behaviour = "stand"
@@ -51,33 +52,41 @@ def _need(table: dict, key: str, where: str):
     return table[key]
 
 
+def _seed_list(raw, what: str) -> tuple[int, ...]:
+    """n -> 0..n-1, or a non-empty list of integers as given."""
+    if isinstance(raw, int) and not isinstance(raw, bool) and raw > 0:
+        return tuple(range(raw))
+    if isinstance(raw, list) and raw and all(
+            isinstance(s, int) and not isinstance(s, bool) for s in raw):
+        return tuple(raw)
+    raise RoughdogError(f"{what} must be a positive integer or a list of integers")
+
+
 def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None) -> CampaignSpec:
     """Parse and validate a campaign spec; every problem is a one-line RoughdogError."""
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise RoughdogError(f"{source}: not valid TOML ({exc})") from None
-    seeds_raw = _need(raw, "seeds", source)
-    if isinstance(seeds_raw, int) and not isinstance(seeds_raw, bool) and seeds_raw > 0:
-        seeds = tuple(range(seeds_raw))
-    elif isinstance(seeds_raw, list) and seeds_raw and all(
-            isinstance(s, int) and not isinstance(s, bool) for s in seeds_raw):
-        seeds = tuple(seeds_raw)
-    else:
-        raise RoughdogError(f"{source}: 'seeds' must be a positive integer or a list of integers")
+    seeds = _seed_list(_need(raw, "seeds", source), f"{source}: 'seeds'")
     courses = []
     for i, table in enumerate(_need(raw, "courses", source)):
         where = f"{source} courses[{i}]"
-        unknown = set(table) - {"terrain", "height_cm", "board_seed", "family"}
+        unknown = set(table) - {"terrain", "height_cm", "board_seed", "board_seeds", "family"}
         if unknown:
             raise RoughdogError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
+        if "board_seed" in table and "board_seeds" in table:
+            raise RoughdogError(f"{where}: give 'board_seed' or 'board_seeds', not both")
+        boards = (_seed_list(table["board_seeds"], f"{where}: 'board_seeds'")
+                  if "board_seeds" in table else (int(table.get("board_seed", 0)),))
         terrain = str(_need(table, "terrain", where))
         if terrain.endswith(".npz") and base_dir is not None and not Path(terrain).is_absolute():
             terrain = str(base_dir / terrain)
-        spec = CourseSpec(terrain, float(table.get("height_cm", 6.4)),
-                          int(table.get("board_seed", 0)), str(table.get("family", "A")))
-        load_course(spec)  # fail now, not in a worker
-        courses.append(spec)
+        for board in boards:
+            spec = CourseSpec(terrain, float(table.get("height_cm", 6.4)), board,
+                              str(table.get("family", "A")))
+            load_course(spec)  # fail now, not in a worker
+            courses.append(spec)
     configs_raw = _need(raw, "configs", source)
     if not isinstance(configs_raw, dict) or not configs_raw:
         raise RoughdogError(f"{source}: 'configs' must hold at least one [configs.NAME] table")

@@ -32,6 +32,12 @@ class CourseSpec:
             return f"flat-{self.family}{self.board_seed}"
         return f"{self.terrain}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
 
+    def pool_label(self, n_boards: int) -> str:
+        """The label of a row pooling `n_boards` boards of this kind (class, family, height)."""
+        if self.is_file or self.terrain == "flat" or n_boards < 2:
+            return self.label
+        return f"{self.terrain}-{self.family}x{n_boards}-{self.height_cm:g}cm"
+
 
 @functools.lru_cache(maxsize=32)
 def load_course(spec: CourseSpec) -> HeightMap:

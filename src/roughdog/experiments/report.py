@@ -24,11 +24,14 @@ class SummaryRow:
     realtime_factor: float
 
 
-def summarize(results: Sequence[TrialResult]) -> list[SummaryRow]:
-    """One row per (terrain, config), in first-seen order."""
+def summarize(results: Sequence[TrialResult],
+              pool: dict[str, str] | None = None) -> list[SummaryRow]:
+    """One row per (terrain, config), in first-seen order; `pool` maps terrain labels to the
+    row they join (several boards of one kind pooled into one row)."""
+    pool = pool or {}
     groups: dict[tuple[str, str], list[TrialResult]] = {}
     for r in results:
-        groups.setdefault((r.terrain, r.config), []).append(r)
+        groups.setdefault((pool.get(r.terrain, r.terrain), r.config), []).append(r)
     rows = []
     for (terrain, config), rs in groups.items():
         ok = [r for r in rs if r.success]
