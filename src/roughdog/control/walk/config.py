@@ -36,7 +36,8 @@ class WalkConfig:
     branching: int = 3
     d_body_m: float = 0.09  # target centre this far ahead: a stride of about 14 cm
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
-    zmp: bool = False  # ... and the zero-moment point of the planned motion as well
+    zmp: bool = False  # ... and the zero-moment point of the planned motion as well. Off:
+    # on the development boards it made no difference (10.5 cm: 19/64 with and without)
     max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
     foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
@@ -65,7 +66,9 @@ class WalkConfig:
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
     early_touchdown_radius_m: float = 0.01  # ... if the foot is this close to its foothold;
     # further off, the contact is a knock against a rock on the way (the lagging foot cuts
-    # the swing's corner) and the swing goes on (0: any contact ends it)
+    # the swing's corner) and the swing goes on (0: any contact ends it). In falls on the
+    # development boards such a knock, 2 cm above the foothold on a 60-70 degree face, was
+    # often the last touchdown; with the rule, 10.5 cm: 20/64 against 18/64
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
     settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose
