@@ -7,11 +7,13 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from roughdog import RoughdogError
-from roughdog.experiments.campaign import TRIALS_FILE, parse_spec, read_results, run_campaign
+from roughdog.experiments.campaign import (TRIALS_FILE, load_spec, parse_spec, read_results,
+                                           run_campaign)
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
 from roughdog.experiments.trial import TrialResult
@@ -177,3 +179,10 @@ def test_boards_of_one_kind_pool_into_one_row():
     (row,) = summarize(rs, {c.label: c.pool_label(3) for c in spec.courses[:3]})
     assert row.terrain == "rocks-Ax3-6.4cm" and row.n == 3
     assert row.success_pct == pytest.approx(200 / 3)
+
+
+@pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks"])
+def test_shipped_specs_parse(name):
+    root = Path(__file__).resolve().parents[2]
+    spec = load_spec(root / "experiments" / f"{name}.toml")
+    assert spec.name == name and spec.trials()
