@@ -340,6 +340,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("roughdog: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader (`| head`, say) has gone: nothing left to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

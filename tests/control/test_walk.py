@@ -299,11 +299,12 @@ def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):
 
 
 def test_a_knock_on_the_way_is_not_a_touchdown():
-    """Late in a swing, contact 2.5 cm from the foothold (a rock's edge 2 cm above it, say)
-    lets the swing go on; contact at the foothold ends it; radius 0 takes any contact."""
+    """With a 1 cm radius, contact late in a swing 2.5 cm from the foothold (a rock's edge 2 cm
+    above it, say) lets the swing go on; contact at the foothold ends it; radius 0 takes any
+    contact."""
     knock = np.array([0.015, 0.0, 0.02])
-    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))
+    ctrl, est = _in_swing(WalkConfig(early_touchdown_radius_m=0.01), phase=(0.7, 0.8))
     assert _touch(ctrl, est, knock) == 0
     assert _touch(ctrl, est, np.zeros(3)) == 1
-    ctrl, est = _in_swing(WalkConfig(early_touchdown_radius_m=0.0), phase=(0.7, 0.8))
+    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))  # the default: radius 0
     assert _touch(ctrl, est, knock) == 1

@@ -14,7 +14,7 @@ from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
                                          box_offsets, next_leg, separated_best)
 from roughdog.planning.footsteps_async import AsyncFootstepPlanner
-from roughdog.terrain.features import foothold_slope
+from roughdog.terrain.features import foothold_slope, sphere_rest
 from roughdog.planning.route import Route
 from roughdog.planning.stance import body_pose_over, home_feet_W
 from roughdog.robot.kinematics import feet_positions_B
@@ -230,38 +230,56 @@ def test_plan_times():
     assert out[1] < 0.01 and out[3] < 0.2  # generous: shared CI machines
 
 
-def test_no_foothold_on_ground_steeper_than_the_limit():
+def _steepness(c, p_W, edges: bool):
+    """Each spot's steepness (rad), from first principles: the steepest grid step near it,
+    or (`edges`) the tilt of the contact normal where the foot would rest on a rock's edge."""
+    slope = foothold_slope(c, FootstepConfig().slope_radius_m)[c.nearest_cell(p_W[:, 0],
+                                                                            p_W[:, 1])]
+    edge = sphere_rest(c, p_W[:, 0], p_W[:, 1], R_FOOT).edge_sin_tilt if edges else 0.0
+    return np.maximum(np.arctan(slope), np.arcsin(edge))
+
+
+@pytest.mark.parametrize("rest_on_edges", [False, True])
+def test_no_foothold_on_ground_steeper_than_the_limit(rest_on_edges):
     c = make_course("rocks", height_m=0.105, seed=2)
     feet = stance_on(c, (1.0, 0.0))
-    slope = foothold_slope(c, FootstepConfig().slope_radius_m)
-    free = FootstepPlanner(c, Route.straight(c), config=FootstepConfig(max_slope_deg=None))
-    limited = FootstepPlanner(c, Route.straight(c))
-    tan30 = np.tan(np.radians(30.0))
+    cfg = FootstepConfig(rest_on_edges=rest_on_edges)
+    free = FootstepPlanner(c, Route.straight(c),
+                           config=dataclasses.replace(cfg, max_slope_deg=None))
+    limited = FootstepPlanner(c, Route.straight(c), config=cfg)
+    limit = np.radians(30.0)
+    edges = 0
     for leg in LEGS:
         every = free.evaluate(feet, leg)
         kept = limited.evaluate(feet, leg)
-        s = slope[c.nearest_cell(kept.p_W[:, 0], kept.p_W[:, 1])]
+        s = _steepness(c, kept.p_W, rest_on_edges)
+        edges += (sphere_rest(c, kept.p_W[:, 0], kept.p_W[:, 1], R_FOOT).edge_sin_tilt
+                  > 0.5).sum()
         assert not (kept.feasible & ~every.feasible).any()  # the limit only removes spots
-        if (every.feasible & (s <= tan30)).any():
-            assert (s[kept.feasible] <= tan30).all()
-            assert (kept.feasible == (every.feasible & (s <= tan30))).all()
+        if (every.feasible & (s <= limit)).any():
+            assert (s[kept.feasible] <= limit).all()
+            assert (kept.feasible == (every.feasible & (s <= limit))).all()
         res = limited.plan(feet, leg, horizon=1)
-        assert slope[c.nearest_cell(*res.p_W_target[:2])] <= max(tan30, s[every.feasible].min())
+        assert (_steepness(c, res.p_W_target[None], rest_on_edges)[0]
+                <= max(limit, s[every.feasible].min()))
+    assert edges > 0  # some spots would rest on a steep edge: the edge test can bite
     # Nothing is that gentle: the gentlest reachable spots are left, not none.
-    strict = FootstepPlanner(c, Route.straight(c), config=FootstepConfig(max_slope_deg=0.01))
+    strict = FootstepPlanner(c, Route.straight(c),
+                             config=dataclasses.replace(cfg, max_slope_deg=0.01))
     every = free.evaluate(feet, Leg.FL)
     kept = strict.evaluate(feet, Leg.FL)
-    s = slope[c.nearest_cell(kept.p_W[:, 0], kept.p_W[:, 1])]
+    s = _steepness(c, kept.p_W, rest_on_edges)
     assert kept.feasible.any()
     np.testing.assert_allclose(s[kept.feasible], s[every.feasible].min())
 
 
 def test_candidate_feet_rest_on_the_rocks_and_enter_them_nowhere():
-    """Each candidate's centre is where the foot sphere rests on the heightfield (touching a
+    """With `rest_on_edges`, each candidate's centre is where the foot sphere rests on the heightfield (touching a
     rock's edge beside it, not sunk into it): its least clearance over the grid nodes within
     its radius is zero, to the interpolation between cell centres."""
     course = make_course("rocks", height_m=0.105, seed=2)
-    fp = FootstepPlanner(course, Route.straight(course))
+    fp = FootstepPlanner(course, Route.straight(course),
+                         config=FootstepConfig(rest_on_edges=True))
     H, res, org = np.asarray(course.heights), course.resolution, np.asarray(course.origin)
     k = int(np.ceil(R_FOOT / res)) + 1
     worst, sunk_before = [], 0

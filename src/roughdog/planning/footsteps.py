@@ -37,7 +37,7 @@ from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, fo
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import feature_maps, foothold_slope, sphere_rest_z
+from roughdog.terrain.features import SphereRest, feature_maps, foothold_slope, sphere_rest
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -63,6 +63,11 @@ class FootstepConfig:
     # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
     max_slope_deg: float | None = 30.0
     slope_radius_m: float = 0.005
+    # A foot's centre over a spot: False, the ground there + the foot's radius; True, where
+    # its sphere rests (on a rock's edge within its radius, the edge's contact tilt then
+    # counting toward the slope limit). Off: no better on the development boards, and worse
+    # on one (see WalkConfig.foot_rests_on_edges).
+    rest_on_edges: bool = False
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -167,9 +172,15 @@ class FootstepPlanner:
                                      config.spacing_m)
 
     def foot_centre_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
-        """Where a foot's centre comes to rest over (x, y): on a rock's edge when one is
-        within the foot's radius, not the terrain there plus the radius."""
-        return sphere_rest_z(self.course, x, y, self.params.foot_radius_m)
+        """The planned height of a foot's centre over (x, y) (see `rest_on_edges`)."""
+        return self._rest(x, y).z
+
+    def _rest(self, x: np.ndarray | float, y: np.ndarray | float) -> SphereRest:
+        r = self.params.foot_radius_m
+        if self.config.rest_on_edges:
+            return sphere_rest(self.course, x, y, r)
+        z = self.course.height(x, y) + r
+        return SphereRest(z, np.zeros_like(z))
 
     # ------------------------------------------------------------------ one search box
     def _frame(self, p_W_feet: np.ndarray, d_m: float) -> tuple[np.ndarray, float, float]:
@@ -211,8 +222,8 @@ class FootstepPlanner:
         nominal_xy = target + R2 @ self._home[int(leg)]
         xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T
         xy = np.vstack([xy, nominal_xy])
-        z = self.foot_centre_z(xy[:, 0], xy[:, 1])
-        p_W = np.column_stack([xy, z])
+        rest = self._rest(xy[:, 0], xy[:, 1])
+        p_W = np.column_stack([xy, rest.z])
         p_W, p_nom = p_W[:-1], p_W[-1]
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)
         stances = np.repeat(base[None], len(p_W), axis=0)
@@ -220,19 +231,22 @@ class FootstepPlanner:
         ok, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
             ok = self._reachable  # nothing collision-free: the collision feature's cost decides
-        ok = self._gentle(p_W, ok)
+        ok = self._gentle(p_W, rest.edge_sin_tilt[:-1], ok)
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
 
-    def _gentle(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
-        """`ok` without the spots on ground steeper than the limit (the gentlest if none is)."""
+    def _gentle(self, p_W: np.ndarray, edge_sin_tilt: np.ndarray,
+                ok: np.ndarray) -> np.ndarray:
+        """`ok` without the spots steeper than the limit (the gentlest if none is): the ground
+        near the spot, or the contact's normal where the foot would rest on a rock's edge."""
         cfg = self.config
         if cfg.max_slope_deg is None or not ok.any():
             return ok
         slope = self._slope[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
-        limit = max(math.tan(math.radians(cfg.max_slope_deg)), float(slope[ok].min()))
-        return ok & (slope <= limit)
+        steep = np.maximum(np.arctan(slope), np.arcsin(np.clip(edge_sin_tilt, 0.0, 1.0)))
+        limit = max(math.radians(cfg.max_slope_deg), float(steep[ok].min()))
+        return ok & (steep <= limit)
 
     def _check(self, feet_before: np.ndarray, stances: np.ndarray, yaw0: float, yaw: float,
                moving: list[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -16,6 +16,7 @@ map and cached: the maps are frozen, so the planner looks features up instead of
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 from scipy import ndimage
@@ -126,13 +127,19 @@ def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: flo
     return ndimage.maximum_filter(step, footprint=disc, mode="nearest") / resolution
 
 
-def sphere_rest_z(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
-                  radius_m: float) -> np.ndarray:
-    """Height of the centre of a sphere of `radius_m` resting on the terrain over (x, y): the
-    highest of h + sqrt(r^2 - d^2) over the grid nodes within r, and of the surface below
-    the centre + r. Beside a rock the sphere rests on its edge, not at the ground's height
-    there plus r. (The faces between nodes are not tested: by a steep one the sphere can
-    rest a little higher.)"""
+class SphereRest(NamedTuple):
+    z: np.ndarray  # height of the resting centre
+    edge_sin_tilt: np.ndarray  # sine of the tilt of its contact's normal where the sphere
+    # rests on a grid node off the centre (a rock's edge), else 0
+
+
+def sphere_rest(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
+                radius_m: float) -> SphereRest:
+    """Where a sphere of `radius_m` rests on the terrain over (x, y): its centre is at the
+    highest of h + sqrt(r^2 - d^2) over the grid nodes within r and of the surface below the
+    centre + r. Beside a rock the sphere rests on its edge, not at the ground's height there
+    plus r, and it touches it along a normal tilted by asin(d / r). (The faces between nodes
+    are not tested: by a steep one the sphere can rest a little higher.)"""
     x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
     res, H = hm.resolution, np.asarray(hm.heights)
     k = int(np.ceil(radius_m / res))
@@ -144,7 +151,20 @@ def sphere_rest_z(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
     h = H[np.clip(j, 0, H.shape[0] - 1), np.clip(i, 0, H.shape[1] - 1)]
     z = np.where(d2 <= radius_m * radius_m,
                  h + np.sqrt(np.maximum(radius_m * radius_m - d2, 0.0)), -np.inf)
-    return np.maximum(z.max(axis=(-2, -1)), hm.height(x, y) + radius_m)
+    flat = z.reshape(*z.shape[:-2], -1)
+    best = flat.argmax(axis=-1)
+    z_node = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
+    d_node = np.sqrt(np.take_along_axis(d2.reshape(flat.shape), best[..., None], axis=-1)[..., 0])
+    z_below = hm.height(x, y) + radius_m
+    on_edge = z_node > z_below
+    return SphereRest(np.where(on_edge, z_node, z_below),
+                      np.where(on_edge, d_node / radius_m, 0.0))
+
+
+def sphere_rest_z(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
+                  radius_m: float) -> np.ndarray:
+    """The height of the centre of a sphere of `radius_m` resting over (x, y) (`sphere_rest`)."""
+    return sphere_rest(hm, x, y, radius_m).z
 
 
 _SLOPES: dict = {}
@@ -168,4 +188,4 @@ def feature_maps(hm: HeightMap) -> FeatureMaps:
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
            "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope",
-           "sphere_rest_z"]
+           "SphereRest", "sphere_rest", "sphere_rest_z"]

@@ -40,6 +40,11 @@ class WalkConfig:
     # on the development boards it made no difference (10.5 cm: 19/64 with and without)
     max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
     foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
+    foot_rests_on_edges: bool = False  # plan a foot's centre where its sphere rests (on a
+    # rock's edge when one is within its radius; the edge's tilt counts toward the slope
+    # limit), not at the ground's height there plus the radius. Off: on the development
+    # boards 19/64 against 18/64 at 10.5 cm, but 22/32 against 25/32 at 8 cm and 2/32
+    # against 4/32 at 11.7 cm, and 4/10 against 9/10 on board A0 at 8 cm
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
@@ -64,11 +69,11 @@ class WalkConfig:
     # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
-    early_touchdown_radius_m: float = 0.01  # ... if the foot is this close to its foothold;
+    early_touchdown_radius_m: float = 0.0  # ... if the foot is this close to its foothold;
     # further off, the contact is a knock against a rock on the way (the lagging foot cuts
     # the swing's corner) and the swing goes on (0: any contact ends it). In falls on the
     # development boards such a knock, 2 cm above the foothold on a 60-70 degree face, was
-    # often the last touchdown; with the rule, 10.5 cm: 20/64 against 18/64
+    # often the last touchdown. Off: with 1 cm, 10.5 cm 20/64 against 18/64, within the noise
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
     settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose

@@ -54,6 +54,7 @@ class WalkPlanner:
                                    horizon=config.horizon, branching=config.branching,
                                    max_slope_deg=config.max_foothold_slope_deg,
                                    slope_radius_m=config.foothold_slope_radius_m,
+                                   rest_on_edges=config.foot_rests_on_edges,
                                    stance=stance)
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
