@@ -43,8 +43,9 @@ class WalkConfig:
     foot_rests_on_edges: bool = False  # plan a foot's centre where its sphere rests (on a
     # rock's edge when one is within its radius; the edge's tilt counts toward the slope
     # limit), not at the ground's height there plus the radius. Off: on the development
-    # boards 19/64 against 18/64 at 10.5 cm, but 22/32 against 25/32 at 8 cm and 2/32
-    # against 4/32 at 11.7 cm, and 4/10 against 7/10 on board A0 at 8 cm (10 seeds)
+    # boards, with the knock rule below, against neither: 14/16, 22/32, 20/64 and 2/32 at
+    # 6.4, 8, 10.5 and 11.7 cm against 15/16, 25/32, 18/64 and 4/32; and on board A0 at
+    # 8 cm 4/10 against 7/10 (10 seeds) with or without the knock rule
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
