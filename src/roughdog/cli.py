@@ -6,7 +6,6 @@ Exit codes: 0 ok (crossed / behaviour finished), 1 behaviour failed, 2 bad input
 from __future__ import annotations
 
 import argparse
-import collections
 import os
 import sys
 from pathlib import Path
@@ -197,6 +196,7 @@ def cmd_teach(args) -> int:
 # ----- campaigns -----
 def cmd_campaign(args) -> int:
     from roughdog.experiments.campaign import load_spec, run_campaign, trial_key
+    from roughdog.experiments.courses import pool_labels
     from roughdog.experiments.report import campaign_report, summarize, text_table
 
     spec = load_spec(args.spec)
@@ -206,9 +206,7 @@ def cmd_campaign(args) -> int:
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
-    kinds = collections.Counter((c.terrain, c.family, c.height_cm) for c in spec.courses)
-    pool = {c.label: c.pool_label(kinds[(c.terrain, c.family, c.height_cm)])
-            for c in spec.courses}
+    pool = pool_labels(spec.courses)
     order: dict = {}
     for c in spec.courses:
         for k in spec.configs:

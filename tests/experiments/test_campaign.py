@@ -14,6 +14,7 @@ import pytest
 from roughdog import RoughdogError
 from roughdog.experiments.campaign import (TRIALS_FILE, load_spec, parse_spec, read_results,
                                            run_campaign)
+from roughdog.experiments.courses import pool_labels
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
 from roughdog.experiments.trial import TrialResult
@@ -176,7 +177,9 @@ def test_boards_of_one_kind_pool_into_one_row():
                 foot_tracking_error_cm=None, steps=10, wall_s=1.0, realtime_factor=10.0)
     rs = [TrialResult(terrain=c.label, seed=0, success=k != 1, **base)
           for k, c in enumerate(spec.courses[:3])]
-    (row,) = summarize(rs, {c.label: c.pool_label(3) for c in spec.courses[:3]})
+    pool = pool_labels(spec.courses)
+    assert pool[spec.courses[3].label] == "rocks-A7-8cm"
+    (row,) = summarize(rs, pool)
     assert row.terrain == "rocks-Ax3-6.4cm" and row.n == 3
     assert row.success_pct == pytest.approx(200 / 3)
 

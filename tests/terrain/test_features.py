@@ -8,7 +8,7 @@ import pytest
 from roughdog.terrain import make_course
 from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
                                        compute_foothold_slope, foothold_slope,
-                                       compute_feature_maps, feature_maps, sphere_rest_z)
+                                       compute_feature_maps, feature_maps, sphere_rest)
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -134,7 +134,7 @@ def test_a_resting_sphere_touches_the_grid_and_enters_it_nowhere():
     hm = _grid(rng.uniform(0.0, 0.03, (14, 16)), res)
     H = np.asarray(hm.heights)
     x, y = rng.uniform(0.02, 0.055, 200), rng.uniform(0.02, 0.045, 200)
-    z = sphere_rest_z(hm, x, y, r)
+    z = sphere_rest(hm, x, y, r).z
     j, i = np.mgrid[0:H.shape[0], 0:H.shape[1]]
     for xk, yk, zk in zip(x, y, z):
         d2 = (res * i - xk) ** 2 + (res * j - yk) ** 2
@@ -151,7 +151,7 @@ def test_beside_a_step_the_foot_rests_on_its_edge():
     h[:, 6:] = 0.02  # a 2 cm step from x = 3 cm on
     hm = _grid(h, res)
     x = np.array([0.005, 0.0175, 0.02, 0.025, 0.04])
-    z = sphere_rest_z(hm, x, np.full(5, 0.02), r)
+    z = sphere_rest(hm, x, np.full(5, 0.02), r).z
     assert z[0] == pytest.approx(r)  # more than r from the edge: on the low ground
     assert z[1] == pytest.approx(r)  # the edge's node is 1.25 cm off, beyond the radius
     assert z[2] == pytest.approx(0.02 + np.sqrt(r * r - 0.01 ** 2))  # 1 cm off: on the edge

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import functools
 from pathlib import Path
@@ -37,6 +38,13 @@ class CourseSpec:
         if self.is_file or self.terrain == "flat" or n_boards < 2:
             return self.label
         return f"{self.terrain}-{self.family}x{n_boards}-{self.height_cm:g}cm"
+
+
+def pool_labels(specs) -> dict[str, str]:
+    """Each course's label -> the report row it joins: boards of one kind (class, family,
+    height) share a row, a course alone keeps its own label."""
+    kinds = collections.Counter((c.terrain, c.family, c.height_cm) for c in specs)
+    return {c.label: c.pool_label(kinds[(c.terrain, c.family, c.height_cm)]) for c in specs}
 
 
 @functools.lru_cache(maxsize=32)

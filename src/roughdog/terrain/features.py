@@ -161,12 +161,6 @@ def sphere_rest(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
                       np.where(on_edge, d_node / radius_m, 0.0))
 
 
-def sphere_rest_z(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
-                  radius_m: float) -> np.ndarray:
-    """The height of the centre of a sphere of `radius_m` resting over (x, y) (`sphere_rest`)."""
-    return sphere_rest(hm, x, y, radius_m).z
-
-
 _SLOPES: dict = {}
 _FEATURES: dict = {}
 
@@ -188,4 +182,4 @@ def feature_maps(hm: HeightMap) -> FeatureMaps:
 
 __all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
            "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope",
-           "SphereRest", "sphere_rest", "sphere_rest_z"]
+           "SphereRest", "sphere_rest"]
