@@ -79,3 +79,14 @@ def test_clamps_outside_and_shapes():
     assert s.duration == pytest.approx(s.knots[-1] - s.knots[0])
     with pytest.raises(ValueError):
         CubicSpline(np.array([0.0, 0.0]), np.zeros((2, 1)), np.zeros((2, 1)))
+
+
+@pytest.mark.parametrize("order", [0, 1, 2])
+def test_one_time_equals_the_vectorised_evaluation(order):
+    """The controller's scalar evaluation (a fast path) agrees with the array one, at the
+    knots, between them and clamped outside."""
+    s = _random_spline(np.random.default_rng(9))
+    ts = np.r_[-0.2, s.knots, np.linspace(s.knots[0], s.knots[-1], 37), s.knots[-1] + 0.3]
+    together = s._eval(ts, order)
+    one_by_one = np.array([s._eval(float(t), order) for t in ts])
+    np.testing.assert_allclose(one_by_one, together, rtol=1e-12, atol=1e-12)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from roughdog.conventions import GRAVITY_M_S2, LEGS
-from roughdog.robot.kinematics import foot_jacobian_B
+from roughdog.conventions import GRAVITY_M_S2
+from roughdog.robot.kinematics import feet_jacobians_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 
 
@@ -28,7 +28,7 @@ def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.
     b = np.array([weight_N, 0.0, 0.0])
     root_w = np.sqrt(w[idx])
     sol, *_ = np.linalg.lstsq(A * root_w, b, rcond=None)
-    f[idx] = np.clip(root_w * sol, 0.0, None)
+    f[idx] = np.maximum(root_w * sol, 0.0)
     if f.sum() > 0:
         f *= weight_N / f.sum()
     return f
@@ -40,10 +40,5 @@ def gravity_torques(q: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray, stanc
     per-foot load weights, as in `vertical_force_shares`)."""
     weight = params.total_mass_kg * GRAVITY_M_S2
     fz = vertical_force_shares(p_W_feet[:, :2], stance, cog_W[:2], weight)
-    tau = np.zeros((4, 3))
-    for leg in LEGS:
-        if fz[leg] <= 0:
-            continue
-        f_B = R_WB.T @ np.array([0.0, 0.0, fz[leg]])  # ground reaction on the foot, in B
-        tau[leg] = -foot_jacobian_B(q[leg], leg, params).T @ f_B
-    return tau
+    f_B = np.outer(fz, np.asarray(R_WB)[2])  # ground reactions on the feet (4, 3), in B
+    return -np.einsum("lji,lj->li", feet_jacobians_B(q, params), f_B)

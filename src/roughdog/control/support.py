@@ -36,6 +36,10 @@ def convex_polygon(points_xy: np.ndarray) -> np.ndarray:
     pts = np.asarray(points_xy, dtype=float)
     if len(pts) <= 2:
         return pts
+    if len(pts) == 3:  # a support triangle: only its orientation to settle
+        turn = _cross(pts[0], pts[1], pts[2])
+        if turn != 0:
+            return pts if turn > 0 else pts[::-1]
     c = pts.mean(axis=0)
     order = np.argsort(np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0]))
     hull: list[np.ndarray] = []

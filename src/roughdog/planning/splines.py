@@ -12,6 +12,7 @@ Outside [t_0, t_{K-1}] every evaluation uses the clamped time (position held at 
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 
 import numpy as np
@@ -108,6 +109,8 @@ class CubicSpline:
         return float(self.knots[-1] - self.knots[0])
 
     def _eval(self, t: np.ndarray | float, order: int) -> np.ndarray:
+        if isinstance(t, (float, int)):  # the controller's one time a tick: no array set-up
+            return self._eval_scalar(float(t), order)
         t_arr = np.asarray(t, dtype=float)
         i, s, h = _segments(self.knots, t_arr.reshape(-1))
         x0, x1, v0, v1 = self.x[i], self.x[i + 1], self.v[i], self.v[i + 1]
@@ -121,6 +124,22 @@ class CubicSpline:
         else:
             out = 2 * c + 6 * s * d
         return out.reshape(t_arr.shape + (self.x.shape[1],))
+
+    def _eval_scalar(self, t: float, order: int) -> np.ndarray:
+        """`_eval` at one time (equal to it up to rounding)."""
+        knots = self.knots
+        t = min(max(t, knots[0]), knots[-1])
+        i = min(max(bisect.bisect_right(knots, t) - 1, 0), len(knots) - 2)
+        s, h = t - knots[i], knots[i + 1] - knots[i]
+        x0, x1, v0, v1 = self.x[i], self.x[i + 1], self.v[i], self.v[i + 1]
+        h2 = h * h
+        c = 3 * (x1 - x0) / h2 - (2 * v0 + v1) / h
+        d = 2 * (x0 - x1) / (h2 * h) + (v0 + v1) / h2
+        if order == 0:
+            return x0 + s * (v0 + s * (c + s * d))
+        if order == 1:
+            return v0 + s * (2 * c + 3 * s * d)
+        return 2 * c + 6 * s * d
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         """Position at t: shape (n,) for scalar t, (..., n) for an array."""

@@ -114,23 +114,26 @@ def invert_pose(p_WB: np.ndarray, R_WB: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 def exp_so3(rotvec: np.ndarray) -> np.ndarray:
     """The rotation by |r| rad about r (Rodrigues' formula), (3, 3)."""
-    r = np.asarray(rotvec, dtype=float)
-    angle = float(np.linalg.norm(r))
-    K = np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+    x, y, z = (float(v) for v in np.asarray(rotvec, dtype=float).reshape(3))
+    angle = math.sqrt(x * x + y * y + z * z)
     if angle < 1e-12:
-        return np.eye(3) + K
-    K /= angle
-    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
+        return np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
+    x, y, z = x / angle, y / angle, z / angle
+    s, c = math.sin(angle), 1.0 - math.cos(angle)  # R = I + s K + c K^2, K = [axis]x
+    return np.array([[1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+                     [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+                     [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
 
 
 def log_so3(R: np.ndarray) -> np.ndarray:
     """The rotation vector (3,) of a rotation matrix (angles below pi)."""
-    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    angle = float(np.arccos(c))
+    R = np.asarray(R, dtype=float)
+    c = min(max((float(R[0, 0] + R[1, 1] + R[2, 2]) - 1.0) / 2.0, -1.0), 1.0)
+    angle = math.acos(c)
     w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
     if angle < 1e-9:
         return 0.5 * w
-    return angle / (2.0 * np.sin(angle)) * w
+    return angle / (2.0 * math.sin(angle)) * w
 
 
 def log_so3_batch(R: np.ndarray) -> np.ndarray:

@@ -132,8 +132,9 @@ class WalkController:
             self._roll_stance_feet(est, stance)
         self._press_unloaded_feet(est, stance)
         load_w = self._load_weights(plan, stance)
+        cog_prev_B = cog_B(self._q_prev, self.params)  # the COG of the last command, in B
         if cfg.load_gain_m_s_per_n > 0:
-            self._balance_loads(est, plan, stance, load_w)
+            self._balance_loads(est, plan, stance, load_w, cog_prev_B)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
@@ -146,7 +147,7 @@ class WalkController:
         # 2. Desired body pose; stabilisation projects it into the support polygon.
         p_des, R_des = plan.body_pose(self.t_plan)
         if cfg.stabilization:
-            cog_des = p_des + R_des @ cog_B(self._q_prev, self.params)
+            cog_des = p_des + R_des @ cog_prev_B
             support = self.stance_W[stance, :2]
             shifted = project_into_polygon(cog_des[:2], support, inset_m=0.005)
             p_des = p_des + np.r_[shifted - cog_des[:2], 0.0]
@@ -252,7 +253,7 @@ class WalkController:
         return np.clip(w, 0.05, 1.0) * stance
 
     def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray,
-                       load_w: np.ndarray) -> None:
+                       load_w: np.ndarray, cog_prev_B: np.ndarray | None = None) -> None:
         """On four feet, twist the stance (one diagonal pair down, the other up) until the
         feet carry their planned shares of the weight. Statics fix every other part of
         the load distribution; this one is set by millimetres of height-map and servo
@@ -263,7 +264,9 @@ class WalkController:
             self._level_m[~stance] = 0.0
             return
         p_des, R_des = plan.body_pose(self.t_plan)
-        cog_xy = (p_des + R_des @ cog_B(self._q_prev, self.params))[:2]
+        if cog_prev_B is None:
+            cog_prev_B = cog_B(self._q_prev, self.params)
+        cog_xy = (p_des + R_des @ cog_prev_B)[:2]
         weight = self.params.total_mass_kg * GRAVITY_M_S2
         share = vertical_force_shares(self.stance_W[:, :2], load_w, cog_xy, weight)
         twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little

@@ -53,8 +53,9 @@ class CogPlan:
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Body pose (p_WB (3,), R_WB (3, 3)) at time t (clamped to the plan)."""
         d = self.data
-        s = float(np.clip(t / d.knots[-1], 0.0, 1.0))
-        z = np.interp(s, [0, 1], [d.z_body[0], d.z_body[-1]])
+        s = min(max(float(t / d.knots[-1]), 0.0), 1.0)
+        z0, z1 = float(d.z_body[0]), float(d.z_body[-1])
+        z = z1 if s >= 1.0 else (z1 - z0) * s + z0  # np.interp's arithmetic
         R = rotations(d.yaw_rad, (1 - s) * d.roll_pitch[0] + s * d.roll_pitch[1])[0]
         return np.r_[self.spline.position(t), z], R
 
