@@ -18,6 +18,7 @@ from roughdog.experiments.courses import pool_labels
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
 from roughdog.experiments.trial import TrialResult
+from roughdog.sim.profiles import PROFILES
 
 SPEC = """
 name = "t"
@@ -103,6 +104,14 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
      "not both"),
     ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=0\n[configs.a]",
      "'board_seeds' must be"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='hw', lag=1}",
+     "unknown key 'lag'"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='mars'}",
+     "unknown profile"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+     "profile={base='hw', friction_range=[0.9]}", "friction_range must be"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+     "profile={base='hw', latency_cycles=0.5}", "latency_cycles must be"),
 ])
 def test_bad_specs_are_refused_with_a_reason(bad, message):
     with pytest.raises(RoughdogError, match=message):
@@ -184,7 +193,18 @@ def test_boards_of_one_kind_pool_into_one_row():
     assert row.success_pct == pytest.approx(200 / 3)
 
 
-@pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks"])
+def test_a_profile_variant_changes_only_what_it_names():
+    spec = parse_spec("seeds = 1\n[[courses]]\nterrain = 'flat'\n[configs.a]\n"
+                      "profile = {base = 'hw', latency_cycles = 0, friction_range = []}\n")
+    (cfg,) = spec.configs
+    hw = PROFILES["hw"]
+    assert cfg.profile == dataclasses.replace(hw, name=cfg.profile.name, latency_cycles=0,
+                                              friction_range=None)
+    assert cfg.profile.name.startswith("hw,")
+
+
+@pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks",
+                                  "disturbances"])
 def test_shipped_specs_parse(name):
     root = Path(__file__).resolve().parents[2]
     spec = load_spec(root / "experiments" / f"{name}.toml")

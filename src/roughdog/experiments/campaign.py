@@ -13,7 +13,8 @@ loses at most the trials still running; a torn last line is dropped on resume. T
     family = "A"               # optional, "A" (development) or "B" (evaluation)
     [configs.ideal]
     behaviour = "stand"
-    profile = "ideal"          # any other key is an option of the behaviour's config
+    profile = "ideal"          # or a variant, e.g. {base = "hw", latency_cycles = 0}; any
+                               # other key is an option of the behaviour's config
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ import numpy as np
 
 from roughdog.control.registry import get_behaviour, make_behaviour_config
 from roughdog.experiments.metrics import progress_m
-from roughdog.sim.profiles import get_profile
+from roughdog.sim.profiles import Profile, get_profile, profile_variant
 from roughdog.sim.simulator import Outcome, Rollout, Simulator
 from roughdog.terrain import HeightMap
 
@@ -21,7 +21,7 @@ class TrialConfig:
 
     name: str = "default"
     behaviour: str = "stand"
-    profile: str = "ideal"
+    profile: str | Profile = "ideal"  # a profile's name, or a variant of one
     time_limit_s: float = 120.0
     options: tuple[tuple[str, Any], ...] = ()  # behaviour config overrides
 
@@ -31,6 +31,8 @@ class TrialConfig:
         table = dict(table)
         behaviour = table.pop("behaviour", "stand")
         profile = table.pop("profile", "ideal")
+        if isinstance(profile, dict):
+            profile = profile_variant(profile)
         time_limit = float(table.pop("time_limit_s", cls.time_limit_s))
         cfg = cls(name, behaviour, profile, time_limit, tuple(sorted(table.items())))
         cfg.validate()

@@ -45,5 +45,42 @@ def get_profile(name: str | Profile) -> Profile:
         return name
     try:
         return PROFILES[name]
-    except KeyError:
+    except (KeyError, TypeError):
         raise RoughdogError(f"unknown profile {name!r}; known: {', '.join(PROFILES)}") from None
+
+
+_TUNABLE = ("friction_range", "friction_patch_m", "noise_position_m", "noise_attitude_rad",
+            "noise_joint_rad", "latency_cycles")
+
+
+def profile_variant(spec: dict) -> Profile:
+    """A named profile with some disturbances changed, from a campaign table such as
+    {base = "hw", latency_cycles = 0}: what each disturbance costs. `friction_range = []`
+    gives every foot the robot's own friction."""
+    spec = dict(spec)
+    base = get_profile(spec.pop("base", "ideal"))
+    changes = {}
+    for key, value in spec.items():
+        if key not in _TUNABLE:
+            raise RoughdogError(f"profile: unknown key {key!r}; known: base, {', '.join(_TUNABLE)}")
+        if key == "friction_range":
+            ok = isinstance(value, list) and (value == [] or (
+                len(value) == 2 and all(isinstance(v, (int, float)) for v in value)
+                and 0 < value[0] <= value[1]))
+            if not ok:
+                raise RoughdogError(f"profile: friction_range must be [] or [low, high] with "
+                                    f"0 < low <= high, got {value!r}")
+            value = tuple(float(v) for v in value) or None
+        elif key == "latency_cycles":
+            if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
+                raise RoughdogError(f"profile: latency_cycles must be an integer >= 0, "
+                                    f"got {value!r}")
+        elif not (isinstance(value, (int, float)) and not isinstance(value, bool) and value >= 0):
+            raise RoughdogError(f"profile: {key} must be a number >= 0, got {value!r}")
+        else:
+            value = float(value)
+        changes[key] = value
+    if changes.get("friction_patch_m", 1.0) <= 0:
+        raise RoughdogError("profile: friction_patch_m must be positive")
+    name = base.name + "".join(f",{k}={v}" for k, v in sorted(spec.items()))
+    return dataclasses.replace(base, name=name, **changes)
