@@ -9,6 +9,7 @@ import pytest
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
+from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG
 from roughdog.robot.transforms import Rx
 from roughdog.sim.simulator import Outcome, Simulator
@@ -194,12 +195,13 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     f[[0, 3], 2] = 14.5  # FL and BR carry everything
     diagonal = dataclasses.replace(est, f_W_feet=f)
     four = np.ones(4, dtype=bool)
+    cog = cog_B(ctrl._q_prev)
     for _ in range(200):
-        ctrl._balance_loads(diagonal, ctrl.plan, four, ctrl._load_weights(ctrl.plan, four))
+        ctrl._balance_loads(diagonal, ctrl.plan, four, ctrl._load_weights(ctrl.plan, four), cog)
     cap = ctrl.config.load_level_max_m
     np.testing.assert_allclose(ctrl._level_m, [-cap, cap, cap, -cap])  # FR, BL down
     three = np.array([True, False, True, True])
-    ctrl._balance_loads(diagonal, ctrl.plan, three, ctrl._load_weights(ctrl.plan, three))
+    ctrl._balance_loads(diagonal, ctrl.plan, three, ctrl._load_weights(ctrl.plan, three), cog)
     assert ctrl._level_m[1] == 0.0  # a lifted foot keeps no offset
 
 

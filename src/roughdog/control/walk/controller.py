@@ -253,7 +253,7 @@ class WalkController:
         return np.clip(w, 0.05, 1.0) * stance
 
     def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray,
-                       load_w: np.ndarray, cog_prev_B: np.ndarray | None = None) -> None:
+                       load_w: np.ndarray, cog_prev_B: np.ndarray) -> None:
         """On four feet, twist the stance (one diagonal pair down, the other up) until the
         feet carry their planned shares of the weight. Statics fix every other part of
         the load distribution; this one is set by millimetres of height-map and servo
@@ -264,8 +264,6 @@ class WalkController:
             self._level_m[~stance] = 0.0
             return
         p_des, R_des = plan.body_pose(self.t_plan)
-        if cog_prev_B is None:
-            cog_prev_B = cog_B(self._q_prev, self.params)
         cog_xy = (p_des + R_des @ cog_prev_B)[:2]
         weight = self.params.total_mass_kg * GRAVITY_M_S2
         share = vertical_force_shares(self.stance_W[:, :2], load_w, cog_xy, weight)
