@@ -45,10 +45,11 @@ def test_ray_casts_match_the_map(cls):
         assert abs(z - course.height(x, y)) <= 0.25 * twist + 2e-5
 
 
-def _probe_model(course: HeightMap, geom: str, pos, vel_x: float = 0.0):
+def _probe_model(course: HeightMap, geom: str, pos, vel_x: float = 0.0, *,
+                 joints: str = "<freejoint/>"):
     """The course's terrain with one free body: the foot sphere, a shin capsule or a box."""
     xml = scene_xml(course).replace("</worldbody>", f"""
-    <body name="probe" pos="{pos[0]} {pos[1]} {pos[2]}"><freejoint/>{geom}</body>
+    <body name="probe" pos="{pos[0]} {pos[1]} {pos[2]}">{joints}{geom}</body>
     </worldbody>""")
     model = mujoco.MjModel.from_xml_string(xml)
     ref = build_model(course)
@@ -78,6 +79,34 @@ def test_a_foot_sphere_rests_at_map_height_plus_radius_also_next_to_a_step_edge(
         for _ in range(500):
             mujoco.mj_step(model, data)
         assert data.xpos[body][2] == pytest.approx(z_map + r, abs=5e-4)
+
+
+@pytest.mark.parametrize("load", [0.25, 0.5, 0.9, 1.2])
+def test_a_loaded_foot_sticks_below_its_friction_limit_and_slides_above_it(load):
+    # A stance foot is carried by its leg and cannot roll: the probe sphere slides only. Under
+    # a quarter of the robot's weight and a sideways push of `load` times mu N it must hold
+    # still (MuJoCo's default soft friction lets it creep: 11 mm in 2 s at half the limit),
+    # and slide away once the push exceeds the limit.
+    course = make_course("flat", height_m=0.05, seed=0)
+    mu, mass = 0.8, LITTLEDOG.total_mass_kg / 4
+    r = LITTLEDOG.foot_radius_m
+    x, y = course.goal - (0.05, 0.0)  # away from where the parked robot lands
+    z = float(course.height(x, y))
+    foot = (f'<geom type="sphere" size="{r}" mass="{mass}" contype="2" conaffinity="1" '
+            f'friction="{mu} 0.005 0.0001"/>')
+    slides = "".join(f'<joint type="slide" axis="{a}"/>' for a in ("1 0 0", "0 1 0", "0 0 1"))
+    model, data, body = _probe_model(course, foot, (x, y, z + r), joints=slides)
+    for _ in range(250):  # settle on the ground
+        mujoco.mj_step(model, data)
+    x0 = data.xpos[body][0]
+    data.xfrc_applied[body, 0] = load * mu * mass * 9.81
+    for _ in range(1000):  # 2 s
+        mujoco.mj_step(model, data)
+    drift_m = data.xpos[body][0] - x0
+    if load < 1.0:
+        assert abs(drift_m) < 5e-4
+    else:
+        assert drift_m > 0.05
 
 
 @pytest.mark.parametrize("cls", ["barrier", "steps", "gap"])

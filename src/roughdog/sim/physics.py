@@ -132,7 +132,8 @@ class Physics:
         return touching, force_W
 
     def _contact_forces(self, idx: np.ndarray) -> np.ndarray:
-        """Contact-frame forces (k, 3) of condim-3 contacts, decoded from the pyramid rows."""
+        """Contact-frame forces (k, 3) of condim-3 contacts: the elliptic cone's rows, or
+        decoded from a pyramid's."""
         con = self.data.contact
         adr = con.efc_address[idx]
         out = np.zeros((idx.size, 3))

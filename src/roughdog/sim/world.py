@@ -16,6 +16,11 @@ from roughdog.terrain import HeightMap
 
 HFIELD_BASE_M = 0.05  # solid depth below the lowest terrain point
 MIN_ELEVATION_M = 1e-4  # MuJoCo needs a positive elevation range, even for flat ground
+# Elliptic friction cones, their friction rows 100 times stiffer than the normal row. With
+# MuJoCo's defaults (pyramidal, impratio 1) friction is as soft as the contact, and a loaded
+# foot creeps well inside its friction cone: 2.4 mm/s at a quarter of the limit, 22 mm/s at
+# nine tenths. A stance foot should stay where it was put until its load leaves the cone.
+CONTACT_OPTIONS = 'cone="elliptic" impratio="100"'
 
 
 def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> str:
@@ -29,7 +34,7 @@ def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> str:
     return f"""
 <mujoco model="littledog">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{PHYSICS_DT_S}" integrator="implicitfast" cone="pyramidal"/>
+  <option timestep="{PHYSICS_DT_S}" integrator="implicitfast" {CONTACT_OPTIONS}/>
   <size memory="64M"/>
   {mjcf.robot_defaults_xml(params)}
   <visual>
