@@ -9,6 +9,7 @@ import pytest
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
+from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG
 from roughdog.robot.transforms import Rx
@@ -310,3 +311,18 @@ def test_a_knock_on_the_way_is_not_a_touchdown():
     assert _touch(ctrl, est, np.zeros(3)) == 1
     ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))  # the default: radius 0
     assert _touch(ctrl, est, knock) == 1
+
+
+def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
+    # A support foot that found no ground is stepped again before the walk goes on: to its
+    # spot under the feet's present centre, not a stride ahead as in the walk.
+    targets = {}
+    for in_place in (True, False):
+        ctrl, est = _started(WalkConfig(replace_in_place=in_place), t_s=2.0)
+        ctrl._replace_foot(est, 2)  # BL
+        assert ctrl.plan.kind == "repair" and ctrl.plan.legs == (2,)
+        targets[in_place] = ctrl.plan.targets_W[0]
+        centre_x = ctrl.stance_W[:, 0].mean()
+    home_x = home_offsets_B()[2, 0]  # BL's place relative to the feet's centre (yaw ~ 0)
+    assert abs(targets[True][0] - (centre_x + home_x)) < 0.045  # within the search box
+    assert targets[False][0] - targets[True][0] > 0.05  # the walk's step: d_body ahead

@@ -90,6 +90,9 @@ class WalkConfig:
     liftoff_max_n: float = 3.0  # a swing waits (up to max_wait_s) for its foot's load to
     # fall below this (0: lifts on time)
     max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down
+    replace_in_place: bool = True  # ... then step the missing foot to its spot under the
+    # feet's centre (False: a step ahead, as in the walk, which can leave a hind foot beside
+    # a front one and the stance with no feasible next step)
     # Recovery.
     recovery_margin_m: float = 0.02  # COG this far outside its support triangle triggers
     # recovery: noise and the static model make smaller excursions common and harmless

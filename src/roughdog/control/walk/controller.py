@@ -382,7 +382,8 @@ class WalkController:
         self._press_m[leg] = 0.0
         p_WB, R_WB = self.plan.body_pose(self.t_plan)
         plan = self.planner.plan(self.stance_W, (leg,), p_WB=p_WB, R_WB=R_WB,
-                                 v_body_xy=np.zeros(2), q=est.q, horizon=1, fresh=True)
+                                 v_body_xy=np.zeros(2), q=est.q, horizon=1, fresh=True,
+                                 in_place=self.config.replace_in_place)
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0

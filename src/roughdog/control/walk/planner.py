@@ -96,12 +96,17 @@ class WalkPlanner:
             self._pending[2].result()  # a finished search keeps its result for `_footholds`
 
     # ----- footsteps -----
-    def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None) -> list:
-        """Footholds for `legs` in turn, each falling back on shorter steps if need be."""
+    def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None,
+                in_place: bool = False) -> list:
+        """Footholds for `legs` in turn, each falling back on shorter steps if need be;
+        `in_place`: a step under the feet's present centre first."""
         feet = feet.copy()
         targets = []
         for leg in legs:
-            res = self.footsteps.plan_or_shorter(feet, Leg(leg), horizon=horizon)
+            res = self.footsteps.plan(feet, Leg(leg), horizon=1, d_body_m=0.0) if in_place \
+                else None
+            if res is None or not res.ok:
+                res = self.footsteps.plan_or_shorter(feet, Leg(leg), horizon=horizon)
             if not res.ok:
                 break
             targets.append(res.p_W_target)
@@ -120,27 +125,30 @@ class WalkPlanner:
         self._pending = (feet, legs, self._pool.submit(self._search, feet, legs, None))
 
     def _footholds(self, stance_W: np.ndarray, legs: tuple[int, ...],
-                   horizon: int | None, fresh: bool = False) -> list:
+                   horizon: int | None, fresh: bool = False, in_place: bool = False) -> list:
         pending, self._pending = self._pending, None
         if fresh and pending is not None:  # an out-of-turn step: keep the pending search
             self._pending = pending
-            return self._search(stance_W, legs, horizon)
+            return self._search(stance_W, legs, horizon, in_place)
         if pending is not None:
             feet, plegs, future = pending
             if plegs == legs and np.abs(feet - stance_W).max() <= self.config.replan_tolerance_m:
                 return future.result()
             horizon = 1  # the step did not go as assumed: replan now, one step deep
-        return self._search(stance_W, legs, horizon)
+        return self._search(stance_W, legs, horizon, in_place)
 
     # ----- a plan -----
     def plan(self, stance_W: np.ndarray, legs: tuple[int, ...], *, p_WB: np.ndarray,
              R_WB: np.ndarray, v_body_xy: np.ndarray, q: np.ndarray,
-             horizon: int | None, fresh: bool = False) -> StepPlan | None:
+             horizon: int | None, fresh: bool = False,
+             in_place: bool = False) -> StepPlan | None:
         """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible.
-        `fresh`: an out-of-turn step, searched now, leaving any background search alone."""
+        `fresh`: an out-of-turn step, searched now, leaving any background search alone;
+        `in_place`: a step to the leg's spot under the feet's present centre if one is
+        feasible, not one `d_body_m` ahead."""
         self._settle()
         self._follow_route(stance_W)
-        targets = self._footholds(stance_W, legs, horizon, fresh)
+        targets = self._footholds(stance_W, legs, horizon, fresh, in_place)
         legs = legs[:len(targets)]
         if not legs:
             return None
