@@ -26,6 +26,18 @@ def _segments(knots: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray,
     return i, t - knots[i], knots[i + 1] - knots[i]
 
 
+def _hermite(x0, x1, v0, v1, s, h, h2, h3, order: int):
+    """The cubic through (x0, v0) and (x1, v1) over a segment of length h (h2 = h^2,
+    h3 = h^3), or its first or second derivative, at local time s."""
+    c = 3 * (x1 - x0) / h2 - (2 * v0 + v1) / h
+    d = 2 * (x0 - x1) / h3 + (v0 + v1) / h2
+    if order == 0:
+        return x0 + s * (v0 + s * (c + s * d))
+    if order == 1:
+        return v0 + s * (2 * c + 3 * s * d)
+    return 2 * c + 6 * s * d
+
+
 def spline_weights(knots: np.ndarray, t: np.ndarray | float,
                    order: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """Weights (Wx, Wv), each (M, K), with d^order p / dt^order (t_m) = Wx[m] x + Wv[m] v."""
@@ -113,16 +125,8 @@ class CubicSpline:
             return self._eval_scalar(float(t), order)
         t_arr = np.asarray(t, dtype=float)
         i, s, h = _segments(self.knots, t_arr.reshape(-1))
-        x0, x1, v0, v1 = self.x[i], self.x[i + 1], self.v[i], self.v[i + 1]
-        s, h = s[:, None], h[:, None]
-        c = 3 * (x1 - x0) / h**2 - (2 * v0 + v1) / h
-        d = 2 * (x0 - x1) / h**3 + (v0 + v1) / h**2
-        if order == 0:
-            out = x0 + s * (v0 + s * (c + s * d))
-        elif order == 1:
-            out = v0 + s * (2 * c + 3 * s * d)
-        else:
-            out = 2 * c + 6 * s * d
+        out = _hermite(self.x[i], self.x[i + 1], self.v[i], self.v[i + 1], s[:, None],
+                       h[:, None], h[:, None] ** 2, h[:, None] ** 3, order)
         return out.reshape(t_arr.shape + (self.x.shape[1],))
 
     def _eval_scalar(self, t: float, order: int) -> np.ndarray:
@@ -131,15 +135,9 @@ class CubicSpline:
         t = min(max(t, knots[0]), knots[-1])
         i = min(max(bisect.bisect_right(knots, t) - 1, 0), len(knots) - 2)
         s, h = t - knots[i], knots[i + 1] - knots[i]
-        x0, x1, v0, v1 = self.x[i], self.x[i + 1], self.v[i], self.v[i + 1]
         h2 = h * h
-        c = 3 * (x1 - x0) / h2 - (2 * v0 + v1) / h
-        d = 2 * (x0 - x1) / (h2 * h) + (v0 + v1) / h2
-        if order == 0:
-            return x0 + s * (v0 + s * (c + s * d))
-        if order == 1:
-            return v0 + s * (2 * c + 3 * s * d)
-        return 2 * c + 6 * s * d
+        return _hermite(self.x[i], self.x[i + 1], self.v[i], self.v[i + 1], s, h, h2, h2 * h,
+                        order)
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         """Position at t: shape (n,) for scalar t, (..., n) for an array."""
