@@ -17,6 +17,8 @@ class Physics:
     """MjModel + MjData with named, leg-ordered accessors."""
 
     def __init__(self, model: mujoco.MjModel):
+        if model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
+            raise ValueError("Physics reads contact forces from elliptic friction cones")
         self.model = model
         self.data = mujoco.MjData(model)
         jid = lambda n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)  # noqa: E731
@@ -132,19 +134,12 @@ class Physics:
         return touching, force_W
 
     def _contact_forces(self, idx: np.ndarray) -> np.ndarray:
-        """Contact-frame forces (k, 3) of condim-3 contacts: the elliptic cone's rows, or
-        decoded from a pyramid's."""
-        con = self.data.contact
-        adr = con.efc_address[idx]
+        """Contact-frame forces (k, 3) of condim-3 contacts: an elliptic cone's rows are the
+        normal and the two tangential forces (the world's cones are elliptic)."""
+        adr = self.data.contact.efc_address[idx]
         out = np.zeros((idx.size, 3))
         ok = adr >= 0
-        if self.model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL:
-            p = self.data.efc_force[adr[ok, None] + np.arange(4)]
-            mu = con.friction[idx[ok], :2]
-            out[ok] = np.column_stack([p.sum(axis=1), (p[:, 0] - p[:, 1]) * mu[:, 0],
-                                       (p[:, 2] - p[:, 3]) * mu[:, 1]])
-        else:
-            out[ok] = self.data.efc_force[adr[ok, None] + np.arange(3)]
+        out[ok] = self.data.efc_force[adr[ok, None] + np.arange(3)]
         return out
 
     def trunk_touches_terrain(self) -> bool:
