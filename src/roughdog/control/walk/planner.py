@@ -103,8 +103,7 @@ class WalkPlanner:
         feet = feet.copy()
         targets = []
         for leg in legs:
-            res = self.footsteps.plan(feet, Leg(leg), horizon=1, d_body_m=0.0) if in_place \
-                else None
+            res = self.footsteps.plan(feet, Leg(leg), horizon=1, d_body_m=0.0) if in_place else None
             if res is None or not res.ok:
                 res = self.footsteps.plan_or_shorter(feet, Leg(leg), horizon=horizon)
             if not res.ok:
