@@ -326,3 +326,26 @@ def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
     home_x = home_offsets_B()[2, 0]  # BL's place relative to the feet's centre (yaw ~ 0)
     assert abs(targets[True][0] - (centre_x + home_x)) < 0.045  # within the search box
     assert targets[False][0] - targets[True][0] > 0.05  # the walk's step: d_body ahead
+
+
+def test_the_body_rises_over_a_ridge_its_trunk_would_hit():
+    # A ridge between the feet, higher than the trunk's bottom in the nominal pose: the first
+    # plan's end pose would put the trunk into it; lifted, its bottom clears it by the margin.
+    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
+    x0, y0, _ = FLAT.start
+    ridge_m = 0.10
+    on = (X > x0 + 0.125) & (X < x0 + 0.6) & (np.abs(Y - y0) < 0.02)
+    course = FLAT.with_heights(np.where(on, ridge_m, 0.0))
+    hx, hy, hz = LITTLEDOG.body_box_half_m
+    bottom_B = np.array([[x, y, -hz] for x in np.linspace(-hx, hx, 9) for y in (-hy, 0.0, hy)])
+    lowest = {}
+    for lift in (False, True):
+        _, ctrl, _ = _walker(WalkConfig(lift_body=lift, route="straight"), course)
+        p, R = ctrl.plan.body_pose(ctrl.plan.duration_s)
+        bottom_W = p + bottom_B @ R.T
+        over = course.height(bottom_W[:, 0], bottom_W[:, 1]) > 0.0
+        assert over.any()  # the end pose's trunk is over the ridge
+        lowest[lift] = float(bottom_W[over, 2].min())
+    margin = ctrl.planner.footsteps.checker.spec.margin_m
+    assert lowest[False] < ridge_m
+    assert lowest[True] >= ridge_m + margin - 1e-9

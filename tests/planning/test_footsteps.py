@@ -90,6 +90,42 @@ def test_collision_of_default_pose():
         assert not chk.collides(low, p, R, feet)[0]
 
 
+def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
+    chk = stance_checker()
+    feet = stance_on(FLAT)[None]
+    p, R = body_poses_over(feet, 0.0)
+    assert chk.trunk_lift_m(FLAT, p, R)[0] == 0.0
+    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
+    trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
+
+    def post_at(xy_B, top_m):
+        x, y = p[0, :2] + np.asarray(xy_B)
+        post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
+        return post, FLAT.with_heights(np.where(post, top_m, 0.0))
+
+    post, course = post_at((0.06, 0.0), trunk_z + 0.02)  # under a point the collision checks
+    assert chk.collides(course, p, R, feet)[0]
+    lift = chk.trunk_lift_m(course, p, R)[0]
+    np.testing.assert_allclose(lift, 0.02 + chk.spec.margin_m, atol=1e-5)
+    raised = p + np.array([0.0, 0.0, lift])
+    assert not chk.collides(course, raised, R, feet)[0]
+    # Between the collision check's points the lift still sees a post (its denser points
+    # clear the highest terrain around them).
+    _, between = post_at((0.09, 0.02), trunk_z + 0.02)
+    np.testing.assert_allclose(chk.trunk_lift_m(between, p, R)[0], lift, atol=1e-9)
+    # The footstep search checks the feet against the raised pose: out of reach, a
+    # stance is infeasible.
+    planner = FootstepPlanner(course, Route.straight(course),
+                              config=FootstepConfig(lift_body=True))
+    p_lift, _ = planner.body_poses(feet, 0.0)
+    np.testing.assert_allclose(p_lift, raised, atol=1e-12)
+    _, tall = post_at((0.06, 0.0), trunk_z + 0.08)
+    p_tall, R_tall = FootstepPlanner(tall, Route.straight(tall),
+                                     config=FootstepConfig(lift_body=True)).body_poses(feet, 0.0)
+    assert chk.in_workspace(p, R, feet).all()
+    assert not chk.in_workspace(p_tall, R_tall, feet).all()
+
+
 # ----------------------------------------------------------------------------- planning
 
 def test_box_and_helpers():

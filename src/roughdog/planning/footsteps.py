@@ -58,6 +58,8 @@ class FootstepConfig:
     forbid_collision: bool = True  # default-pose collision makes a candidate infeasible ...
     relax_collision: bool = True  # ... unless no candidate of the box is collision-free
     reach_from_start: bool = False  # also: the candidate in the workspace of the start pose
+    lift_body: bool = False  # the body over a stance raised until the trunk clears the terrain
+    # (`StanceChecker.trunk_lift_m`), the feet then checked against that pose
     workspace_tol_m: float = 0.0
     # No foothold where the ground within `slope_radius_m` of the spot is steeper than this
     # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
@@ -248,15 +250,22 @@ class FootstepPlanner:
         limit = max(math.radians(cfg.max_slope_deg), float(steep[ok].min()))
         return ok & (steep <= limit)
 
+    def body_poses(self, stances: np.ndarray, yaw: float) -> tuple[np.ndarray, np.ndarray]:
+        """The body poses (N, 3), (N, 3, 3) the planner assumes over stances (N, 4, 3)."""
+        p, R = body_poses_over(stances, yaw, self.config.stance)
+        if self.config.lift_body:
+            p[:, 2] += self.checker.trunk_lift_m(self.course, p, R)
+        return p, R
+
     def _check(self, feet_before: np.ndarray, stances: np.ndarray, yaw0: float, yaw: float,
                moving: list[int]) -> tuple[np.ndarray, np.ndarray]:
         """(feasible (N,), collides (N,)) of after-step stances (N, 4, 3)."""
         cfg, chk = self.config, self.checker
-        p1, R1 = body_poses_over(stances, yaw, cfg.stance)
+        p1, R1 = self.body_poses(stances, yaw)
         p_B = to_body(p1, R1, stances)
         ok = chk.in_workspace_B(p_B, cfg.workspace_tol_m).all(axis=1)
         if cfg.reach_from_start:
-            p0, R0 = body_poses_over(feet_before[None], yaw0, cfg.stance)
+            p0, R0 = self.body_poses(feet_before[None], yaw0)
             p_B0 = (stances[:, moving] - p0[0]) @ R0[0]
             ok &= chk.in_workspace_B(p_B0, cfg.workspace_tol_m, legs=moving).all(axis=1)
         collides = chk.collides_B(self.course, p1, R1, p_B)

@@ -50,6 +50,11 @@ class WalkConfig:
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
     tilt_gain: float = StanceConfig.tilt_gain
+    lift_body: bool = False  # raise that pose until the trunk's bottom clears the terrain by
+    # the collision margin (within the legs' reach: the footstep search checks the raised pose).
+    # Off: it keeps the trunk's nose off the first tall rocks of an 11.7 cm board, but those
+    # walks fell further on; on the development boards 11.7 cm 15/64 and 10.5 cm 40/64 with
+    # it, against 15/64 and 43/64 without
     continuous_body: bool = True  # a plan starts the body's attitude and height where the
     # last one left them (False: at the nominal pose over the feet as they came down, which
     # can step the desired roll by 10 degrees). On the development boards, with the swing

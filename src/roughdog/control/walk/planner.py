@@ -24,7 +24,7 @@ from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingCon
 from roughdog.planning.motion.qp import reset_warm_starts
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
-from roughdog.planning.stance import StanceConfig
+from roughdog.planning.stance import StanceConfig, body_poses_over
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
@@ -55,7 +55,7 @@ class WalkPlanner:
                                    max_slope_deg=config.max_foothold_slope_deg,
                                    slope_radius_m=config.foothold_slope_radius_m,
                                    rest_on_edges=config.foot_rests_on_edges,
-                                   stance=stance)
+                                   lift_body=config.lift_body, stance=stance)
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
         self.motion = motion_planner(config.motion_planner)
@@ -163,15 +163,17 @@ class WalkPlanner:
             return None
         cog_xy = (p_WB + R_WB @ cog_B(q, self.params))[:2]
         s0, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
+        yaw = self.route.heading_at(s0)
         problem = CogProblem(
             p_W_feet=stance_W.copy(), legs=tuple(Leg(g) for g in legs), p_W_targets=targets,
             p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
-            yaw_rad=self.route.heading_at(s0), shift_s=self.shift_s,
+            yaw_rad=yaw, shift_s=self.shift_s,
             swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings),
-            **self._body_start(p_WB, R_WB))
+            lift1_m=self._lift(stance_W, legs, targets, yaw), **self._body_start(p_WB, R_WB))
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
-            problem = problem.single_step()
+            problem = dataclasses.replace(problem.single_step(),
+                                          lift1_m=self._lift(stance_W, legs[:1], targets[:1], yaw))
             cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable:
             return None
@@ -181,6 +183,18 @@ class WalkPlanner:
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
                         body=CogBody(cog), duration_s=float(cog.knots[-1]))
+
+    def _lift(self, stance_W: np.ndarray, legs: tuple[int, ...], targets: np.ndarray,
+              yaw: float) -> float:
+        """How far the body's pose over the feet after the moves is raised above the nominal
+        one (0 unless `lift_body`)."""
+        if not self.config.lift_body:
+            return 0.0
+        after = stance_W.copy()
+        after[list(legs)] = targets
+        p, _ = self.footsteps.body_poses(after[None], yaw)
+        p0, _ = body_poses_over(after[None], yaw, self.footsteps.config.stance)
+        return float(p[0, 2] - p0[0, 2])
 
     def _body_start(self, p_WB: np.ndarray, R_WB: np.ndarray) -> dict:
         if not self.config.continuous_body:

@@ -54,6 +54,7 @@ class CogProblem:
     # can be 10 degrees of roll away from where the last plan left the body.
     R_W_body0: np.ndarray | None = None
     z_body0_m: float | None = None
+    lift1_m: float = 0.0  # the end pose this much above the nominal one (trunk clearance)
 
     def single_step(self) -> CogProblem:
         return dataclasses.replace(self, legs=self.legs[:1], p_W_targets=self.p_W_targets[:1],
@@ -168,7 +169,7 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         tri_n[:, 3 * j:3 * j + 3] = nj
         tri_beta[first:last + 1, 3 * j:3 * j + 3] = bj
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
-    z_body = (1 - s) * z0 + s * p1[2]
+    z_body = (1 - s) * z0 + s * (p1[2] + pb.lift1_m)
     return CogData(knots, np.asarray(pb.p_W_cog_xy) - off[0], np.asarray(pb.v_W_cog_xy, float),
                    entry - off[2], end - off[-1], off, z_body, R, feet, tri_n, tri_beta, rp,
                    float(pb.yaw_rad), config.lambda_feas,
