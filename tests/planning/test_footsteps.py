@@ -101,9 +101,9 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
     def post_at(xy_B, top_m):
         x, y = p[0, :2] + np.asarray(xy_B)
         post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
-        return post, FLAT.with_heights(np.where(post, top_m, 0.0))
+        return FLAT.with_heights(np.where(post, top_m, 0.0))
 
-    post, course = post_at((0.06, 0.0), trunk_z + 0.02)  # under a point the collision checks
+    course = post_at((0.06, 0.0), trunk_z + 0.02)  # under a point the collision checks
     assert chk.collides(course, p, R, feet)[0]
     lift = chk.trunk_lift_m(course, p, R)[0]
     np.testing.assert_allclose(lift, 0.02 + chk.spec.margin_m, atol=1e-5)
@@ -111,7 +111,7 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
     assert not chk.collides(course, raised, R, feet)[0]
     # Between the collision check's points the lift still sees a post (its denser points
     # clear the highest terrain around them).
-    _, between = post_at((0.09, 0.02), trunk_z + 0.02)
+    between = post_at((0.09, 0.02), trunk_z + 0.02)
     np.testing.assert_allclose(chk.trunk_lift_m(between, p, R)[0], lift, atol=1e-9)
     # The footstep search checks the feet against the raised pose: out of reach, a
     # stance is infeasible.
@@ -119,7 +119,7 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
                               config=FootstepConfig(lift_body=True))
     p_lift, _ = planner.body_poses(feet, 0.0)
     np.testing.assert_allclose(p_lift, raised, atol=1e-12)
-    _, tall = post_at((0.06, 0.0), trunk_z + 0.08)
+    tall = post_at((0.06, 0.0), trunk_z + 0.08)
     p_tall, R_tall = FootstepPlanner(tall, Route.straight(tall),
                                      config=FootstepConfig(lift_body=True)).body_poses(feet, 0.0)
     assert chk.in_workspace(p, R, feet).all()

@@ -83,6 +83,13 @@ def _nearest_height(hm: HeightMap, H: np.ndarray, x: np.ndarray, y: np.ndarray) 
     return H[hm.nearest_cell(x, y)]
 
 
+def _bottom_grid(params: LittleDogParams, shape: tuple[int, int]) -> np.ndarray:
+    """Points (nx * ny, 3) in B spread evenly over the trunk box's bottom face."""
+    hx, hy, hz = params.body_box_half_m
+    gx, gy = np.meshgrid(np.linspace(-hx, hx, shape[0]), np.linspace(-hy, hy, shape[1]))
+    return np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
+
+
 class StanceChecker:
     """Workspace and default-pose collision checks for one robot (built once, reused)."""
 
@@ -93,13 +100,8 @@ class StanceChecker:
         self.b = np.full((4, m), np.inf)
         for k, w in enumerate(ws):
             self.A[k, :len(w.b)], self.b[k, :len(w.b)] = w.A, w.b
-        hx, hy, hz = params.body_box_half_m
-        gx, gy = np.meshgrid(np.linspace(-hx, hx, spec.body_grid[0]),
-                             np.linspace(-hy, hy, spec.body_grid[1]))
-        self.p_B_bottom = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
-        lx, ly = np.meshgrid(np.linspace(-hx, hx, spec.lift_grid[0]),
-                             np.linspace(-hy, hy, spec.lift_grid[1]))
-        self.p_B_lift = np.column_stack([lx.ravel(), ly.ravel(), np.full(lx.size, -hz)])
+        self.p_B_bottom = _bottom_grid(params, spec.body_grid)
+        self.p_B_lift = _bottom_grid(params, spec.lift_grid)
         self.params, self.spec = params, spec
         self._leg_clear_m = params.shin_capsule_radius_m + spec.margin_m
         self._fractions = np.array(spec.shin_fractions)

@@ -192,9 +192,8 @@ class WalkPlanner:
             return 0.0
         after = stance_W.copy()
         after[list(legs)] = targets
-        p, _ = self.footsteps.body_poses(after[None], yaw)
-        p0, _ = body_poses_over(after[None], yaw, self.footsteps.config.stance)
-        return float(p[0, 2] - p0[0, 2])
+        p, R = body_poses_over(after[None], yaw, self.footsteps.config.stance)
+        return float(self.footsteps.checker.trunk_lift_m(self.course, p, R)[0])
 
     def _body_start(self, p_WB: np.ndarray, R_WB: np.ndarray) -> dict:
         if not self.config.continuous_body:
