@@ -21,12 +21,12 @@ from roughdog.robot.transforms import Rz
 @dataclasses.dataclass(frozen=True)
 class StanceConfig:
     body_height_m: float = 0.12  # body origin above the mean foot centre
-    tilt_gain: float = 0.7  # body roll/pitch follow this fraction of the feet plane tilt.
-    # On the development boards (walk, `hw`) against 1.0: 10.5 cm 85/128 against 58/128 (two
-    # sets of 64 boards, each better alone), 11.7 cm 15/64 against 14/64, 8 cm 30/32 against
-    # 29/32, 6.4 cm 15/16 against 16/16; 0.3 to 0.8 all did better than 1.0 at 10.5 cm, a
-    # level body (0.0) worse. Measured since, not yet the default (the reports are made with
-    # 0.7): 0.5 against 0.7 at 11.7 cm 47/96 against 26/96, at 10.5 cm 86/128 against 85/128
+    tilt_gain: float = 0.5  # body roll/pitch follow this fraction of the feet plane tilt.
+    # On the development boards (walk, `hw`): against 0.7, 11.7 cm 47/96 against 26/96 and
+    # 10.5 cm 86/128 against 85/128; 0.7 against 1.0, 10.5 cm 85/128 against 58/128 (two sets
+    # of 64 boards, each better alone), 11.7 cm 15/64 against 14/64, 8 cm 30/32 against 29/32,
+    # 6.4 cm 15/16 against 16/16. At 10.5 cm, 0.3 to 0.8 all did better than 1.0, and a level
+    # body (0.0) worse
     max_tilt_rad: float = 0.35  # ... up to this
 
 
