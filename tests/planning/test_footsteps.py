@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from roughdog.conventions import LEGS, TROT_PAIRS, WALK_CYCLE, Leg
-from roughdog.planning.feasibility import knees_B, stance_checker
+from roughdog.planning.feasibility import CollisionSpec, knees_B, stance_checker
 from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
@@ -124,6 +124,27 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
                                      config=FootstepConfig(lift_body=True)).body_poses(feet, 0.0)
     assert chk.in_workspace(p, R, feet).all()
     assert not chk.in_workspace(p_tall, R_tall, feet).all()
+
+
+def test_a_clearance_radius_makes_the_trunk_check_see_posts_between_its_points():
+    wide = stance_checker(spec=CollisionSpec(body_radius_m=0.035))
+    feet = stance_on(FLAT)[None]
+    p, R = body_poses_over(feet, 0.0)
+    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
+    trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
+
+    def post_at(xy_B, top_m):
+        x, y = p[0, :2] + np.asarray(xy_B)
+        post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
+        return FLAT.with_heights(np.where(post, top_m, 0.0))
+
+    assert not wide.collides(FLAT, p, R, feet)[0]
+    between = post_at((0.09, 0.02), trunk_z - 0.005)  # 3 cm from the nearest checked point
+    assert not stance_checker().collides(between, p, R, feet)[0]
+    assert wide.collides(between, p, R, feet)[0]
+    # Within the margin only: a post this far below the trunk is clear either way.
+    low = post_at((0.09, 0.02), trunk_z - wide.spec.margin_m - 0.002)
+    assert not wide.collides(low, p, R, feet)[0]
 
 
 # ----------------------------------------------------------------------------- planning

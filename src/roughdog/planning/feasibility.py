@@ -5,7 +5,8 @@ of a few hundred footholds is scored with a handful of array operations.
 
 Default-pose collision (a cheap, slightly conservative point test): in the nominal body pose
 over the stance (`stance.body_pose_over`), the terrain must stay `margin_m` below
-  * a grid of points on the bottom face of the trunk box, and
+  * a grid of points on the bottom face of the trunk box (the highest terrain within
+    `body_radius_m` of each), and
   * each knee and each shin midpoint (knee-foot), less the shin capsule radius,
 where the knees come from the analytic IK of the stance (home-pose knee branch).
 """
@@ -64,6 +65,13 @@ class CollisionSpec:
     # the points and a few centimetres of travel toward the pose)
     lift_grid: tuple[int, int] = (9, 3)
     lift_radius_m: float = 0.025
+    # The trunk's bottom points clear the highest terrain within this radius of each (0: the
+    # terrain under each): it covers part of the gaps between the points and the body's
+    # travel between the checked poses, which put the trunk's nose into the first tall rock
+    # of some boards. On the development boards (walk, `hw`) against 0: 11.7 cm 48/96
+    # against 47/96 (early falls 9 against 17), 10.5 cm 93/128 against 86/128, 8 and 6.4 cm
+    # the same runs; 3.5 cm did as well as 2 cm on 64 boards at 11.7 cm
+    body_radius_m: float = 0.02
 
 
 _DILATED: dict = {}
@@ -140,7 +148,11 @@ class StanceChecker:
         knees = knees_B(p_B_feet, self.params)
         n = len(p_B_feet)
         body = to_world(p_WB, R_WB, np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)))
-        body_gap = body[..., 2] - hm.height(body[..., 0], body[..., 1])
+        if self.spec.body_radius_m > 0.0:
+            H_body = dilated_heights(hm, self.spec.body_radius_m)
+            body_gap = body[..., 2] - _nearest_height(hm, H_body, body[..., 0], body[..., 1])
+        else:
+            body_gap = body[..., 2] - hm.height(body[..., 0], body[..., 1])
         f = self._fractions[None, :, None, None]
         shin_B = knees[:, None] + f * (p_B_feet - knees)[:, None]  # (N, F, 4, 3)
         legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)

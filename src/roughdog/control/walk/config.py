@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+from roughdog.planning.feasibility import CollisionSpec
 from roughdog.planning.stance import StanceConfig
 
 MOTION_PLANNERS = ("cso", "box")
@@ -55,6 +56,9 @@ class WalkConfig:
     # Off: it keeps the trunk's nose off the first tall rocks of an 11.7 cm board, but those
     # walks fell further on; on the development boards 11.7 cm 15/64 and 10.5 cm 40/64 with
     # it, against 15/64 and 43/64 without
+    trunk_clearance_radius_m: float = CollisionSpec.body_radius_m  # the default-pose
+    # collision check: the trunk's bottom clears the highest terrain within this radius of
+    # its points (0: the terrain under them)
     continuous_body: bool = True  # a plan starts the body's attitude and height where the
     # last one left them (False: at the nominal pose over the feet as they came down, which
     # can step the desired roll by 10 degrees). On the development boards, with the swing
@@ -123,6 +127,6 @@ class WalkConfig:
         for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
             if not getattr(self, name) > 0.0:
                 raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
-        if self.early_touchdown_radius_m < 0.0:
-            raise RoughdogError(f"early_touchdown_radius_m must be at least 0, "
-                                f"got {self.early_touchdown_radius_m}")
+        for name in ("early_touchdown_radius_m", "trunk_clearance_radius_m"):
+            if getattr(self, name) < 0.0:
+                raise RoughdogError(f"{name} must be at least 0, got {getattr(self, name)}")

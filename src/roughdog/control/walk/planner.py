@@ -18,6 +18,7 @@ from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPl
 from roughdog.control.support import project_into_polygon
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
+from roughdog.planning.feasibility import CollisionSpec
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
                                       motion_planner, plan_swing)
@@ -55,7 +56,9 @@ class WalkPlanner:
                                    max_slope_deg=config.max_foothold_slope_deg,
                                    slope_radius_m=config.foothold_slope_radius_m,
                                    rest_on_edges=config.foot_rests_on_edges,
-                                   lift_body=config.lift_body, stance=stance)
+                                   lift_body=config.lift_body, stance=stance,
+                                   collision=CollisionSpec(
+                                       body_radius_m=config.trunk_clearance_radius_m))
         self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
                                          params=params)
         self.motion = motion_planner(config.motion_planner)
