@@ -55,7 +55,8 @@ class WalkConfig:
     # the collision margin (within the legs' reach: the footstep search checks the raised pose).
     # Off: it keeps the trunk's nose off the first tall rocks of an 11.7 cm board, but those
     # walks fell further on; on the development boards 11.7 cm 15/64 and 10.5 cm 40/64 with
-    # it, against 15/64 and 43/64 without
+    # it, against 15/64 and 43/64 without (tilt gain 0.7); with the tilt gain 0.5, 11.7 cm
+    # 28/64 against 30/64
     trunk_clearance_radius_m: float = CollisionSpec.body_radius_m  # the default-pose
     # collision check: the trunk's bottom clears the highest terrain within this radius of
     # its points (0: the terrain under them)
