@@ -110,3 +110,23 @@ def test_bad_advice_is_refused_by_name():
         learn_costs(Demonstrations(demos.courses, (short,), ()))
     cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC))
     assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
+
+
+def test_the_shipped_footstep_weights_are_what_the_shipped_demonstrations_teach():
+    """Table 6 is made with the weights in experiments/costs/; they must be what this code
+    learns from the shipped demonstrations. A planner change that moves the features or the
+    feasible footholds makes them stale: relearn them (`python experiments/teach_demos.py`,
+    or its last step, `roughdog learn-costs ... --only footstep`) and rerun Table 6."""
+    import dataclasses
+    import pathlib
+
+    from roughdog.learning.demos import load_demonstrations
+    from roughdog.planning.footstep_cost import load_weights
+
+    root = pathlib.Path(__file__).resolve().parents[2] / "experiments"
+    demos = load_demonstrations(root / "demos" / "train-rocks-A0-8cm.json")
+    result = learn_costs(dataclasses.replace(demos, route_advice=()))
+    assert result.ok
+    shipped = load_weights(root / "costs" / "footstep-only.json").to_vector()
+    learned = result.weights.to_vector()
+    assert np.linalg.norm(learned - shipped) <= 1e-4 * np.linalg.norm(shipped)
