@@ -33,6 +33,13 @@ def stance_on(course, centre_xy=(0.4, 0.0)):
     return feet
 
 
+def post_on_flat(xy_W, top_m):
+    """FLAT with an 8 mm square post of height `top_m` centred at `xy_W`."""
+    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
+    post = (np.abs(X - xy_W[0]) < 0.004) & (np.abs(Y - xy_W[1]) < 0.004)
+    return FLAT.with_heights(np.where(post, top_m, 0.0))
+
+
 # ----------------------------------------------------------------------------- feasibility
 
 def test_body_poses_match_stance_module():
@@ -95,13 +102,10 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
     feet = stance_on(FLAT)[None]
     p, R = body_poses_over(feet, 0.0)
     assert chk.trunk_lift_m(FLAT, p, R)[0] == 0.0
-    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
     trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
 
     def post_at(xy_B, top_m):
-        x, y = p[0, :2] + np.asarray(xy_B)
-        post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
-        return FLAT.with_heights(np.where(post, top_m, 0.0))
+        return post_on_flat(p[0, :2] + np.asarray(xy_B), top_m)
 
     course = post_at((0.06, 0.0), trunk_z + 0.02)  # under a point the collision checks
     assert chk.collides(course, p, R, feet)[0]
@@ -128,19 +132,17 @@ def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
 
 def test_a_clearance_radius_makes_the_trunk_check_see_posts_between_its_points():
     wide = stance_checker(spec=CollisionSpec(body_radius_m=0.035))
+    exact = stance_checker(spec=CollisionSpec(body_radius_m=0.0))
     feet = stance_on(FLAT)[None]
     p, R = body_poses_over(feet, 0.0)
-    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
     trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
 
     def post_at(xy_B, top_m):
-        x, y = p[0, :2] + np.asarray(xy_B)
-        post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
-        return FLAT.with_heights(np.where(post, top_m, 0.0))
+        return post_on_flat(p[0, :2] + np.asarray(xy_B), top_m)
 
     assert not wide.collides(FLAT, p, R, feet)[0]
     between = post_at((0.09, 0.02), trunk_z - 0.005)  # 3 cm from the nearest checked point
-    assert not stance_checker().collides(between, p, R, feet)[0]
+    assert not exact.collides(between, p, R, feet)[0]
     assert wide.collides(between, p, R, feet)[0]
     # Within the margin only: a post this far below the trunk is clear either way.
     low = post_at((0.09, 0.02), trunk_z - wide.spec.margin_m - 0.002)
