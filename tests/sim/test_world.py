@@ -81,6 +81,28 @@ def test_a_foot_sphere_rests_at_map_height_plus_radius_also_next_to_a_step_edge(
         assert data.xpos[body][2] == pytest.approx(z_map + r, abs=5e-4)
 
 
+def test_a_foot_dropped_off_a_tall_rock_under_load_lands_on_the_ground_not_in_it():
+    # A heightfield is a union of prisms a cell (5 mm) wide: once a foot's centre is below the
+    # surface, each prism's shallowest way out is sideways, the contact normals turn
+    # horizontal and the foot stays sunk for good. A stance foot that slips off an 11.7 cm
+    # rock hits the floor at sqrt(2 g h) = 1.5 m/s, pressed down by half the robot's weight;
+    # the contacts must be stiff enough to stop it above its centre.
+    course = make_course("flat", height_m=0.05, seed=0)
+    r = LITTLEDOG.foot_radius_m
+    x, y = course.goal - (0.05, 0.0)
+    z_map = float(course.height(x, y))
+    model, data, body = _probe_model(course, FOOT, (x, y, z_map + r + 1e-4))
+    dof = model.body_dofadr[body]
+    data.qvel[dof + 2] = -np.sqrt(2 * 9.81 * 0.117)
+    data.xfrc_applied[body, 2] = -0.5 * LITTLEDOG.total_mass_kg * 9.81
+    z_min = np.inf
+    for _ in range(500):
+        mujoco.mj_step(model, data)
+        z_min = min(z_min, data.xpos[body][2])
+    assert z_min > z_map + 0.25 * r
+    assert data.xpos[body][2] == pytest.approx(z_map + r, abs=1e-3)
+
+
 @pytest.mark.parametrize("load", [0.25, 0.5, 0.9, 1.2])
 def test_a_loaded_foot_sticks_below_its_friction_limit_and_slides_above_it(load):
     # A stance foot is carried by its leg and cannot roll: the probe sphere slides only. Under

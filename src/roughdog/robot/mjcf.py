@@ -67,10 +67,12 @@ def _leg_xml(p: LittleDogParams, leg: Leg) -> str:
     </body>"""
 
 
-def robot_defaults_xml(p: LittleDogParams = LITTLEDOG) -> str:
-    """The `<default>` block: joint armature and damping."""
+def robot_defaults_xml(p: LittleDogParams = LITTLEDOG, *, geom_attrs: str = "") -> str:
+    """The `<default>` block: joint armature and damping, and `geom_attrs` for every geom
+    (the world's contact settings)."""
+    geom = f"<geom {geom_attrs}/>" if geom_attrs else ""
     return (f'<default><joint armature="{p.armature_kg_m2:.10g}" '
-            f'damping="{p.joint_damping_nm_s_per_rad:.10g}"/></default>')
+            f'damping="{p.joint_damping_nm_s_per_rad:.10g}"/>{geom}</default>')
 
 
 def robot_body_xml(p: LittleDogParams = LITTLEDOG) -> str:

@@ -21,6 +21,14 @@ MIN_ELEVATION_M = 1e-4  # MuJoCo needs a positive elevation range, even for flat
 # foot creeps well inside its friction cone: 2.4 mm/s at a quarter of the limit, 22 mm/s at
 # nine tenths. A stance foot should stay where it was put until its load leaves the cone.
 CONTACT_OPTIONS = 'cone="elliptic" impratio="100"'
+# Contacts four times stiffer than MuJoCo's default (a time constant of 10 ms, not 20 ms;
+# critically damped), on every geom. The heightfield is a union of prisms one cell (5 mm)
+# wide: once a foot's centre is pushed below the surface, each prism's shallowest way out is
+# sideways, the contact normals turn horizontal and the foot stays sunk for good. With the
+# default, a loaded foot that slipped off a 7 cm rock sank 1.5 cm into the floor and stayed
+# there, and on the 10.5 cm development boards a foot sank like that in 7 of 13 falls. Now
+# a foot falling 11.7 cm onto the floor under half the robot's weight stops above its centre.
+CONTACT_SOLREF = "0.01 1"
 
 
 def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> str:
@@ -36,7 +44,7 @@ def scene_xml(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> str:
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{PHYSICS_DT_S}" integrator="implicitfast" {CONTACT_OPTIONS}/>
   <size memory="64M"/>
-  {mjcf.robot_defaults_xml(params)}
+  {mjcf.robot_defaults_xml(params, geom_attrs=f'solref="{CONTACT_SOLREF}"')}
   <visual>
     <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
     <quality shadowsize="0"/>
