@@ -91,8 +91,12 @@ class WalkConfig:
     # to the desired one over this long (0: at once)
     unload_s: float = 0.2  # the feed-forward moves a foot's load off it this long before its
     # swing
-    load_gain_m_s_per_n: float = 0.01  # on four feet, the diagonal pair carrying less than its
-    # share is lowered (the other raised) at this rate per newton (0: off)
+    load_gain_m_s_per_n: float = 0.0025  # on four feet, the diagonal pair carrying less than
+    # its share is lowered (the other raised) at this rate per newton (0: off). The loop's gain
+    # grows with the contacts' stiffness: 0.01 was chosen with MuJoCo's default contacts; with
+    # the 4 times stiffer ones (sim.world), on the development boards at 10.5 and 11.7 cm,
+    # 0.01: 44/64 and 16/32; 0.005: 45/64 and 37/64; 0.0025: 49/64 and 40/64; 0.00125: 48/64
+    # and 34/64
     load_level_max_m: float = 0.01  # ... by at most this much
     preload_m: float = 0.002  # stance feet are held this far into the ground
     rolling_feet: bool = True  # a stance foot's held position follows its ball rolling as its
