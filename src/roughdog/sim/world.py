@@ -26,7 +26,7 @@ CONTACT_OPTIONS = 'cone="elliptic" impratio="100"'
 # wide: once a foot's centre is pushed below the surface, each prism's shallowest way out is
 # sideways, the contact normals turn horizontal and the foot stays sunk for good. With the
 # default, a loaded foot that slipped off a 7 cm rock sank 1.5 cm into the floor and stayed
-# there, and on the 10.5 cm development boards a foot sank like that in 7 of 13 falls. Now
+# there; on 32 development boards at 10.5 cm a foot sank like that in 7 of the 12 falls. Now
 # a foot falling 11.7 cm onto the floor under half the robot's weight stops above its centre.
 CONTACT_SOLREF = "0.01 1"
 
