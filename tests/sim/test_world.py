@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from roughdog.conventions import GRAVITY_M_S2
 from roughdog.robot.params import LITTLEDOG
 from roughdog.sim.physics import Physics
 from roughdog.sim.world import build_model, scene_xml
@@ -93,8 +94,8 @@ def test_a_foot_dropped_off_a_tall_rock_under_load_lands_on_the_ground_not_in_it
     z_map = float(course.height(x, y))
     model, data, body = _probe_model(course, FOOT, (x, y, z_map + r + 1e-4))
     dof = model.body_dofadr[body]
-    data.qvel[dof + 2] = -np.sqrt(2 * 9.81 * 0.117)
-    data.xfrc_applied[body, 2] = -0.5 * LITTLEDOG.total_mass_kg * 9.81
+    data.qvel[dof + 2] = -np.sqrt(2 * GRAVITY_M_S2 * 0.117)
+    data.xfrc_applied[body, 2] = -0.5 * LITTLEDOG.total_mass_kg * GRAVITY_M_S2
     z_min = np.inf
     for _ in range(500):
         mujoco.mj_step(model, data)
