@@ -37,7 +37,7 @@ class WalkConfig:
     branching: int = 3
     d_body_m: float = 0.08  # target centre this far ahead: a stride of about 13 cm. On the
     # development boards (family A, boards 0-127), 10.5 and 11.7 cm: 115/128 and 89/128
-    # against 105/128 and 75/128 with 0.09, about 6 % slower
+    # against 105/128 and 75/128 with 0.09, about 6 % slower (experiments/stride.toml)
     cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     zmp: bool = False  # ... and the zero-moment point of the planned motion as well. Off:
     # on the development boards it made no difference (10.5 cm: 19/64 with and without)
