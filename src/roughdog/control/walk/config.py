@@ -49,7 +49,7 @@ class WalkConfig:
     # boards, with the knock rule below, against neither: 14/16, 22/32, 20/64 and 2/32 at
     # 6.4, 8, 10.5 and 11.7 cm against 15/16, 25/32, 18/64 and 4/32; and on board A0 at
     # 8 cm 4/10 against 7/10 (10 seeds) with or without the knock rule. With the stiffer
-    # contacts and today's walk, 10.5 and 11.7 cm: 48/64 and 31/64 against 49/64 and 40/64
+    # contacts and the 9 cm stride, 10.5 and 11.7 cm: 48/64 and 31/64 against 49/64 and 40/64
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
