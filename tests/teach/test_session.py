@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from roughdog import RoughdogError
+from roughdog.control.walk.config import WalkConfig
 from roughdog.experiments.courses import CourseSpec
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.teach.session import TeachSession
@@ -27,6 +28,17 @@ def test_the_plan_is_drawn_from_start_to_goal(session):
     for step in s["steps"][:10]:
         box = np.array(step["box"])
         assert np.all(box.min(axis=0) - 1e-9 <= step["xy"]) and np.all(step["xy"] <= box.max(axis=0) + 1e-9)
+
+
+def test_the_page_previews_the_steps_the_walk_takes(session):
+    # Each search box is framed where the walk frames it: its centre the walk's target
+    # distance ahead of the feet's centre along the route (the advice corrects the walk's step).
+    d_walk = WalkConfig().d_body_m
+    for step in session.steps[:8]:
+        s0, _ = session.route.nearest(step.stance_W[:, :2].mean(axis=0))
+        s1, point = session.route.nearest(step.box_centre_xy)
+        np.testing.assert_allclose(point, step.box_centre_xy, atol=1e-9)  # on the route
+        assert s1 - s0 == pytest.approx(d_walk, abs=1e-6)
 
 
 def test_advice_is_checked_saved_and_learned(session):

@@ -29,6 +29,7 @@ import cvxpy as cp
 import numpy as np
 
 from roughdog import RoughdogError
+from roughdog.control.walk.config import WalkConfig
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
 from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights
@@ -37,6 +38,10 @@ from roughdog.planning.route import Route
 from roughdog.planning.route_costs import RouteFeatures, route_features
 from roughdog.planning.route_planner import RoutePlanner
 from roughdog.terrain import HeightMap
+
+# The footstep planner as the walk configures it: advice is weighed against the candidates the
+# walk would have, and the teaching page previews the steps the walk would take.
+WALK_FOOTSTEPS = WalkConfig().footstep_config()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -81,7 +86,7 @@ class AdvisedCourse:
 
     def __init__(self, course: HeightMap):
         self.course = course
-        self.footsteps = FootstepPlanner(course, Route.straight(course))
+        self.footsteps = FootstepPlanner(course, Route.straight(course), config=WALK_FOOTSTEPS)
         self.features: RouteFeatures = route_features(course)
 
 

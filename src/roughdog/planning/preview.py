@@ -9,7 +9,7 @@ import numpy as np
 
 from roughdog.conventions import WALK_CYCLE
 from roughdog.planning.footstep_cost import CostWeights
-from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.route import Route
 from roughdog.planning.route_costs import RouteFeatures
 from roughdog.planning.route_planner import RoutePlanner
@@ -37,11 +37,13 @@ class Preview:
 
 
 def preview_crossing(course: HeightMap, weights: CostWeights = CostWeights(), *,
+                     config: FootstepConfig = FootstepConfig(),
                      features: RouteFeatures | None = None, horizon: int = 1) -> Preview:
     """Route from the start, then the walk cycle's footsteps along it until the centre of the
-    feet crosses the goal line (or no step is found, or MAX_STEPS)."""
+    feet crosses the goal line (or no step is found, or MAX_STEPS). `config`: the footstep
+    planner's; a walk's is `WalkConfig.footstep_config()`."""
     route = RoutePlanner(course, weights, features=features).route_from(course.start[:2])
-    fp = FootstepPlanner(course, route, weights=weights)
+    fp = FootstepPlanner(course, route, config=config, weights=weights)
     feet = home_feet_W(course.start[:2], 0.0, float(course.start[2]))
     feet[:, 2] = fp.foot_centre_z(feet[:, 0], feet[:, 1])
     steps: list[PlannedStep] = []

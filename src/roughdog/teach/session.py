@@ -15,8 +15,8 @@ from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import (Demonstrations, FootstepAdvice, RouteAdvice,
                                      load_demonstrations, save_demonstrations)
-from roughdog.learning.hal import (advised_course, expert_path, footstep_rows, learn_costs,
-                                   route_counts)
+from roughdog.learning.hal import (WALK_FOOTSTEPS, advised_course, expert_path, footstep_rows,
+                                   learn_costs, route_counts)
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.preview import PlannedStep, preview_crossing
 from roughdog.planning.stance import home_offsets_B
@@ -41,7 +41,7 @@ class TeachSession:
 
     # ----- planning -----
     def _replan(self) -> None:
-        preview = preview_crossing(self.course, self.weights,
+        preview = preview_crossing(self.course, self.weights, config=WALK_FOOTSTEPS,
                                    features=advised_course(self.spec).features)
         self.route, self.steps, self._box_half = preview.route, preview.steps, preview.box_half_m
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from roughdog.planning.feasibility import CollisionSpec
+from roughdog.planning.footsteps import FootstepConfig
 from roughdog.planning.stance import StanceConfig
 
 MOTION_PLANNERS = ("cso", "box")
@@ -116,6 +117,19 @@ class WalkConfig:
     recovery_lower_s: float = 0.3  # time to put a swinging foot down
     replan_tolerance_m: float = 0.015  # a background plan is reused if feet are within this
     costs: str = ""  # a JSON file of footstep cost weights; empty: the hand-set defaults
+
+    def footstep_config(self) -> FootstepConfig:
+        """The footstep planner's configuration for this walk: what the walk plans, and so
+        what a preview of it (the teaching page, the Table 6 figure) and HAL must use."""
+        stance = StanceConfig(body_height_m=self.body_height_m, tilt_gain=self.tilt_gain)
+        return dataclasses.replace(FootstepConfig(), d_body_m=self.d_body_m,
+                                   horizon=self.horizon, branching=self.branching,
+                                   max_slope_deg=self.max_foothold_slope_deg,
+                                   slope_radius_m=self.foothold_slope_radius_m,
+                                   rest_on_edges=self.foot_rests_on_edges,
+                                   lift_body=self.lift_body, stance=stance,
+                                   collision=CollisionSpec(
+                                       body_radius_m=self.trunk_clearance_radius_m))
 
     def validate(self) -> None:
         from roughdog import RoughdogError

@@ -18,14 +18,13 @@ from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPl
 from roughdog.control.support import project_into_polygon
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
-from roughdog.planning.feasibility import CollisionSpec
-from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
+from roughdog.planning.footsteps import FootstepPlanner
 from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
                                       motion_planner, plan_swing)
 from roughdog.planning.motion.qp import reset_warm_starts
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
-from roughdog.planning.stance import StanceConfig, body_poses_over
+from roughdog.planning.stance import body_poses_over
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
@@ -50,17 +49,8 @@ class WalkPlanner:
             route = self.route_planner.route_from(course.start[:2])
         self.route = route or Route.straight(course)
         self.route_replans = 0
-        stance = StanceConfig(body_height_m=config.body_height_m, tilt_gain=config.tilt_gain)
-        fcfg = dataclasses.replace(FootstepConfig(), d_body_m=config.d_body_m,
-                                   horizon=config.horizon, branching=config.branching,
-                                   max_slope_deg=config.max_foothold_slope_deg,
-                                   slope_radius_m=config.foothold_slope_radius_m,
-                                   rest_on_edges=config.foot_rests_on_edges,
-                                   lift_body=config.lift_body, stance=stance,
-                                   collision=CollisionSpec(
-                                       body_radius_m=config.trunk_clearance_radius_m))
-        self.footsteps = FootstepPlanner(course, self.route, config=fcfg, weights=weights,
-                                         params=params)
+        self.footsteps = FootstepPlanner(course, self.route, config=config.footstep_config(),
+                                         weights=weights, params=params)
         self.motion = motion_planner(config.motion_planner)
         if config.motion_planner == "box":
             box = BoxConfig()
@@ -73,7 +63,7 @@ class WalkPlanner:
                                                     ramp_cone_m=config.swing_ramp_cone_m)
             self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m,
                                                   zmp=config.zmp,
-                                                  stance=stance,
+                                                  stance=self.footsteps.config.stance,
                                                   shift_speed_m_s=config.shift_speed_m_s)
             self.margin_m = config.cog_margin_m
             self.shift_s = config.shift_s
