@@ -130,3 +130,23 @@ def test_the_shipped_footstep_weights_are_what_the_shipped_demonstrations_teach(
     shipped = load_weights(root / "costs" / "footstep-only.json").to_vector()
     learned = result.weights.to_vector()
     assert np.linalg.norm(learned - shipped) <= 1e-4 * np.linalg.norm(shipped)
+
+
+def test_the_shipped_route_advice_is_learned_to_convergence():
+    """The route advice alone needs more rounds of constraint generation than any other part
+    of Table 6 (32): stopped early, the route planner still prefers a path the constraints do
+    not yet hold, and the weights are not those of the HAL problem. The shipped route-only
+    weights are the converged ones."""
+    import dataclasses
+    import pathlib
+
+    from roughdog.learning.demos import load_demonstrations
+    from roughdog.planning.footstep_cost import load_weights
+
+    root = pathlib.Path(__file__).resolve().parents[2] / "experiments"
+    demos = load_demonstrations(root / "demos" / "train-rocks-A0-8cm.json")
+    result = learn_costs(dataclasses.replace(demos, footstep_advice=()))
+    assert result.ok and result.converged
+    shipped = load_weights(root / "costs" / "route-only.json").to_vector()
+    learned = result.weights.to_vector()
+    assert np.linalg.norm(learned - shipped) <= 1e-4 * np.linalg.norm(shipped)

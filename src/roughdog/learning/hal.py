@@ -58,7 +58,7 @@ class HalConfig:
     route_margin_m: float = 0.05
     min_cell_cost: float = 0.05  # per m, on every `cell_stride`-th cell of advised courses
     cell_stride: int = 4
-    max_rounds: int = 25  # of constraint generation
+    max_rounds: int = 100  # of constraint generation (the shipped route advice alone takes 32)
     same_path_m: float = 0.01  # a planned path this close to the expert's reproduces it
     tol: float = 1e-6
 
