@@ -214,7 +214,8 @@ def cmd_campaign(args) -> int:
     rows = sorted(summarize(mine, pool), key=lambda row: order[(row.terrain, row.config)])
     print(text_table(rows))
     _write_atomic(out / "report.md", campaign_report(
-        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine))
+        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine,
+        pool=pool))
     print(f"wrote {out / 'report.md'}")
     return 0
 

@@ -209,3 +209,31 @@ def test_shipped_specs_parse(name):
     root = Path(__file__).resolve().parents[2]
     spec = load_spec(root / "experiments" / f"{name}.toml")
     assert spec.name == name and spec.trials()
+
+
+def test_each_configuration_is_paired_run_for_run_with_the_first():
+    from math import comb
+
+    from roughdog.experiments.report import campaign_report, paired_rows
+
+    base = dict(terrain_id="rocks", max_height_cm=10.5, fell=False, timeout=False, time_s=30.0,
+                distance_m=1.7, speed_cm_s=5.7, recoveries=0, foot_tracking_error_cm=None,
+                steps=40, wall_s=5.0, realtime_factor=6.0)
+    boards = [f"rocks-A{b}-10.5cm" for b in range(10)]
+    pool = {t: "rocks-Ax10-10.5cm" for t in boards}
+    ok_a = {b for b in range(5)}  # the baseline crosses boards 0-4
+    ok_b = {b for b in range(2, 10)}  # the other 2-9: gains 5-9, loses 0 and 1
+    rs = [TrialResult(terrain=t, seed=0, config=c, success=b in ok, **base)
+          for c, ok in (("a", ok_a), ("b", ok_b)) for b, t in enumerate(boards)]
+    rs.append(TrialResult(terrain="rocks-A99-10.5cm", seed=0, config="b", success=True, **base))
+    rows = summarize(rs, {**pool, "rocks-A99-10.5cm": "rocks-Ax10-10.5cm"})
+    (p,) = paired_rows(rs, rows, {**pool, "rocks-A99-10.5cm": "rocks-Ax10-10.5cm"})
+    assert (p.config, p.baseline, p.pairs) == ("b", "a", 10)  # A99 has no partner: left out
+    assert (p.successes, p.baseline_successes, p.gained, p.lost) == (8, 5, 5, 2)
+    # Exact McNemar: two-sided binomial tail of 2 or fewer of 7 changed pairs going one way.
+    assert p.p_value == pytest.approx(2 * sum(comb(7, k) for k in range(3)) / 2 ** 7)
+    text = campaign_report("t", rows, command="x", results=rs, pool=pool)
+    assert "| rocks-Ax10-10.5cm | b | a | 10 | 8 | 5 | +5 | -2 | 0.45 |" in text
+    alone = [r for r in rs if r.config == "a"]  # one configuration: nothing to pair
+    assert "Paired" not in campaign_report("t", summarize(alone, pool), command="x",
+                                           results=alone, pool=pool)

@@ -25,6 +25,14 @@ def rate(flags: Sequence[bool]) -> float:
     return 100.0 * float(np.mean(flags)) if len(flags) else float("nan")
 
 
+def mcnemar_p(gained: int, lost: int) -> float:
+    """Exact two-sided McNemar p-value of paired outcomes: of the pairs whose outcome changed,
+    `gained` went one way and `lost` the other; the chance of a split at least this uneven
+    if either way were equally likely (1 when nothing changed)."""
+    n = gained + lost
+    return 1.0 if n == 0 else float(stats.binomtest(min(gained, lost), n, 0.5).pvalue)
+
+
 def progress_m(p_start_xy: np.ndarray, p_end_xy: np.ndarray, direction_xy: np.ndarray) -> float:
     """Distance travelled along the course direction (m)."""
     return float(np.dot(np.asarray(p_end_xy) - np.asarray(p_start_xy), direction_xy))

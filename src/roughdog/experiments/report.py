@@ -6,7 +6,7 @@ import dataclasses
 import math
 from collections.abc import Sequence
 
-from roughdog.experiments.metrics import mean_ci95, rate
+from roughdog.experiments.metrics import mcnemar_p, mean_ci95, rate
 from roughdog.experiments.trial import TrialResult
 
 
@@ -46,6 +46,62 @@ def summarize(results: Sequence[TrialResult],
     return rows
 
 
+@dataclasses.dataclass(frozen=True)
+class PairedRow:
+    """A configuration against its row's first one, run for run (same course, same seed)."""
+
+    terrain: str
+    config: str
+    baseline: str
+    pairs: int
+    successes: int
+    baseline_successes: int
+    gained: int  # succeeded here, failed under the baseline
+    lost: int
+    p_value: float  # exact two-sided McNemar test on the gained and lost pairs
+
+
+def paired_rows(results: Sequence[TrialResult], rows: Sequence[SummaryRow],
+                pool: dict[str, str] | None = None) -> list[PairedRow]:
+    """Each configuration of a summary row's terrain against the first one listed there.
+    Single runs of a chaotic walk flip on millimetres; pairing by course and seed counts only
+    the runs whose outcome changed, which separates a real difference from that noise far
+    better than comparing two success rates."""
+    pool = pool or {}
+    outcome: dict[tuple[str, str], dict[tuple[str, int], bool]] = {}
+    for r in results:
+        row_key = (pool.get(r.terrain, r.terrain), r.config)
+        outcome.setdefault(row_key, {})[(r.terrain, r.seed)] = r.success
+    first: dict[str, str] = {}
+    out = []
+    for row in rows:
+        base = first.setdefault(row.terrain, row.config)
+        if base == row.config:
+            continue
+        mine = outcome.get((row.terrain, row.config), {})
+        theirs = outcome.get((row.terrain, base), {})
+        keys = [k for k in mine if k in theirs]
+        if not keys:
+            continue
+        gained = sum(mine[k] and not theirs[k] for k in keys)
+        lost = sum(theirs[k] and not mine[k] for k in keys)
+        out.append(PairedRow(row.terrain, row.config, base, len(keys), sum(mine[k] for k in keys),
+                             sum(theirs[k] for k in keys), gained, lost, mcnemar_p(gained, lost)))
+    return out
+
+
+PAIRED_HEADER = ("terrain", "config", "against", "pairs", "successes", "theirs", "gained",
+                 "lost", "p")
+
+
+def paired_table(rows: Sequence[PairedRow]) -> str:
+    lines = ["| " + " | ".join(PAIRED_HEADER) + " |", "|" + "---|" * len(PAIRED_HEADER)]
+    lines += [f"| {r.terrain} | {r.config} | {r.baseline} | {r.pairs} | {r.successes} | "
+              f"{r.baseline_successes} | +{r.gained} | -{r.lost} | {r.p_value:.2g} |"
+              for r in rows]
+    return "\n".join(lines)
+
+
 def _pm(v: tuple[float, float], digits: int = 2) -> str:
     mean, half = v
     if math.isnan(mean):
@@ -81,9 +137,17 @@ def text_table(rows: Sequence[SummaryRow]) -> str:
 
 
 def campaign_report(name: str, rows: Sequence[SummaryRow], *, command: str,
-                    results: Sequence[TrialResult] = ()) -> str:
+                    results: Sequence[TrialResult] = (),
+                    pool: dict[str, str] | None = None) -> str:
     text = (f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
             f"successful trials, mean ± 95 % Student-t half-width.\n\n{markdown_table(rows)}\n")
+    paired = paired_rows(results, rows, pool)
+    if paired:
+        text += ("\n## Paired with the first configuration\n\nEach run is set against the "
+                 "first configuration's run on the same course and seed. Gained: succeeded "
+                 "here and failed there; lost: the other way. p: exact two-sided McNemar test "
+                 "on those runs, the chance of a split at least this uneven were both "
+                 "configurations equally good.\n\n" + paired_table(paired) + "\n")
     beside = paper_comparison(name, rows, results) if results else ""
     if beside:
         text += ("\n## Beside the paper\n\nThe paper's numbers are from the real LittleDog; "
