@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from roughdog import RoughdogError
@@ -237,3 +238,24 @@ def test_each_configuration_is_paired_run_for_run_with_the_first():
     alone = [r for r in rs if r.config == "a"]  # one configuration: nothing to pair
     assert "Paired" not in campaign_report("t", summarize(alone, pool), command="x",
                                            results=alone, pool=pool)
+
+
+def test_stances_are_cut_from_contacts_and_their_sink_measured():
+    from roughdog.experiments.metrics import stance_sinks
+
+    t = np.arange(300) * 0.01
+    contact = np.zeros((300, 4), dtype=bool)
+    feet = np.zeros((300, 4, 3))
+    feet[:, :, 2] = 0.05
+    contact[20:120, 0] = True  # a stance of 1 s ...
+    contact[60:65, 0] = False  # ... with a 50 ms slip off the ground in it
+    feet[60:120, 0, 2] = 0.03  # the foot came down 2 cm lower after the slip
+    contact[150:160, 0] = True  # 0.1 s: a knock during a swing, not a stance
+    contact[200:290, 1] = True  # a second foot, still
+    out = stance_sinks(t, contact, feet)
+    assert [(leg, round(sink, 6)) for leg, _, sink in out] == [(0, 0.02), (1, 0.0)]
+    # A longer gap ends the stance: two stances, the second one still.
+    contact[60:80, 0] = False
+    assert [(leg, round(sink, 6)) for leg, _, sink in stance_sinks(t, contact, feet)] == [
+        (0, 0.0), (0, 0.0), (1, 0.0)]
+    assert len(stance_sinks(t, contact, feet, end_s=1.9)) == 2  # the third starts at 2.0 s

@@ -36,3 +36,27 @@ def mcnemar_p(gained: int, lost: int) -> float:
 def progress_m(p_start_xy: np.ndarray, p_end_xy: np.ndarray, direction_xy: np.ndarray) -> float:
     """Distance travelled along the course direction (m)."""
     return float(np.dot(np.asarray(p_end_xy) - np.asarray(p_start_xy), direction_xy))
+
+
+def stance_sinks(t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, *,
+                 min_stance_s: float = 0.2, gap_s: float = 0.1,
+                 end_s: float = math.inf) -> list[tuple[int, np.ndarray, float]]:
+    """(leg, touchdown xy (2,), sink m) of every stance of every foot starting before `end_s`:
+    a run of contact (T, 4) lasting at least `min_stance_s`, gaps shorter than `gap_s` bridged
+    (a slipping foot loses the ground for moments); the sink is how far the foot's centre
+    went below where it came down."""
+    dt = float(np.median(np.diff(t_s)))
+    out = []
+    for leg in range(contact.shape[1]):
+        c = np.asarray(contact[:, leg], dtype=int).copy()
+        edges = np.flatnonzero(np.diff(np.r_[0, c, 0]))
+        for end, start in zip(edges[1:-1:2], edges[2::2]):  # each gap between two runs
+            if (start - end) * dt < gap_s:
+                c[end:start] = 1
+        edges = np.flatnonzero(np.diff(np.r_[0, c, 0]))
+        for a, b in zip(edges[::2], edges[1::2]):
+            if t_s[b - 1] - t_s[a] < min_stance_s or t_s[a] > end_s:
+                continue
+            z = p_W_feet[a:b, leg, 2]
+            out.append((leg, np.asarray(p_W_feet[a, leg, :2]), float(z[0] - z.min())))
+    return out

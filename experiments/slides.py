@@ -1,0 +1,102 @@
+"""Which footholds slide: a diagnostic of the walk on the development boards.
+
+Runs the default walk (`hw`) once on each of the first BOARDS family A boards at 10.5 and
+11.7 cm and cuts every foot's recorded true trajectory into stances
+(`experiments.metrics.stance_sinks`). A stance *slid* if the foot's centre sank more than
+1.5 cm below where it came down. Stances in a fall's last second are left out (the fall
+itself moves the feet). For the planned foothold nearest each touchdown (within 2 cm) it
+tabulates the slide rate against two measures of steepness there: the one the footstep planner limits (the steepest ground within
+0.5 cm, `foothold_slope`), and the slope of the plane fitted over 2.5 cm (`slope_x_5`,
+`slope_y_5` of `terrain.features`), with each measure's ROC area for telling slides apart.
+
+Run: python experiments/slides.py   (about 5 min on 2 cores; writes
+experiments/reports/slides/report.md)
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+BOARDS = 64
+HEIGHTS_CM = (10.5, 11.7)
+SLID_M = 0.015
+BINS_DEG = (0, 10, 20, 30, 40, 90)
+
+
+def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float, bool]]:
+    """(slid, local slope deg, plane slope deg, the run crossed) per stance with a plan."""
+    from roughdog.experiments.courses import CourseSpec, load_course
+    from roughdog.experiments.metrics import stance_sinks
+    from roughdog.experiments.trial import TrialConfig, run_trial
+    from roughdog.terrain.features import feature_maps, foothold_slope
+
+    height_cm, board = args
+    course = load_course(CourseSpec("rocks", height_cm, board, "A"))
+    run = run_trial(course, seed=0, config=TrialConfig.from_dict(
+        "walk", {"behaviour": "walk", "profile": "hw"}))
+    ro, planned = run.rollout, np.array(run.controller.footholds_W)[:, :2]
+    end = ro.time_s if run.result.success else ro.time_s - 1.0
+    local = foothold_slope(course, 0.005)
+    fm = feature_maps(course)
+    plane = np.hypot(fm.channel("slope_x_5"), fm.channel("slope_y_5"))
+    rows = []
+    for _, xy, sink in stance_sinks(ro.t_s, ro.contact, ro.p_W_feet, end_s=end):
+        d = np.linalg.norm(planned - xy, axis=1)
+        if d.min() > 0.02:  # the start stance, or a foot that came down far from any plan
+            continue
+        j, i = course.nearest_cell(*planned[int(np.argmin(d))])
+        rows.append((sink > SLID_M, math.degrees(math.atan(local[j, i])),
+                     math.degrees(math.atan(plane[j, i])), bool(run.result.success)))
+    return rows
+
+
+def roc_area(score: np.ndarray, positive: np.ndarray) -> float:
+    """Chance that a random positive scores above a random negative (ties count half)."""
+    from scipy.stats import mannwhitneyu
+
+    u = mannwhitneyu(score[positive], score[~positive]).statistic
+    return float(u / (positive.sum() * (~positive).sum()))
+
+
+def table(name: str, deg: np.ndarray, slid: np.ndarray) -> list[str]:
+    lines = [f"| {name} | footholds | slid | rate |", "|---|---|---|---|"]
+    for lo, hi in zip(BINS_DEG[:-1], BINS_DEG[1:]):
+        m = (deg >= lo) & (deg < hi)
+        rate = f"{100 * slid[m].mean():.1f} %" if m.any() else "-"
+        lines.append(f"| {lo}-{hi} deg | {m.sum()} | {slid[m].sum()} | {rate} |")
+    return lines
+
+
+def main() -> None:
+    jobs = [(h, b) for h in HEIGHTS_CM for b in range(BOARDS)]
+    with cf.ProcessPoolExecutor(2) as pool:
+        rows = [r for board in pool.map(one_board, jobs) for r in board]
+    a = np.array(rows, dtype=float)
+    slid, local, plane = a[:, 0] > 0, a[:, 1], a[:, 2]
+    text = [
+        "# Which footholds slide", "",
+        f"Regenerate with `python experiments/slides.py`. The default walk, `hw`, one run on "
+        f"each of family A boards 0-{BOARDS - 1} at "
+        f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm. A stance slid if its foot sank more "
+        f"than {100 * SLID_M:g} cm below where it came down. Steepness is taken at the planned "
+        "foothold nearest the touchdown.", "",
+        f"{len(a)} stances, {slid.sum()} slid ({100 * slid.mean():.1f} %).", "",
+        f"ROC area for telling slides apart: the planner's limit measure (steepest ground within "
+        f"0.5 cm) {roc_area(local, slid):.2f}; the plane over 2.5 cm "
+        f"{roc_area(plane, slid):.2f}.", "",
+        *table("steepest ground within 0.5 cm", local, slid), "",
+        *table("plane over 2.5 cm", plane, slid), "",
+    ]
+    out = HERE / "reports" / "slides" / "report.md"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(text))
+    print(f"wrote {out.relative_to(HERE.parent)}")
+
+
+if __name__ == "__main__":
+    main()
