@@ -5,9 +5,10 @@ Runs the default walk (`hw`) once on each of the first BOARDS family A boards at
 (`experiments.metrics.stance_sinks`). A stance *slid* if the foot's centre sank more than
 1.5 cm below where it came down. Stances in a fall's last second are left out (the fall
 itself moves the feet). For the planned foothold nearest each touchdown (within 2 cm) it
-tabulates the slide rate against two measures of steepness there: the one the footstep planner limits (the steepest ground within
-0.5 cm, `foothold_slope`), and the slope of the plane fitted over 2.5 cm (`slope_x_5`,
-`slope_y_5` of `terrain.features`), with each measure's ROC area for telling slides apart.
+tabulates the slide rate against two measures of steepness there: the one the footstep
+planner limits (the steepest ground within 0.5 cm, `foothold_slope`), and the slope of the
+plane fitted over 2.5 cm (`slope_x_5`, `slope_y_5` of `terrain.features`), with each
+measure's ROC area for telling slides apart.
 
 Run: python experiments/slides.py   (about 5 min on 2 cores; writes
 experiments/reports/slides/report.md)
@@ -28,8 +29,8 @@ SLID_M = 0.015
 BINS_DEG = (0, 10, 20, 30, 40, 90)
 
 
-def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float, bool]]:
-    """(slid, local slope deg, plane slope deg, the run crossed) per stance with a plan."""
+def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float]]:
+    """(slid, local slope deg, plane slope deg) per stance with a plan."""
     from roughdog.experiments.courses import CourseSpec, load_course
     from roughdog.experiments.metrics import stance_sinks
     from roughdog.experiments.trial import TrialConfig, run_trial
@@ -51,7 +52,7 @@ def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float, bool]]:
             continue
         j, i = course.nearest_cell(*planned[int(np.argmin(d))])
         rows.append((sink > SLID_M, math.degrees(math.atan(local[j, i])),
-                     math.degrees(math.atan(plane[j, i])), bool(run.result.success)))
+                     math.degrees(math.atan(plane[j, i]))))
     return rows
 
 
@@ -92,9 +93,11 @@ def main() -> None:
         *table("steepest ground within 0.5 cm", local, slid), "",
         *table("plane over 2.5 cm", plane, slid), "",
     ]
+    from roughdog.files import write_text_atomic
+
     out = HERE / "reports" / "slides" / "report.md"
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(text))
+    write_text_atomic(out, "\n".join(text))
     print(f"wrote {out.relative_to(HERE.parent)}")
 
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from roughdog.control.walk.config import WalkConfig
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.experiments.plots import plot_previews
+from roughdog.learning.hal import WALK_FOOTSTEPS
 from roughdog.planning.footstep_cost import load_weights
 from roughdog.planning.preview import preview_crossing
 
@@ -25,8 +25,8 @@ def main() -> None:
         weights = load_weights(HERE / "costs" / f"{variant}.json")
         for name, spec in COURSES.items():
             course = load_course(spec)
-            panels[(variant, name)] = (course, preview_crossing(
-                course, weights, config=WalkConfig().footstep_config()))
+            panels[(variant, name)] = (course, preview_crossing(course, weights,
+                                                                config=WALK_FOOTSTEPS))
     out = HERE / "reports" / "table6" / "routes.png"
     plot_previews(panels, out)
     print(f"wrote {out.relative_to(HERE.parent)}")

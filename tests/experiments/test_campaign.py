@@ -227,8 +227,9 @@ def test_each_configuration_is_paired_run_for_run_with_the_first():
     rs = [TrialResult(terrain=t, seed=0, config=c, success=b in ok, **base)
           for c, ok in (("a", ok_a), ("b", ok_b)) for b, t in enumerate(boards)]
     rs.append(TrialResult(terrain="rocks-A99-10.5cm", seed=0, config="b", success=True, **base))
-    rows = summarize(rs, {**pool, "rocks-A99-10.5cm": "rocks-Ax10-10.5cm"})
-    (p,) = paired_rows(rs, rows, {**pool, "rocks-A99-10.5cm": "rocks-Ax10-10.5cm"})
+    pool["rocks-A99-10.5cm"] = "rocks-Ax10-10.5cm"
+    rows = summarize(rs, pool)
+    (p,) = paired_rows(rs, rows, pool)
     assert (p.config, p.baseline, p.pairs) == ("b", "a", 10)  # A99 has no partner: left out
     assert (p.successes, p.baseline_successes, p.gained, p.lost) == (8, 5, 5, 2)
     # Exact McNemar: two-sided binomial tail of 2 or fewer of 7 changed pairs going one way.
