@@ -260,3 +260,21 @@ def test_stances_are_cut_from_contacts_and_their_sink_measured():
     assert [(leg, round(sink, 6)) for leg, _, sink in stance_sinks(t, contact, feet)] == [
         (0, 0.0), (0, 0.0), (1, 0.0)]
     assert len(stance_sinks(t, contact, feet, end_s=1.9)) == 2  # the third starts at 2.0 s
+
+
+def test_a_fall_begins_where_the_tilt_last_rose_past_the_threshold():
+    from roughdog.experiments.metrics import fall_onset_index, tilt_deg
+
+    roll = np.radians([0, 12, 3, 5, 11, 20, 45])  # a wobble past 10 deg, then the fall
+    rpy = np.column_stack([roll, np.zeros(7), np.ones(7)])
+    np.testing.assert_allclose(tilt_deg(rpy), np.degrees(roll), atol=1e-9)
+    assert fall_onset_index(tilt_deg(rpy)) == 4
+    assert fall_onset_index(tilt_deg(rpy), threshold_deg=30) == 6
+    # roll and pitch together: the angle between the trunk's z axis and the world's
+    from roughdog.robot.transforms import Rx, Ry, Rz
+    roll, pitch, yaw = np.radians([30.0, 40.0, 70.0])
+    z_B_W = (Rz(yaw) @ Ry(pitch) @ Rx(roll))[:, 2]
+    assert tilt_deg(np.array([[roll, pitch, yaw]]))[0] == pytest.approx(
+        np.degrees(np.arccos(z_B_W[2])))
+    assert fall_onset_index(np.array([1.0, 2.0, 3.0])) is None  # upright at the end
+    assert fall_onset_index(np.array([20.0, 30.0])) is None  # never under: no onset seen

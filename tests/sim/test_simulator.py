@@ -179,3 +179,21 @@ def test_servo_law_damps_the_velocity_error_when_a_desired_velocity_is_sent():
         applied = ph.data.actuator_force[ph.pd_adr] + ph.data.actuator_force[ph.ff_adr]
         np.testing.assert_allclose(applied, kp * (q_des - q) + expected_damping + tau_ff,
                                    atol=1e-9)
+
+
+@pytest.mark.parametrize("above_bottom_m, touches", [(0.003, True), (-0.003, False)])
+def test_a_shin_touching_a_rock_is_logged(above_bottom_m, touches):
+    ph = Simulator(FLAT).physics  # standing at home: no shin touches the ground
+    assert not ph.shin_contacts().any()
+    g = ph.shin_geoms[0]  # a spike just above or below FL's shin capsule's lowest point
+    g = ph.shin_geoms[0]
+    axis = ph.data.geom_xmat[g].reshape(3, 3)[:, 2] * ph.model.geom_size[g, 1]
+    end = ph.data.geom_xpos[g] - np.sign(axis[2]) * axis  # centre of the lower end cap
+    bottom_z = end[2] - ph.model.geom_size[g, 0]
+    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
+    spike = (np.abs(X - end[0]) <= 0.0025) & (np.abs(Y - end[1]) <= 0.0025)
+    sim = Simulator(FLAT.with_heights(np.where(spike, bottom_z + above_bottom_m, 0.0)))
+    np.testing.assert_array_equal(sim.physics.shin_contacts(), [touches, False, False, False])
+    rollout = sim.run(_Hold(), time_limit_s=0.1)
+    assert rollout.shin_contact.shape == (10, 4)
+    assert rollout.shin_contact[:, 0].any() == touches and not rollout.shin_contact[:, 1:].any()

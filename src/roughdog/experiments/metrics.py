@@ -60,3 +60,18 @@ def stance_sinks(t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, *,
             z = p_W_feet[a:b, leg, 2]
             out.append((leg, np.asarray(p_W_feet[a, leg, :2]), float(z[0] - z.min())))
     return out
+
+
+def tilt_deg(rpy: np.ndarray) -> np.ndarray:
+    """(T,) the trunk's tilt from upright (deg) for roll, pitch, yaw rows (T, 3) in rad."""
+    r = np.asarray(rpy, dtype=float)
+    return np.degrees(np.arccos(np.clip(np.cos(r[:, 0]) * np.cos(r[:, 1]), -1.0, 1.0)))
+
+
+def fall_onset_index(tilt: np.ndarray, threshold_deg: float = 10.0) -> int | None:
+    """Index of the first sample of the final run of tilt at or over `threshold_deg` (where a
+    fall began), or None if the last sample is under it or the run never was."""
+    under = np.flatnonzero(np.asarray(tilt) < threshold_deg)
+    if under.size == 0 or under[-1] == len(tilt) - 1:
+        return None
+    return int(under[-1] + 1)

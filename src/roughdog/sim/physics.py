@@ -36,6 +36,9 @@ class Physics:
         self.trunk_body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
         self._foot_of_geom = np.full(model.ngeom, -1, dtype=int)
         self._foot_of_geom[self.foot_geoms] = np.arange(4)
+        self.shin_geoms = np.array([gid(f"{leg.name}_shin") for leg in LEGS])
+        self._shin_of_geom = np.full(model.ngeom, -1, dtype=int)
+        self._shin_of_geom[self.shin_geoms] = np.arange(4)
 
     # ----- time and stepping -----
     @property
@@ -140,6 +143,19 @@ class Physics:
         out = np.zeros((idx.size, 3))
         ok = adr >= 0
         out[ok] = self.data.efc_force[adr[ok, None] + np.arange(3)]
+        return out
+
+    def shin_contacts(self) -> np.ndarray:
+        """(4,) bool: whether each lower leg (its shin capsule, not the foot) touches the
+        terrain: a leg leaning on a rock, which the walk's plans keep a margin from."""
+        out = np.zeros(4, dtype=bool)
+        n = self.data.ncon
+        if n == 0:
+            return out
+        g1, g2 = self.data.contact.geom1[:n], self.data.contact.geom2[:n]
+        r = self.terrain_geom
+        legs = np.r_[self._shin_of_geom[g1][g2 == r], self._shin_of_geom[g2][g1 == r]]
+        out[legs[legs >= 0]] = True
         return out
 
     def trunk_touches_terrain(self) -> bool:

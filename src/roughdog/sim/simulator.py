@@ -51,6 +51,7 @@ class Rollout:
     cog_W: np.ndarray  # (T, 3) true whole-robot centre of mass
     p_W_feet: np.ndarray  # (T, 4, 3) true foot centres
     contact: np.ndarray  # (T, 4) foot contacts
+    shin_contact: np.ndarray  # (T, 4) lower legs (shins) touching the terrain
     q_des: np.ndarray  # (T, 4, 3) commanded set-points
     qpos: np.ndarray  # (T, nq) full simulator state, for rendering
     fall_reason: str = ""
@@ -190,5 +191,6 @@ class Simulator:
         logs["cog_W"].append(ph.cog_W())
         logs["p_W_feet"].append(ph.foot_positions_W())
         logs["contact"].append(est.contact)
+        logs["shin_contact"].append(ph.shin_contacts())
         logs["q_des"].append(np.asarray(command.q_des, dtype=float))
         logs["qpos"].append(ph.data.qpos.copy())

@@ -1,0 +1,105 @@
+"""How falls begin: a diagnostic of the walk on the development boards.
+
+Runs the default walk (`hw`) once on each of the first BOARDS family A boards at 10.5 and
+11.7 cm. A fall's onset is where the trunk's tilt last rose past 10 degrees
+(`experiments.metrics.fall_onset_index`). For the second before each onset it counts the
+time a lower leg (a shin capsule, not the foot) touched the terrain, as the simulator logs
+it (`Rollout.shin_contact`), and sets that against every whole second of the runs that
+crossed: the walk's plans keep the shins a centimetre off the terrain, so a leg leaning on a
+rock is a departure from plan.
+
+Run: python experiments/falls.py   (about 5 min on 2 cores; writes
+experiments/reports/falls/report.md)
+"""
+
+from __future__ import annotations
+
+import collections
+import concurrent.futures as cf
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+BOARDS = 64
+HEIGHTS_CM = (10.5, 11.7)
+ONSET_DEG = 10.0
+WINDOW_S = 1.0
+LEANING = 0.25  # a second counts as leaning if a shin touched for at least this share of it
+LEG_NAMES = ("FL", "FR", "BL", "BR")
+
+
+def one_board(args: tuple[float, int]) -> dict:
+    """One run: outcome, and the shin contacts (n, 4) of its one-second windows (a fall's:
+    the second before its onset, then the earlier ones)."""
+    from roughdog.experiments.courses import CourseSpec, load_course
+    from roughdog.experiments.metrics import fall_onset_index, tilt_deg
+    from roughdog.experiments.trial import TrialConfig, run_trial
+
+    height_cm, board = args
+    course = load_course(CourseSpec("rocks", height_cm, board, "A"))
+    run = run_trial(course, seed=0, config=TrialConfig.from_dict(
+        "walk", {"behaviour": "walk", "profile": "hw"}))
+    ro = run.rollout
+    n = round(WINDOW_S / float(np.median(np.diff(ro.t_s))))
+    onset = None if run.result.success else fall_onset_index(tilt_deg(ro.rpy), ONSET_DEG)
+    end = len(ro.t_s) if onset is None else onset
+    shins = ro.shin_contact[:end]
+    windows = [shins[i - n:i] for i in range(end, n - 1, -n)]  # last second first
+    return {"height_cm": height_cm, "board": board, "success": run.result.success,
+            "reason": ro.fall_reason or ("timeout" if not run.result.success else ""),
+            "onset_to_end_s": None if onset is None else float(ro.t_s[-1] - ro.t_s[onset]),
+            "windows": windows}
+
+
+def leaning(window: np.ndarray) -> bool:
+    return bool(window.any(axis=1).mean() >= LEANING)
+
+
+def share(k: int, n: int) -> str:
+    return f"{k} of {n} ({100 * k / n:.0f} %)" if n else "-"
+
+
+def main() -> None:
+    jobs = [(h, b) for h in HEIGHTS_CM for b in range(BOARDS)]
+    with cf.ProcessPoolExecutor(2) as pool:
+        runs = list(pool.map(one_board, jobs))
+    falls = [r for r in runs if r["onset_to_end_s"] is not None and r["windows"]]
+    crossed = [w for r in runs if r["success"] for w in r["windows"]]
+    last = [r["windows"][0] for r in falls]
+    earlier = [w for r in falls for w in r["windows"][1:]]
+    reasons = collections.Counter(r["reason"] for r in runs if not r["success"])
+    legs = collections.Counter(LEG_NAMES[k] for w in last if leaning(w)
+                               for k in np.flatnonzero(w.mean(axis=0) >= LEANING))
+    to_end = np.array([r["onset_to_end_s"] for r in falls])
+    rows = [("the second before a fall's onset", last), ("the falls' earlier seconds", earlier),
+            ("every second of the runs that crossed", crossed)]
+    text = [
+        "# How falls begin", "",
+        f"Regenerate with `python experiments/falls.py`. The default walk, `hw`, one run on "
+        f"each of family A boards 0-{BOARDS - 1} at "
+        f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm. A fall's onset is where the trunk's "
+        f"tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a shin touched "
+        f"the terrain for at least {100 * LEANING:g} % of it.", "",
+        f"{len(runs)} runs, {sum(r['success'] for r in runs)} crossed. Not crossed: "
+        + ", ".join(f"{reason} {k}" for reason, k in reasons.most_common()) + ".", "",
+        f"From onset to the end of the run: median {np.median(to_end):.2f} s "
+        f"(quartiles {np.percentile(to_end, 25):.2f}-{np.percentile(to_end, 75):.2f} s) "
+        f"over {len(falls)} falls with an onset.", "",
+        "| seconds | leaning | share of time a shin touched |", "|---|---|---|",
+        *(f"| {name} | {share(sum(map(leaning, ws)), len(ws))} | "
+          f"{100 * float(np.mean([w.any(axis=1).mean() for w in ws])):.1f} % |"
+          if ws else f"| {name} | - | - |" for name, ws in rows), "",
+        "Leaning shins in the second before an onset: "
+        + (", ".join(f"{leg} {k}" for leg, k in sorted(legs.items())) or "none") + ".", "",
+    ]
+    from roughdog.files import write_text_atomic
+
+    out = HERE / "reports" / "falls" / "report.md"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(out, "\n".join(text))
+    print(f"wrote {out.relative_to(HERE.parent)}")
+
+
+if __name__ == "__main__":
+    main()
