@@ -5,8 +5,9 @@ Runs the default walk (`hw`) once on each of the first BOARDS family A boards at
 (`experiments.metrics.fall_onset_index`). For the second before each onset it counts the
 time a lower leg (a shin capsule, not the foot) touched the terrain, as the simulator logs
 it (`Rollout.shin_contact`), and sets that against every whole second of the runs that
-crossed: the walk's plans keep the shins a centimetre off the terrain, so a leg leaning on a
-rock is a departure from plan.
+crossed: the footstep planner keeps the shins a centimetre off the terrain at each planned
+stance (unless no spot of a search box allows it), so a leg leaning on a rock is mostly a
+departure from plan.
 
 Run: python experiments/falls.py   (about 5 min on 2 cores; writes
 experiments/reports/falls/report.md)
