@@ -4,10 +4,11 @@ Runs the default walk (`hw`) once on each of the first BOARDS family A boards at
 11.7 cm. A fall's onset is where the trunk's tilt last rose past 10 degrees
 (`experiments.metrics.fall_onset_index`). For the second before each onset it counts the
 time a lower leg (a shin capsule, not the foot) touched the terrain, as the simulator logs
-it (`Rollout.shin_contact`), and sets that against every whole second of the runs that
-crossed: the footstep planner keeps the shins a centimetre off the terrain at each planned
-stance (unless no spot of a search box allows it), so a leg leaning on a rock is mostly a
-departure from plan.
+it (`Rollout.shin_contact`), and whether a standing foot first sank more than 1.5 cm below
+where it came down (a slide, as in slides.py), and sets both against every whole second of
+the runs that crossed. The footstep planner keeps the shins a centimetre off the terrain at
+each planned stance (unless no spot of a search box allows it), so a leg leaning on a rock
+is mostly a departure from plan.
 
 Run: python experiments/falls.py   (about 5 min on 2 cores; writes
 experiments/reports/falls/report.md)
@@ -27,14 +28,15 @@ HEIGHTS_CM = (10.5, 11.7)
 ONSET_DEG = 10.0
 WINDOW_S = 1.0
 LEANING = 0.25  # a second counts as leaning if a shin touched for at least this share of it
+SLID_M = 0.015
 LEG_NAMES = ("FL", "FR", "BL", "BR")
 
 
 def one_board(args: tuple[float, int]) -> dict:
-    """One run: outcome, and the shin contacts (n, 4) of its one-second windows (a fall's:
-    the second before its onset, then the earlier ones)."""
+    """One run: outcome, and of its one-second windows (a fall's: the second before its
+    onset, then the earlier ones) the shin contacts (n, 4) and whether a foot slid."""
     from roughdog.experiments.courses import CourseSpec, load_course
-    from roughdog.experiments.metrics import fall_onset_index, tilt_deg
+    from roughdog.experiments.metrics import fall_onset_index, feet_slid_between, tilt_deg
     from roughdog.experiments.trial import TrialConfig, run_trial
 
     height_cm, board = args
@@ -45,12 +47,14 @@ def one_board(args: tuple[float, int]) -> dict:
     n = round(WINDOW_S / float(np.median(np.diff(ro.t_s))))
     onset = None if run.result.success else fall_onset_index(tilt_deg(ro.rpy), ONSET_DEG)
     end = len(ro.t_s) if onset is None else onset
-    shins = ro.shin_contact[:end]
-    windows = [shins[i - n:i] for i in range(end, n - 1, -n)]  # last second first
+    ends = range(end, n - 1, -n)  # last second first
+    windows = [ro.shin_contact[i - n:i] for i in ends]
+    slid = [bool(feet_slid_between(ro.t_s, ro.contact, ro.p_W_feet, i - n, i, SLID_M))
+            for i in ends]
     return {"height_cm": height_cm, "board": board, "success": run.result.success,
             "reason": ro.fall_reason or ("timeout" if not run.result.success else ""),
             "onset_to_end_s": None if onset is None else float(ro.t_s[-1] - ro.t_s[onset]),
-            "windows": windows}
+            "windows": windows, "slid": slid}
 
 
 def leaning(window: np.ndarray) -> bool:
@@ -66,12 +70,14 @@ def main() -> None:
     with cf.ProcessPoolExecutor(2) as pool:
         runs = list(pool.map(one_board, jobs))
     falls = [r for r in runs if r["onset_to_end_s"] is not None and r["windows"]]
-    crossed = [w for r in runs if r["success"] for w in r["windows"]]
-    last = [r["windows"][0] for r in falls]
-    earlier = [w for r in falls for w in r["windows"][1:]]
+    seconds = [list(zip(r["windows"], r["slid"])) for r in runs]
+    crossed = [ws for r, sec in zip(runs, seconds) if r["success"] for ws in sec]
+    last = [list(zip(r["windows"], r["slid"]))[0] for r in falls]
+    earlier = [ws for r in falls for ws in list(zip(r["windows"], r["slid"]))[1:]]
     reasons = collections.Counter(r["reason"] for r in runs if not r["success"])
-    legs = collections.Counter(LEG_NAMES[k] for w in last if leaning(w)
+    legs = collections.Counter(LEG_NAMES[k] for w, _ in last if leaning(w)
                                for k in np.flatnonzero(w.mean(axis=0) >= LEANING))
+    both = collections.Counter((leaning(w), slid) for w, slid in last)
     to_end = np.array([r["onset_to_end_s"] for r in falls])
     rows = [("the second before a fall's onset", last), ("the falls' earlier seconds", earlier),
             ("every second of the runs that crossed", crossed)]
@@ -81,18 +87,24 @@ def main() -> None:
         f"each of family A boards 0-{BOARDS - 1} at "
         f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm. A fall's onset is where the trunk's "
         f"tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a shin touched "
-        f"the terrain for at least {100 * LEANING:g} % of it.", "",
+        f"the terrain for at least {100 * LEANING:g} % of it, and a foot *slid* in it if a "
+        f"standing foot first sank more than {100 * SLID_M:g} cm below where it came down.", "",
         f"{len(runs)} runs, {sum(r['success'] for r in runs)} crossed. Not crossed: "
         + ", ".join(f"{reason} {k}" for reason, k in reasons.most_common()) + ".", "",
         f"From onset to the end of the run: median {np.median(to_end):.2f} s "
         f"(quartiles {np.percentile(to_end, 25):.2f}-{np.percentile(to_end, 75):.2f} s) "
         f"over {len(falls)} falls with an onset.", "",
-        "| seconds | leaning | share of time a shin touched |", "|---|---|---|",
-        *(f"| {name} | {share(sum(map(leaning, ws)), len(ws))} | "
-          f"{100 * float(np.mean([w.any(axis=1).mean() for w in ws])):.1f} % |"
-          if ws else f"| {name} | - | - |" for name, ws in rows), "",
+        "| seconds | leaning | share of time a shin touched | a foot slid |",
+        "|---|---|---|---|",
+        *(f"| {name} | {share(sum(leaning(w) for w, _ in ws), len(ws))} | "
+          f"{100 * float(np.mean([w.any(axis=1).mean() for w, _ in ws])):.1f} % | "
+          f"{share(sum(s for _, s in ws), len(ws))} |"
+          if ws else f"| {name} | - | - | - |" for name, ws in rows), "",
         "Leaning shins in the second before an onset: "
         + (", ".join(f"{leg} {k}" for leg, k in sorted(legs.items())) or "none") + ".", "",
+        f"The second before an onset, of {len(last)} falls: leaning and a slide "
+        f"{both[True, True]}, leaning alone {both[True, False]}, a slide alone "
+        f"{both[False, True]}, neither {both[False, False]}.", "",
     ]
     from roughdog.files import write_text_atomic
 

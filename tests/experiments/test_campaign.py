@@ -262,6 +262,21 @@ def test_stances_are_cut_from_contacts_and_their_sink_measured():
     assert len(stance_sinks(t, contact, feet, end_s=1.9)) == 2  # the third starts at 2.0 s
 
 
+def test_a_slide_is_placed_in_the_window_where_the_foot_first_sank():
+    from roughdog.experiments.metrics import feet_slid_between
+
+    t = np.arange(300) * 0.01
+    contact = np.zeros((300, 4), dtype=bool)
+    feet = np.full((300, 4, 3), 0.05)
+    contact[20:120, 0] = contact[30:290, 1] = True
+    feet[60:120, 0, 2] = 0.03  # foot 0 sinks 2 cm at 0.6 s
+    feet[200:, 1, 2] = 0.04  # foot 1 only 1 cm
+    assert feet_slid_between(t, contact, feet, 50, 100, 0.015) == {0}
+    assert feet_slid_between(t, contact, feet, 0, 60, 0.015) == set()  # not yet
+    assert feet_slid_between(t, contact, feet, 70, 120, 0.015) == set()  # already had
+    assert feet_slid_between(t, contact, feet, 150, 300, 0.005) == {1}
+
+
 def test_a_fall_begins_where_the_tilt_last_rose_past_the_threshold():
     from roughdog.experiments.metrics import fall_onset_index, tilt_deg
 

@@ -75,3 +75,13 @@ def fall_onset_index(tilt: np.ndarray, threshold_deg: float = 10.0) -> int | Non
     if under.size == 0 or under[-1] == len(tilt) - 1:
         return None
     return int(under[-1] + 1)
+
+
+def feet_slid_between(t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, i0: int,
+                      i1: int, slid_m: float) -> set[int]:
+    """The legs whose stance (`stance_sinks`) first sank more than `slid_m` below where it
+    came down in samples [i0, i1): measured on the run up to i1, and not yet up to i0."""
+    before = {(leg, *xy): sink for leg, xy, sink in stance_sinks(
+        t_s[:i0], contact[:i0], p_W_feet[:i0])} if i0 > 1 else {}
+    return {leg for leg, xy, sink in stance_sinks(t_s[:i1], contact[:i1], p_W_feet[:i1])
+            if sink > slid_m and before.get((leg, *xy), 0.0) <= slid_m}
