@@ -1,6 +1,6 @@
 """How falls begin: a diagnostic of the walk on the development boards.
 
-Runs the default walk (`hw`) once on each of the first BOARDS family A boards at 10.5 and
+Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards at 10.5 and
 11.7 cm. A fall's onset is where the trunk's tilt last rose past 10 degrees
 (`experiments.metrics.fall_onset_index`). For the second before each onset it counts the
 time a lower leg (a shin capsule, not the foot) touched the terrain, as the simulator logs
@@ -17,14 +17,10 @@ experiments/reports/falls/report.md)
 from __future__ import annotations
 
 import collections
-import concurrent.futures as cf
-from pathlib import Path
 
 import numpy as np
+from dev_walks import over_boards, setting, walk, write_report
 
-HERE = Path(__file__).resolve().parent
-BOARDS = 64
-HEIGHTS_CM = (10.5, 11.7)
 ONSET_DEG = 10.0
 WINDOW_S = 1.0
 LEANING = 0.25  # a second counts as leaning if a shin touched for at least this share of it
@@ -33,28 +29,23 @@ LEG_NAMES = ("FL", "FR", "BL", "BR")
 
 
 def one_board(args: tuple[float, int]) -> dict:
-    """One run: outcome, and of its one-second windows (a fall's: the second before its
-    onset, then the earlier ones) the shin contacts (n, 4) and whether a foot slid."""
-    from roughdog.experiments.courses import CourseSpec, load_course
+    """One run: outcome, and its one-second windows (a fall's: the second before its onset,
+    then the earlier ones) as (shin contacts (n, 4), whether a foot slid)."""
     from roughdog.experiments.metrics import fall_onset_index, feet_slid_between, tilt_deg
-    from roughdog.experiments.trial import TrialConfig, run_trial
 
-    height_cm, board = args
-    course = load_course(CourseSpec("rocks", height_cm, board, "A"))
-    run = run_trial(course, seed=0, config=TrialConfig.from_dict(
-        "walk", {"behaviour": "walk", "profile": "hw"}))
+    _, run = walk(*args)
     ro = run.rollout
     n = round(WINDOW_S / float(np.median(np.diff(ro.t_s))))
     onset = None if run.result.success else fall_onset_index(tilt_deg(ro.rpy), ONSET_DEG)
     end = len(ro.t_s) if onset is None else onset
     ends = range(end, n - 1, -n)  # last second first
-    windows = [ro.shin_contact[i - n:i] for i in ends]
-    slid = [bool(feet_slid_between(ro.t_s, ro.contact, ro.p_W_feet, i - n, i, SLID_M))
-            for i in ends]
-    return {"height_cm": height_cm, "board": board, "success": run.result.success,
+    seconds = [(ro.shin_contact[i - n:i],
+                bool(feet_slid_between(ro.t_s, ro.contact, ro.p_W_feet, i - n, i, SLID_M)))
+               for i in ends]
+    return {"success": run.result.success,
             "reason": ro.fall_reason or ("timeout" if not run.result.success else ""),
             "onset_to_end_s": None if onset is None else float(ro.t_s[-1] - ro.t_s[onset]),
-            "windows": windows, "slid": slid}
+            "seconds": seconds}
 
 
 def leaning(window: np.ndarray) -> bool:
@@ -66,14 +57,11 @@ def share(k: int, n: int) -> str:
 
 
 def main() -> None:
-    jobs = [(h, b) for h in HEIGHTS_CM for b in range(BOARDS)]
-    with cf.ProcessPoolExecutor(2) as pool:
-        runs = list(pool.map(one_board, jobs))
-    falls = [r for r in runs if r["onset_to_end_s"] is not None and r["windows"]]
-    seconds = [list(zip(r["windows"], r["slid"])) for r in runs]
-    crossed = [ws for r, sec in zip(runs, seconds) if r["success"] for ws in sec]
-    last = [list(zip(r["windows"], r["slid"]))[0] for r in falls]
-    earlier = [ws for r in falls for ws in list(zip(r["windows"], r["slid"]))[1:]]
+    runs = over_boards(one_board)
+    falls = [r for r in runs if r["onset_to_end_s"] is not None and r["seconds"]]
+    crossed = [sec for r in runs if r["success"] for sec in r["seconds"]]
+    last = [r["seconds"][0] for r in falls]
+    earlier = [sec for r in falls for sec in r["seconds"][1:]]
     reasons = collections.Counter(r["reason"] for r in runs if not r["success"])
     legs = collections.Counter(LEG_NAMES[k] for w, _ in last if leaning(w)
                                for k in np.flatnonzero(w.mean(axis=0) >= LEANING))
@@ -83,9 +71,8 @@ def main() -> None:
             ("every second of the runs that crossed", crossed)]
     text = [
         "# How falls begin", "",
-        f"Regenerate with `python experiments/falls.py`. The default walk, `hw`, one run on "
-        f"each of family A boards 0-{BOARDS - 1} at "
-        f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm. A fall's onset is where the trunk's "
+        f"Regenerate with `python experiments/falls.py`. {setting()} A fall's onset is where "
+        f"the trunk's "
         f"tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a shin touched "
         f"the terrain for at least {100 * LEANING:g} % of it, and a foot *slid* in it if a "
         f"standing foot first sank more than {100 * SLID_M:g} cm below where it came down.", "",
@@ -106,13 +93,7 @@ def main() -> None:
         f"{both[True, True]}, leaning alone {both[True, False]}, a slide alone "
         f"{both[False, True]}, neither {both[False, False]}.", "",
     ]
-    from roughdog.files import write_text_atomic
-
-    out = HERE / "reports" / "falls" / "report.md"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(out, "\n".join(text))
-    print(f"wrote {out.relative_to(HERE.parent)}")
-
+    write_report("falls", text)
 
 if __name__ == "__main__":
     main()

@@ -1,6 +1,6 @@
 """Which footholds slide: a diagnostic of the walk on the development boards.
 
-Runs the default walk (`hw`) once on each of the first BOARDS family A boards at 10.5 and
+Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards at 10.5 and
 11.7 cm and cuts every foot's recorded true trajectory into stances
 (`experiments.metrics.stance_sinks`). A stance *slid* if the foot's centre sank more than
 1.5 cm below where it came down. Stances in a fall's last second are left out (the fall
@@ -16,30 +16,21 @@ experiments/reports/slides/report.md)
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import math
-from pathlib import Path
 
 import numpy as np
+from dev_walks import over_boards, setting, walk, write_report
 
-HERE = Path(__file__).resolve().parent
-BOARDS = 64
-HEIGHTS_CM = (10.5, 11.7)
 SLID_M = 0.015
 BINS_DEG = (0, 10, 20, 30, 40, 90)
 
 
 def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float]]:
     """(slid, local slope deg, plane slope deg) per stance with a plan."""
-    from roughdog.experiments.courses import CourseSpec, load_course
     from roughdog.experiments.metrics import stance_sinks
-    from roughdog.experiments.trial import TrialConfig, run_trial
     from roughdog.terrain.features import feature_maps, foothold_slope
 
-    height_cm, board = args
-    course = load_course(CourseSpec("rocks", height_cm, board, "A"))
-    run = run_trial(course, seed=0, config=TrialConfig.from_dict(
-        "walk", {"behaviour": "walk", "profile": "hw"}))
+    course, run = walk(*args)
     ro, planned = run.rollout, np.array(run.controller.footholds_W)[:, :2]
     end = ro.time_s if run.result.success else ro.time_s - 1.0
     local = foothold_slope(course, 0.005)
@@ -74,16 +65,13 @@ def table(name: str, deg: np.ndarray, slid: np.ndarray) -> list[str]:
 
 
 def main() -> None:
-    jobs = [(h, b) for h in HEIGHTS_CM for b in range(BOARDS)]
-    with cf.ProcessPoolExecutor(2) as pool:
-        rows = [r for board in pool.map(one_board, jobs) for r in board]
+    rows = [r for board in over_boards(one_board) for r in board]
     a = np.array(rows, dtype=float)
     slid, local, plane = a[:, 0] > 0, a[:, 1], a[:, 2]
     text = [
         "# Which footholds slide", "",
-        f"Regenerate with `python experiments/slides.py`. The default walk, `hw`, one run on "
-        f"each of family A boards 0-{BOARDS - 1} at "
-        f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm. A stance slid if its foot sank more "
+        f"Regenerate with `python experiments/slides.py`. {setting()} A stance slid if its "
+        f"foot sank more "
         f"than {100 * SLID_M:g} cm below where it came down. Steepness is taken at the planned "
         "foothold nearest the touchdown.", "",
         f"{len(a)} stances, {slid.sum()} slid ({100 * slid.mean():.1f} %).", "",
@@ -93,13 +81,7 @@ def main() -> None:
         *table("steepest ground within 0.5 cm", local, slid), "",
         *table("plane over 2.5 cm", plane, slid), "",
     ]
-    from roughdog.files import write_text_atomic
-
-    out = HERE / "reports" / "slides" / "report.md"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(out, "\n".join(text))
-    print(f"wrote {out.relative_to(HERE.parent)}")
-
+    write_report("slides", text)
 
 if __name__ == "__main__":
     main()

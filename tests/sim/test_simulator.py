@@ -186,7 +186,6 @@ def test_a_shin_touching_a_rock_is_logged(above_bottom_m, touches):
     ph = Simulator(FLAT).physics  # standing at home: no shin touches the ground
     assert not ph.shin_contacts().any()
     g = ph.shin_geoms[0]  # a spike just above or below FL's shin capsule's lowest point
-    g = ph.shin_geoms[0]
     axis = ph.data.geom_xmat[g].reshape(3, 3)[:, 2] * ph.model.geom_size[g, 1]
     end = ph.data.geom_xpos[g] - np.sign(axis[2]) * axis  # centre of the lower end cap
     bottom_z = end[2] - ph.model.geom_size[g, 0]

@@ -118,20 +118,12 @@ class Physics:
         """(touching (4,) bool, force on each foot from the terrain in W (4, 3) N)."""
         touching = np.zeros(4, dtype=bool)
         force_W = np.zeros((4, 3))
-        if self.data.ncon == 0:
-            return touching, force_W
-        con = self.data.contact
-        g1, g2 = con.geom1, con.geom2
-        leg1, leg2 = self._foot_of_geom[g1], self._foot_of_geom[g2]
-        foot_is_2 = (leg2 >= 0) & (g1 == self.terrain_geom)
-        foot_is_1 = (leg1 >= 0) & (g2 == self.terrain_geom)
-        idx = np.flatnonzero(foot_is_1 | foot_is_2)
+        idx, legs, foot_is_2 = self._on_terrain(self._foot_of_geom)
         if idx.size == 0:
             return touching, force_W
-        legs = np.where(foot_is_2[idx], leg2[idx], leg1[idx])
         f_C = self._contact_forces(idx)  # force on geom2 from geom1, contact frame
-        frames = con.frame[idx].reshape(-1, 3, 3)  # rows: normal, tangent1, tangent2
-        f_W = np.einsum("kji,kj->ki", frames, f_C) * np.where(foot_is_2[idx], 1.0, -1.0)[:, None]
+        frames = self.data.contact.frame[idx].reshape(-1, 3, 3)  # rows: normal, tangents
+        f_W = np.einsum("kji,kj->ki", frames, f_C) * np.where(foot_is_2, 1.0, -1.0)[:, None]
         np.add.at(force_W, legs, f_W)
         touching[legs] = True
         return touching, force_W
@@ -149,14 +141,18 @@ class Physics:
         """(4,) bool: whether each lower leg (its shin capsule, not the foot) touches the
         terrain: a leg leaning on a rock, which the walk's plans keep a margin from."""
         out = np.zeros(4, dtype=bool)
-        n = self.data.ncon
-        if n == 0:
-            return out
-        g1, g2 = self.data.contact.geom1[:n], self.data.contact.geom2[:n]
-        r = self.terrain_geom
-        legs = np.r_[self._shin_of_geom[g1][g2 == r], self._shin_of_geom[g2][g1 == r]]
-        out[legs[legs >= 0]] = True
+        out[self._on_terrain(self._shin_of_geom)[1]] = True
         return out
+
+    def _on_terrain(self, leg_of_geom: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The contacts between the terrain and a leg's geom (`leg_of_geom`: geom -> leg, -1
+        for none): (their indices, their legs, whether the leg's geom is the contact's geom2)."""
+        con = self.data.contact
+        g1, g2 = con.geom1, con.geom2
+        leg1, leg2 = leg_of_geom[g1], leg_of_geom[g2]
+        is_2 = (leg2 >= 0) & (g1 == self.terrain_geom)
+        idx = np.flatnonzero(is_2 | ((leg1 >= 0) & (g2 == self.terrain_geom)))
+        return idx, np.where(is_2[idx], leg2[idx], leg1[idx]), is_2[idx]
 
     def trunk_touches_terrain(self) -> bool:
         if self.data.ncon == 0:
