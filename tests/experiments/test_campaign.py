@@ -113,6 +113,8 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
      "profile={base='hw', friction_range=[0.9]}", "friction_range must be"),
     ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
      "profile={base='hw', latency_cycles=0.5}", "latency_cycles must be"),
+    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+     "profile={base='hw', shin_collisions=0}", "shin_collisions must be true or false"),
 ])
 def test_bad_specs_are_refused_with_a_reason(bad, message):
     with pytest.raises(RoughdogError, match=message):
@@ -196,16 +198,17 @@ def test_boards_of_one_kind_pool_into_one_row():
 
 def test_a_profile_variant_changes_only_what_it_names():
     spec = parse_spec("seeds = 1\n[[courses]]\nterrain = 'flat'\n[configs.a]\n"
-                      "profile = {base = 'hw', latency_cycles = 0, friction_range = []}\n")
+                      "profile = {base = 'hw', latency_cycles = 0, friction_range = [], "
+                      "shin_collisions = false}\n")
     (cfg,) = spec.configs
     hw = PROFILES["hw"]
     assert cfg.profile == dataclasses.replace(hw, name=cfg.profile.name, latency_cycles=0,
-                                              friction_range=None)
+                                              friction_range=None, shin_collisions=False)
     assert cfg.profile.name.startswith("hw,")
 
 
 @pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks",
-                                  "disturbances"])
+                                  "disturbances", "precursors"])
 def test_shipped_specs_parse(name):
     root = Path(__file__).resolve().parents[2]
     spec = load_spec(root / "experiments" / f"{name}.toml")

@@ -181,18 +181,37 @@ def test_servo_law_damps_the_velocity_error_when_a_desired_velocity_is_sent():
                                    atol=1e-9)
 
 
-@pytest.mark.parametrize("above_bottom_m, touches", [(0.003, True), (-0.003, False)])
-def test_a_shin_touching_a_rock_is_logged(above_bottom_m, touches):
-    ph = Simulator(FLAT).physics  # standing at home: no shin touches the ground
+def _spike_by_fl_shin(above_bottom_m: float):
+    """FLAT with a one-cell spike this far above FL's shin capsule's lowest point, as the
+    robot stands at home (no shin touches the flat ground)."""
+    ph = Simulator(FLAT).physics
     assert not ph.shin_contacts().any()
-    g = ph.shin_geoms[0]  # a spike just above or below FL's shin capsule's lowest point
+    g = ph.shin_geoms[0]
     axis = ph.data.geom_xmat[g].reshape(3, 3)[:, 2] * ph.model.geom_size[g, 1]
     end = ph.data.geom_xpos[g] - np.sign(axis[2]) * axis  # centre of the lower end cap
     bottom_z = end[2] - ph.model.geom_size[g, 0]
     X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
     spike = (np.abs(X - end[0]) <= 0.0025) & (np.abs(Y - end[1]) <= 0.0025)
-    sim = Simulator(FLAT.with_heights(np.where(spike, bottom_z + above_bottom_m, 0.0)))
+    return FLAT.with_heights(np.where(spike, bottom_z + above_bottom_m, 0.0))
+
+
+@pytest.mark.parametrize("above_bottom_m, touches", [(0.003, True), (-0.003, False)])
+def test_a_shin_touching_a_rock_is_logged(above_bottom_m, touches):
+    sim = Simulator(_spike_by_fl_shin(above_bottom_m))
     np.testing.assert_array_equal(sim.physics.shin_contacts(), [touches, False, False, False])
     rollout = sim.run(_Hold(), time_limit_s=0.1)
     assert rollout.shin_contact.shape == (10, 4)
     assert rollout.shin_contact[:, 0].any() == touches and not rollout.shin_contact[:, 1:].any()
+
+
+def test_without_shin_collisions_the_shins_pass_through_the_terrain_and_the_feet_do_not():
+    import dataclasses
+
+    course = _spike_by_fl_shin(0.003)
+    profile = dataclasses.replace(get_profile("ideal"), shin_collisions=False)
+    sim = Simulator(course, profile=profile)
+    assert not sim.physics.shin_contacts().any()
+    rollout = sim.run(_Hold(), time_limit_s=0.1)
+    assert not rollout.shin_contact.any()
+    assert rollout.contact[-5:].all()  # the four feet, settled, stand on the ground
+    assert Simulator(course).physics.shin_contacts()[0]  # the world's own shins do touch

@@ -39,6 +39,8 @@ class Physics:
         self.shin_geoms = np.array([gid(f"{leg.name}_shin") for leg in LEGS])
         self._shin_of_geom = np.full(model.ngeom, -1, dtype=int)
         self._shin_of_geom[self.shin_geoms] = np.arange(4)
+        self._shin_collision_bits = (model.geom_contype[self.shin_geoms].copy(),
+                                     model.geom_conaffinity[self.shin_geoms].copy())
 
     # ----- time and stepping -----
     @property
@@ -76,6 +78,13 @@ class Physics:
     def set_foot_friction(self, mu: np.ndarray) -> None:
         """Sliding friction of each foot geom (4,); the terrain's is zero, so the foot's rules."""
         self.model.geom_friction[self.foot_geoms, 0] = mu
+
+    def set_shin_collisions(self, on: bool) -> None:
+        """Whether the shin capsules collide with anything (off: a counterfactual world for
+        diagnosis; the feet and trunk still collide)."""
+        contype, conaffinity = self._shin_collision_bits
+        self.model.geom_contype[self.shin_geoms] = contype if on else 0
+        self.model.geom_conaffinity[self.shin_geoms] = conaffinity if on else 0
 
     def push_body(self, f_W: np.ndarray) -> None:
         self.data.xfrc_applied[self.trunk_body, :3] = f_W

@@ -23,6 +23,8 @@ class Profile:
     noise_joint_rad: float = 0.0
     latency_cycles: int = 0
     push: tuple[tuple[float, float, float, float], ...] = ()  # (t_s, fx_N, fy_N, duration_s)
+    shin_collisions: bool = True  # False: a counterfactual world whose terrain the shins pass
+    # through, to measure what a leg leaning on a rock costs (no profile here turns it off)
 
 
 PROFILES: dict[str, Profile] = {
@@ -50,7 +52,7 @@ def get_profile(name: str | Profile) -> Profile:
 
 
 _TUNABLE = ("friction_range", "friction_patch_m", "noise_position_m", "noise_attitude_rad",
-            "noise_joint_rad", "latency_cycles")
+            "noise_joint_rad", "latency_cycles", "shin_collisions")
 
 
 def profile_variant(spec: dict) -> Profile:
@@ -71,6 +73,10 @@ def profile_variant(spec: dict) -> Profile:
                 raise RoughdogError(f"profile: friction_range must be [] or [low, high] with "
                                     f"0 < low <= high, got {value!r}")
             value = tuple(float(v) for v in value) or None
+        elif key == "shin_collisions":
+            if not isinstance(value, bool):
+                raise RoughdogError(f"profile: shin_collisions must be true or false, "
+                                    f"got {value!r}")
         elif key == "latency_cycles":
             if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
                 raise RoughdogError(f"profile: latency_cycles must be an integer >= 0, "

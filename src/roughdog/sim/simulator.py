@@ -71,6 +71,7 @@ class Simulator:
         self.profile = get_profile(profile)
         self.seed = seed
         self.physics = Physics(build_model(course, params))
+        self.physics.set_shin_collisions(self.profile.shin_collisions)
         self._friction_grid: np.ndarray | None = None
         self.reset()
 
