@@ -8,7 +8,8 @@ it (`Rollout.shin_contact`), and whether a standing foot first sank more than 1.
 where it came down (a slide, as in slides.py), and sets both against every whole second of
 the runs that crossed. The footstep planner keeps the shins a centimetre off the terrain at
 each planned stance (unless no spot of a search box allows it), so a leg leaning on a rock
-is mostly a departure from plan.
+is mostly a departure from plan. Whether leaning and slides cause the falls is measured by
+experiments/precursors.toml, in worlds without them.
 
 Run: python experiments/falls.py   (about 5 min on 2 cores; writes
 experiments/reports/falls/report.md)
