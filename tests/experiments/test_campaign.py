@@ -208,7 +208,7 @@ def test_a_profile_variant_changes_only_what_it_names():
 
 
 @pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks",
-                                  "disturbances", "precursors"])
+                                  "disturbances", "precursors", "precursors_eval"])
 def test_shipped_specs_parse(name):
     root = Path(__file__).resolve().parents[2]
     spec = load_spec(root / "experiments" / f"{name}.toml")
