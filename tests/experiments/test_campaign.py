@@ -207,6 +207,17 @@ def test_a_profile_variant_changes_only_what_it_names():
     assert cfg.profile.name.startswith("hw,")
 
 
+def test_a_board_range_names_the_same_courses_as_its_list():
+    head = "seeds = 1\n[configs.a]\nbehaviour = 'stand'\n[[courses]]\nterrain = 'rocks'\n"
+    ranged = parse_spec(head + "board_seeds = {first = 128, count = 3}\n")
+    listed = parse_spec(head + "board_seeds = [128, 129, 130]\n")
+    assert ranged.courses == listed.courses and len(ranged.courses) == 3
+    for bad in ("{first = 128}", "{first = -1, count = 2}", "{first = 0, count = 0}",
+                "{first = 0, count = 2, step = 2}"):
+        with pytest.raises(RoughdogError, match="'board_seeds' must be"):
+            parse_spec(head + f"board_seeds = {bad}\n")
+
+
 @pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks",
                                   "disturbances", "precursors", "precursors_eval"])
 def test_shipped_specs_parse(name):

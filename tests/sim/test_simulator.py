@@ -1,5 +1,7 @@
 """The 500/100 Hz loop: placement, estimates, profiles, referee, determinism."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -205,8 +207,6 @@ def test_a_shin_touching_a_rock_is_logged(above_bottom_m, touches):
 
 
 def test_without_shin_collisions_the_shins_pass_through_the_terrain_and_the_feet_do_not():
-    import dataclasses
-
     course = _spike_by_fl_shin(0.003)
     profile = dataclasses.replace(get_profile("ideal"), shin_collisions=False)
     sim = Simulator(course, profile=profile)

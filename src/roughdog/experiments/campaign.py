@@ -8,8 +8,9 @@ loses at most the trials still running; a torn last line is dropped on resume. T
     [[courses]]
     terrain = "rocks"          # a terrain class, or a path to a .npz course
     height_cm = 6.4
-    board_seed = 0             # optional, default 0; or board_seeds = n (boards 0..n-1) or a
-                               # list: one course per board, e.g. for development statistics
+    board_seed = 0             # optional, default 0; or board_seeds = n (boards 0..n-1),
+                               # {first = a, count = n} (boards a..a+n-1) or a list: one
+                               # course per board, e.g. for development statistics
     family = "A"               # optional, "A" (development) or "B" (evaluation)
     [configs.ideal]
     behaviour = "stand"
@@ -54,13 +55,20 @@ def _need(table: dict, key: str, where: str):
 
 
 def _seed_list(raw, what: str) -> tuple[int, ...]:
-    """n -> 0..n-1, or a non-empty list of integers as given."""
-    if isinstance(raw, int) and not isinstance(raw, bool) and raw > 0:
+    """n -> 0..n-1, {first = a, count = n} -> a..a+n-1, or a non-empty list of integers as
+    given."""
+    def integer(v) -> bool:
+        return isinstance(v, int) and not isinstance(v, bool)
+
+    if integer(raw) and raw > 0:
         return tuple(range(raw))
-    if isinstance(raw, list) and raw and all(
-            isinstance(s, int) and not isinstance(s, bool) for s in raw):
+    if (isinstance(raw, dict) and set(raw) == {"first", "count"} and integer(raw["first"])
+            and integer(raw["count"]) and raw["first"] >= 0 and raw["count"] > 0):
+        return tuple(range(raw["first"], raw["first"] + raw["count"]))
+    if isinstance(raw, list) and raw and all(integer(s) for s in raw):
         return tuple(raw)
-    raise RoughdogError(f"{what} must be a positive integer or a list of integers")
+    raise RoughdogError(f"{what} must be a positive integer, {{first, count}} or a list of "
+                        f"integers")
 
 
 def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None) -> CampaignSpec:
