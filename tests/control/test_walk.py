@@ -32,6 +32,10 @@ def test_crosses_flat_ground_under_the_hw_profile(flat_crossing):
     ctrl, r = flat_crossing
     assert r.outcome is Outcome.CROSSED
     assert ctrl.recoveries == 0
+    # Every control cycle is counted in one phase, and the plan clock ran for most of them.
+    assert sum(ctrl.time_s.values()) == pytest.approx(r.time_s, abs=0.011)
+    assert ctrl.time_s["recovery"] == 0.0
+    assert ctrl.time_s["shift"] + ctrl.time_s["swing"] > 0.75 * r.time_s
     assert ctrl.steps > 20
     # Loose enough for the servos' lag (kd/kp = 43 ms, about 2 cm on a 0.25 s swing) even
     # without the swing lead that makes up for it.
@@ -258,9 +262,9 @@ def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
     assert np.abs(v_rel_B[plan.legs[k]]).max() > 0.05  # a swing under way, not a standstill
 
 
-def _swing_end_heights(config: WalkConfig, t_s: float) -> np.ndarray:
+def _swing_end_heights(config: WalkConfig, t_s: float) -> tuple[np.ndarray, WalkController]:
     """How far above its planned foothold each moving foot really is as its swing's time is
-    up (the foot not yet down)."""
+    up (the foot not yet down), and the controller after `t_s`."""
     from roughdog.experiments.courses import CourseSpec, load_course
 
     sim, ctrl, est = _walker(config, load_course(CourseSpec("rocks", 6.4, 0, "A")), "hw")
@@ -272,18 +276,24 @@ def _swing_end_heights(config: WalkConfig, t_s: float) -> np.ndarray:
             last = (id(plan), k)
             heights.append(sim.physics.foot_positions_W()[plan.legs[k], 2] - plan.targets_W[k][2])
         est = sim.cycle(ctrl(est))
-    return np.array(heights)
+    return np.array(heights), ctrl
 
 
 def test_a_swing_lead_makes_up_for_the_servo_lag():
     """The hw servos lag a swing's descent onto a rock, so a foot commanded along its plan is
     still well above its foothold when the swing's time is up, and the plan waits while it is
     lowered; commanded ahead of the plan, it is nearly there."""
-    plain = _swing_end_heights(WalkConfig(swing_lead_s=0.0), 14.0)
-    led = _swing_end_heights(WalkConfig(swing_lead_s=0.08), 14.0)
+    plain, plain_ctrl = _swing_end_heights(WalkConfig(swing_lead_s=0.0), 14.0)
+    led, led_ctrl = _swing_end_heights(WalkConfig(swing_lead_s=0.08), 14.0)
     assert len(plain) > 10 and len(led) > 10
     assert np.median(plain) > 0.01
     assert np.median(led) < 0.4 * np.median(plain)
+    # The controller's own account of its time agrees: without the lead, more of it goes on
+    # lowering feet whose swing is over.
+    for ctrl in (plain_ctrl, led_ctrl):
+        assert sum(ctrl.time_s.values()) == pytest.approx(14.0, abs=0.011)
+    late = "late touchdown"
+    assert plain_ctrl.time_s[late] > 1.5 * led_ctrl.time_s[late] > 0.0
 
 
 def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):

@@ -34,6 +34,13 @@ from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, t
 from roughdog.terrain import HeightMap
 
 
+# Where a walk's time goes (`WalkController.time_s`): the plan clock running through a COG
+# shift, a swing, a recovery, a repair step or a hold; or standing still while a foot whose
+# swing is over is lowered to the ground, or while a support foot is not down, or while the
+# foot about to lift still carries load.
+PHASES = ("shift", "swing", "recovery", "repair", "hold", "late touchdown",
+          "waiting for support", "waiting for unload")
+
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 _DLS_DAMPING_M2 = 1e-4  # (1 cm)^2: damped least squares for the joint velocities
 _QD_MAX_RAD_S = 10.0
@@ -57,6 +64,7 @@ class WalkController:
         self.footholds_W: list[np.ndarray] = []  # every planned foothold, for plots
         self.touchdowns_W: list[np.ndarray] = []  # where the feet actually came down
         self.events: list[tuple[float, str]] = []
+        self.time_s = dict.fromkeys(PHASES, 0.0)  # control time spent in each phase
 
     # ----- metrics -----
     @property
@@ -75,6 +83,7 @@ class WalkController:
         self._settle_s = np.zeros(4)  # time left of each foot's hand-over after touchdown
         self._wait_s = 0.0
         self._held = False  # the plan clock stood still last cycle
+        self.time_s = dict.fromkeys(PHASES, 0.0)
         self._down_ticks = 0
         self._touched = set()
         self._roll_on = np.zeros(4, dtype=bool)  # rolling from the reference below
@@ -193,7 +202,7 @@ class WalkController:
         self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
-        self._advance(est, plan, k, tau, moving)
+        self.time_s[self._advance(est, plan, k, tau, moving)] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff, qd_des=qd)
 
     def _joint_velocities(self, q: np.ndarray, R_WB: np.ndarray, v_W_feet: np.ndarray,
@@ -308,7 +317,9 @@ class WalkController:
         return float(est.f_W_feet[lifting, 2]) > self.config.liftoff_max_n
 
     def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
-                 moving: int | None) -> None:
+                 moving: int | None) -> str:
+        """Touchdowns, then the plan clock moves on or stands still; the phase (`PHASES`)
+        this control cycle was spent in."""
         cfg = self.config
         dt = CONTROL_DT_S
         self._held = True  # until the clock moves on below
@@ -324,27 +335,29 @@ class WalkController:
             elif ending:  # the swing ends without contact: keep lowering
                 if self._late_drop_m < cfg.late_touchdown_depth_m:
                     self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
-                    return  # hold the plan clock until the foot is down
+                    return "late touchdown"  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
         lifting = self._starting_swing(plan)
         missing = self._unsupported(est, lifting)
         if missing:
             self._wait_s += dt
             if self._wait_s < cfg.max_wait_s:
-                return  # hold the plan clock: a supporting foot is not down yet
+                return "waiting for support"  # hold the plan clock: a support foot is up
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
-            return
+            return "waiting for support"
         if self._still_loaded(est, lifting) and self._wait_s < cfg.max_wait_s:
             self._wait_s += dt
-            return  # hold the plan clock until the load has moved off the foot to lift
+            return "waiting for unload"  # hold the plan clock until the foot is unloaded
         self._wait_s = 0.0
         self._held = False
+        phase = plan.kind if plan.kind != "walk" else "swing" if k is not None else "shift"
         self.t_plan += dt
         if self.t_plan >= plan.duration_s - 1e-9:
             for leg in plan.legs:  # any foot not yet down is taken as planned
                 if leg not in self._touched:
                     self._touchdown(est, leg)
             self._finish_plan(est)
+        return phase
 
     def _near_foothold(self, est: StateEstimate, plan: StepPlan, k: int) -> bool:
         """Whether swing k's foot is close enough to its foothold for an early contact to be
