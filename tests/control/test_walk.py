@@ -165,6 +165,8 @@ def test_bad_walk_configs_are_refused():
         WalkConfig(swing_ramp_cone_m=-0.01).validate()
     with pytest.raises(RoughdogError, match="early_touchdown_radius_m"):
         WalkConfig(early_touchdown_radius_m=-1.0).validate()
+    with pytest.raises(RoughdogError, match="swing_press_m"):
+        WalkConfig(swing_press_m=-0.002).validate()
 
 
 def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
@@ -294,6 +296,18 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
         assert sum(ctrl.time_s.values()) == pytest.approx(14.0, abs=0.011)
     late = "late touchdown"
     assert plain_ctrl.time_s[late] > 1.5 * led_ctrl.time_s[late] > 0.0
+
+
+def test_a_pressed_swing_end_touches_down_on_time():
+    """With the swing's command pressed 6 mm into the ground at its end, the lagging foot
+    meets the ground as the swing's time is up, so the plan clock seldom stands still while
+    a foot is lowered."""
+    _, plain = _swing_end_heights(WalkConfig(), 14.0)
+    _, pressed = _swing_end_heights(WalkConfig(swing_press_m=0.006), 14.0)
+    late = "late touchdown"
+    assert plain.time_s[late] > 0.5
+    assert pressed.time_s[late] < 0.4 * plain.time_s[late]
+    assert pressed.steps >= plain.steps  # the time saved goes into walking
 
 
 def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):

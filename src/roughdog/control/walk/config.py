@@ -89,6 +89,10 @@ class WalkConfig:
     # the swing's corner) and the swing goes on (0: any contact ends it). In falls on the
     # development boards such a knock, 2 cm above the foothold on a 60-70 degree face, was
     # often the last touchdown. Off: with 1 cm, 10.5 cm 20/64 against 18/64, within the noise
+    swing_press_m: float = 0.0  # a swing's command ends this far below its foothold, pressed
+    # in over the swing's last 30 % (0: off), so that the lagging foot touches down as the
+    # swing's time is up instead of being lowered after it. Off: the walk is faster with it
+    # (experiments/reports/time_budget) but falls more (experiments/precursors.toml)
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
     settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose
@@ -149,6 +153,6 @@ class WalkConfig:
         for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
             if not getattr(self, name) > 0.0:
                 raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
-        for name in ("early_touchdown_radius_m", "trunk_clearance_radius_m"):
+        for name in ("early_touchdown_radius_m", "trunk_clearance_radius_m", "swing_press_m"):
             if getattr(self, name) < 0.0:
                 raise RoughdogError(f"{name} must be at least 0, got {getattr(self, name)}")

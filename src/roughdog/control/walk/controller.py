@@ -181,7 +181,8 @@ class WalkController:
         if moving is not None:
             swing = plan.swings[k]
             t_cmd = min(tau + cfg.swing_lead_s, swing.duration)  # ahead of the servo lag
-            drop = np.array([0.0, 0.0, self._late_drop_m])
+            press = cfg.swing_press_m * min(max((t_cmd / swing.duration - 0.7) / 0.3, 0.0), 1.0)
+            drop = np.array([0.0, 0.0, self._late_drop_m + press])
             p_plan = np.asarray(swing.position(tau), dtype=float) - drop
             p_swing = np.asarray(swing.position(t_cmd), dtype=float) - drop
             v_W_feet[moving] = swing.velocity(t_cmd) if self._late_drop_m == 0 else 0.0
