@@ -1,7 +1,7 @@
 """How falls begin: a diagnostic of the walk on the development boards.
 
-Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards at 10.5 and
-11.7 cm. A fall's onset is where the trunk's tilt last rose past 10 degrees
+Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards
+at 10.5 and 11.7 cm. A fall's onset is where the trunk's tilt last rose past 10 degrees
 (`experiments.metrics.fall_onset_index`). For the second before each onset it counts the
 time a lower leg (a shin capsule, not the foot) touched the terrain, as the simulator logs
 it (`Rollout.shin_contact`), and whether a standing foot first sank more than 1.5 cm below
@@ -73,10 +73,9 @@ def main() -> None:
     text = [
         "# How falls begin", "",
         f"Regenerate with `python experiments/falls.py`. {setting()} A fall's onset is where "
-        f"the trunk's "
-        f"tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a shin touched "
-        f"the terrain for at least {100 * LEANING:g} % of it, and a foot *slid* in it if a "
-        f"standing foot first sank more than {100 * SLID_M:g} cm below where it came down.", "",
+        f"the trunk's tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a "
+        f"shin touched the terrain for at least {100 * LEANING:g} % of it, and a foot *slid* "
+        f"in it if a standing foot first sank more than {100 * SLID_M:g} cm below where it came down.", "",
         f"{len(runs)} runs, {sum(r['success'] for r in runs)} crossed. Not crossed: "
         + ", ".join(f"{reason} {k}" for reason, k in reasons.most_common()) + ".", "",
         f"From onset to the end of the run: median {np.median(to_end):.2f} s "
@@ -95,6 +94,7 @@ def main() -> None:
         f"{both[False, True]}, neither {both[False, False]}.", "",
     ]
     write_report("falls", text)
+
 
 if __name__ == "__main__":
     main()

@@ -1,7 +1,7 @@
 """Which footholds slide: a diagnostic of the walk on the development boards.
 
-Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards at 10.5 and
-11.7 cm and cuts every foot's recorded true trajectory into stances
+Runs the default walk (`hw`) once on each of the first `dev_walks.BOARDS` family A boards
+at 10.5 and 11.7 cm and cuts every foot's recorded true trajectory into stances
 (`experiments.metrics.stance_sinks`). A stance *slid* if the foot's centre sank more than
 1.5 cm below where it came down. Stances in a fall's last second are left out (the fall
 itself moves the feet). For the planned foothold nearest each touchdown (within 2 cm) it
@@ -71,9 +71,8 @@ def main() -> None:
     text = [
         "# Which footholds slide", "",
         f"Regenerate with `python experiments/slides.py`. {setting()} A stance slid if its "
-        f"foot sank more "
-        f"than {100 * SLID_M:g} cm below where it came down. Steepness is taken at the planned "
-        "foothold nearest the touchdown.", "",
+        f"foot sank more than {100 * SLID_M:g} cm below where it came down. Steepness is taken "
+        "at the planned foothold nearest the touchdown.", "",
         f"{len(a)} stances, {slid.sum()} slid ({100 * slid.mean():.1f} %).", "",
         f"ROC area for telling slides apart: the planner's limit measure (steepest ground within "
         f"0.5 cm) {roc_area(local, slid):.2f}; the plane over 2.5 cm "
@@ -82,6 +81,7 @@ def main() -> None:
         *table("plane over 2.5 cm", plane, slid), "",
     ]
     write_report("slides", text)
+
 
 if __name__ == "__main__":
     main()
