@@ -1,7 +1,9 @@
 """The teaching page's session without a browser: what it plans, what advice it takes and
-refuses, that every change is on disk at once, and that retraining changes the plan."""
+refuses (wrong types, NaN, off the map: the file untouched), that every change is on disk at
+once, and that retraining changes the plan."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -62,3 +64,33 @@ def test_advice_is_checked_saved_and_learned(session):
     assert "retrained on 1 footstep and 1 route advice" in message
     assert [s["xy"] for s in session.state()["steps"]] != before
     assert session.weights != CostWeights(tuple(1.0 for _ in CostWeights().values))
+
+
+@pytest.mark.parametrize("index, foothold, reason", [
+    (True, [0.5, 0.0], "expected an integer, got bool"),
+    (3.0, [0.5, 0.0], "expected an integer, got float"),
+    ("3", [0.5, 0.0], "expected an integer, got str"),
+    (30, [np.nan, np.nan], "finite coordinates"),
+    (30, np.array([np.inf, 0.0]), "finite coordinates"),
+    (30, [0.5, 10.0], "leaves the map"),
+    (30, [0.5], "[x, y] pairs of numbers"),
+    (30, None, "[x, y] pairs of numbers"),
+])
+def test_bad_footsteps_leave_the_file_as_it_was(session, index, foothold, reason):
+    before = session.path.read_bytes() if session.path.exists() else None
+    with pytest.raises(RoughdogError, match=re.escape(reason)):
+        session.add_footstep(index, foothold)
+    assert (session.path.read_bytes() if session.path.exists() else None) == before
+
+
+@pytest.mark.parametrize("route, reason", [
+    ([[0.25, 0.0], [np.nan, 0.0], [2.0, 0.0]], "finite coordinates"),
+    ([[0.25, 0.0], [1.0, -5.0], [2.0, 0.0]], "leaves the map"),
+    ([[0.25, 0.0], [False, 0.0], [2.0, 0.0]], "[x, y] pairs of numbers"),
+    ("0.25 0 2 0", "[x, y] pairs of numbers"),
+])
+def test_bad_routes_leave_the_file_as_it_was(session, route, reason):
+    before = session.path.read_bytes() if session.path.exists() else None
+    with pytest.raises(RoughdogError, match=re.escape(reason)):
+        session.add_route(route)
+    assert (session.path.read_bytes() if session.path.exists() else None) == before

@@ -21,6 +21,24 @@ from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.preview import PlannedStep, preview_crossing
 from roughdog.planning.stance import home_offsets_B
 
+MAX_ROUTE_POINTS = 1000  # a drawn route has tens; this bounds one request's work
+
+
+def _is_integer(v: Any) -> bool:
+    return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+
+
+def _is_real(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+
+
+def _is_sequence(v: Any) -> bool:
+    return isinstance(v, (list, tuple)) or (isinstance(v, np.ndarray) and v.ndim > 0)
+
+
+def _kind(v: Any) -> str:
+    return "null" if v is None else type(v).__name__
+
 
 class TeachSession:
     """One course, one demonstrations file. Thread-safe: the web server calls it per request."""
@@ -87,9 +105,11 @@ class TeachSession:
 
     # ----- advice -----
     def add_route(self, path_xy: Any) -> str:
-        p = np.asarray(path_xy, dtype=float)
-        if p.ndim != 2 or p.shape[1] != 2 or len(p) < 2 or not np.isfinite(p).all():
+        p = self._points_m(path_xy, "a route")
+        if len(p) < 2:
             raise RoughdogError("a route needs at least two points (x, y)")
+        if len(p) > MAX_ROUTE_POINTS:
+            raise RoughdogError(f"a route has at most {MAX_ROUTE_POINTS} points, got {len(p)}")
         advice = RouteAdvice(self.label, p)
         course = advised_course(self.spec)
         cut = expert_path(advice, course)  # raises unless it reaches the goal line
@@ -100,15 +120,36 @@ class TeachSession:
         self._keep(self.demos.add(advice))
         return f"route advice saved ({len(p)} points)"
 
-    def add_footstep(self, index: int, foothold_xy: Any) -> str:
-        if not 0 <= int(index) < len(self.steps):
+    def add_footstep(self, index: Any, foothold_xy: Any) -> str:
+        if not _is_integer(index):
+            raise RoughdogError(f"index: expected an integer, got {_kind(index)}")
+        if not 0 <= index < len(self.steps):
             raise RoughdogError(f"no planned footstep {index}")
+        xy = self._points_m([foothold_xy], "a foothold")[0]
         s = self.steps[int(index)]
         advice = FootstepAdvice(self.label, Leg(s.leg), s.stance_W.copy(), s.box_centre_xy.copy(),
-                                float(s.box_yaw_rad), np.asarray(foothold_xy, dtype=float)[:2])
+                                float(s.box_yaw_rad), xy)
         footstep_rows(advice, advised_course(self.spec))  # inside the search box?
         self._keep(self.demos.add(advice))
         return f"footstep advice saved ({Leg(s.leg).name} of step {index})"
+
+    def _points_m(self, value: Any, what: str) -> np.ndarray:
+        """(N, 2) world points from request data, refused unless finite numbers on the map:
+        the demonstrations file must stay valid JSON about this course."""
+        if not _is_sequence(value) or not all(
+                _is_sequence(row) and len(row) == 2 and all(map(_is_real, row)) for row in value):
+            raise RoughdogError(f"{what} needs [x, y] pairs of numbers (m), got {_kind(value)}")
+        try:
+            p = np.array([[float(v) for v in row] for row in value], dtype=float).reshape(-1, 2)
+        except OverflowError:
+            p = np.full((1, 2), np.inf)
+        if not np.isfinite(p).all():
+            raise RoughdogError(f"{what} needs finite coordinates")
+        if not self.course.contains(p[:, 0], p[:, 1]).all():
+            x0, x1, y0, y1 = self.course.extent_m
+            raise RoughdogError(f"{what} leaves the map (x {x0:.3f} to {x1:.3f} m, "
+                                f"y {y0:.3f} to {y1:.3f} m)")
+        return p
 
     def _keep(self, demos: Demonstrations) -> None:
         save_demonstrations(demos, self.path)
