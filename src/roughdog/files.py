@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import collections
 import json
 import os
 import tempfile
@@ -11,14 +12,33 @@ from typing import Any
 from roughdog import RoughdogError
 
 
-def read_json(path: str | Path) -> Any:
+def read_json(path: str | Path, *, max_bytes: int | None = None) -> Any:
+    """The JSON document in `path`. A file over `max_bytes` is refused before it is parsed
+    (read no further, so that a huge or endless file costs no memory), and so is a key given
+    twice in one object (JSON would keep the last silently); anything unreadable, malformed
+    or nested too deep raises RoughdogError naming the file."""
     p = Path(path)
     try:
-        return json.loads(p.read_text())
+        with p.open("rb") as f:
+            data = f.read() if max_bytes is None else f.read(max_bytes + 1)
     except OSError as exc:
         raise RoughdogError(f"{p}: cannot read ({exc.strerror or exc})") from exc
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise RoughdogError(f"{p}: not valid JSON ({exc})") from exc
+    if max_bytes is not None and len(data) > max_bytes:
+        raise RoughdogError(f"{p}: larger than {max_bytes} bytes, the most read")
+    try:
+        return json.loads(data, object_pairs_hook=_unique_keys)
+    except RecursionError:
+        raise RoughdogError(f"{p}: not valid JSON (nested too deep)") from None
+    except ValueError as exc:  # bad JSON or UTF-8, an integer past Python's digit limit
+        raise RoughdogError(f"{p}: not valid JSON ({exc})") from None
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    d = dict(pairs)
+    if len(d) < len(pairs):
+        twice = next(k for k, n in collections.Counter(k for k, _ in pairs).items() if n > 1)
+        raise ValueError(f"key {twice[:40]!r} given twice in one object")
+    return d
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:

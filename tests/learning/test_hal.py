@@ -1,5 +1,8 @@
 """HAL: advice made by a known weight vector is learned back (the plans under the learned
-weights agree with it), every constraint is accounted for, and bad advice is refused."""
+weights agree with it), every constraint is accounted for, and advice that is bad or would
+teach nothing is refused by its place in the file."""
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -99,17 +102,58 @@ def test_one_kind_of_advice_alone_is_enough_to_run():
 
 
 def test_bad_advice_is_refused_by_name():
+    demos = dataclasses.replace(synthetic_demos(n_steps=1), source="d.json")
+    a = demos.footstep_advice[0]
+
+    def refused(message, steps=(), routes=()):
+        with pytest.raises(RoughdogError, match=message) as info:
+            learn_costs(dataclasses.replace(demos, route_advice=routes, footstep_advice=steps))
+        assert str(info.value).startswith("d.json: ") and "\n" not in str(info.value)
+
+    far = dataclasses.replace(a, foothold_xy_m=a.foothold_xy_m + 0.2)
+    refused(r"footstep_advice\[1\]: .*outside that step's search box", (a, far))
+    short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
+    refused(r"route_advice\[0\]: .*does not reach the goal", routes=(short,))
+    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])),
+                      advised_course(SPEC))
+    assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
+
+
+def test_advice_off_the_map_is_refused_not_ignored():
+    """The issue's file: four stance feet at (100, 100) m gave exit 0 with no constraint."""
+    demos = dataclasses.replace(synthetic_demos(n_steps=1), source="d.json")
+    a, r = demos.footstep_advice[0], demos.route_advice[0]
+    stance = a.stance_W_m.copy()
+    stance[:, :2] = 100.0
+    path = r.path_xy_m.copy()
+    path[3] = [1.0, 0.6]
+    for steps, routes, where in [
+            ((a, dataclasses.replace(a, stance_W_m=stance)), (),
+             r"footstep_advice\[1\].stance_W_m\[0\]"),
+            ((dataclasses.replace(a, foothold_xy_m=np.array([-1.0, 0.0])),), (),
+             r"footstep_advice\[0\].foothold_xy_m"),
+            ((), (r, RouteAdvice(r.course, path)), r"route_advice\[1\].path_xy_m\[3\]")]:
+        with pytest.raises(RoughdogError, match=f"^d.json: {where}: .* m is off the map of course "
+                                                f"'{SPEC.label}' \\(x 0.003 to 2.197 m"):
+            learn_costs(dataclasses.replace(demos, route_advice=routes, footstep_advice=steps))
+
+
+def test_advice_with_nothing_to_beat_is_refused():
+    """A stance the robot cannot stand in (feet a metre above the ground) reaches no foothold
+    of the box: the advice would add no constraint, so it is refused, not counted as taught."""
     demos = synthetic_demos(n_steps=1)
     a = demos.footstep_advice[0]
-    far = FootstepAdvice(a.course, a.leg, a.stance_W_m, a.box_centre_xy_m, a.box_yaw_rad,
-                         a.foothold_xy_m + 0.2)
-    with pytest.raises(RoughdogError, match="outside that step's search box"):
-        learn_costs(Demonstrations(demos.courses, (), (far,)))
-    short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
-    with pytest.raises(RoughdogError, match="does not reach the goal"):
-        learn_costs(Demonstrations(demos.courses, (short,), ()))
-    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC))
-    assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
+    floating = dataclasses.replace(a, stance_W_m=a.stance_W_m + [0.0, 0.0, 1.0])
+    with pytest.raises(RoughdogError, match=r"footstep_advice\[0\]: .*no other foothold of that "
+                                            r"step's search box is reachable"):
+        learn_costs(dataclasses.replace(demos, route_advice=(), footstep_advice=(floating,)))
+
+
+def test_a_missing_course_file_is_refused_by_its_label(tmp_path):
+    board = CourseSpec(str(tmp_path / "board.npz"))
+    route = RouteAdvice("board", np.array([[0.3, 0.0], [2.0, 0.0]]))
+    with pytest.raises(RoughdogError, match="^demonstrations: courses.board: .*no such terrain"):
+        learn_costs(Demonstrations({"board": board}, (route,)))
 
 
 def test_the_shipped_footstep_weights_are_what_the_shipped_demonstrations_teach():

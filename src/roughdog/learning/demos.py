@@ -25,6 +25,13 @@ this stance (feet FL, FR, BL, BR, foot centres), `leg` should step to `foothold_
 than wherever the planner put it; `box_centre_xy_m` and `box_yaw_rad` are the target body
 centre and heading that framed the planner's search box for that step, so that the advice is
 compared against exactly the candidates the planner had.
+
+Limits, far above what a teaching session writes (the shipped file: 10 kB, one course, one
+route of 14 points, 24 footstep advice) and low enough that any file, refused or not, is read
+in well under 1 GiB: `MAX_FILE_BYTES`, `MAX_COURSES`, `MAX_ROUTE_ADVICE`,
+`MAX_FOOTSTEP_ADVICE`, `MAX_ROUTE_POINTS` and `MAX_ROUTE_LENGTH_M` (a route's points are
+resampled every cell on the way, so its length bounds the work too). Whether the advice lies on
+its course's map is checked where the courses are loaded (`hal.check_advice`).
 """
 
 from __future__ import annotations
@@ -42,8 +49,17 @@ from roughdog import RoughdogError
 from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec
 from roughdog.files import read_json, write_text_atomic
+from roughdog.terrain.generators import FAMILIES, MAX_HEIGHT_M, TERRAIN_CLASSES
 
 FORMAT = "roughdog-demos/1"
+MAX_FILE_BYTES = 16 * 2**20
+MAX_COURSES = 8  # each loaded course holds about 40 MB of planners and route features
+MAX_ROUTE_ADVICE = 100  # each is planned once per round of constraint generation
+MAX_FOOTSTEP_ADVICE = 1000
+MAX_ROUTE_POINTS = 2000
+MAX_ROUTE_LENGTH_M = 100.0  # 45 times the 2.2 m course
+MAX_LABEL_CHARS = 200
+MAX_SEED = 2**63 - 1
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -67,16 +83,24 @@ class Demonstrations:
     courses: dict[str, CourseSpec] = dataclasses.field(default_factory=dict)
     route_advice: tuple[RouteAdvice, ...] = ()
     footstep_advice: tuple[FootstepAdvice, ...] = ()
+    source: str = "demonstrations"  # where they were read from, for messages
 
     def with_course(self, label: str, spec: CourseSpec) -> Demonstrations:
-        return dataclasses.replace(self, courses={**self.courses, label: spec})
+        courses = {**self.courses, label: spec}
+        if len(courses) > MAX_COURSES:
+            raise RoughdogError(f"{self.source}: at most {MAX_COURSES} courses")
+        return dataclasses.replace(self, courses=courses)
 
     def add(self, advice: RouteAdvice | FootstepAdvice) -> Demonstrations:
+        """With one more advice, refused past the file's limits (it could not be read back)."""
         if advice.course not in self.courses:
             raise RoughdogError(f"advice names course {advice.course!r}, which is not listed")
         if isinstance(advice, RouteAdvice):
-            return dataclasses.replace(self, route_advice=self.route_advice + (advice,))
-        return dataclasses.replace(self, footstep_advice=self.footstep_advice + (advice,))
+            _route_size(_Reader(self.source), advice.path_xy_m, "route advice")
+            return dataclasses.replace(
+                self, route_advice=_capped(self, self.route_advice, advice, MAX_ROUTE_ADVICE))
+        return dataclasses.replace(self, footstep_advice=_capped(
+            self, self.footstep_advice, advice, MAX_FOOTSTEP_ADVICE))
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -94,6 +118,12 @@ class Demonstrations:
         }
 
 
+def _capped(demos: Demonstrations, items: tuple, item: Any, limit: int) -> tuple:
+    if len(items) >= limit:
+        raise RoughdogError(f"{demos.source}: at most {limit} {type(item).__name__} per file")
+    return items + (item,)
+
+
 def _spec_json(spec: CourseSpec) -> dict[str, Any]:
     if spec.is_file:
         return {"terrain": spec.terrain}
@@ -102,8 +132,22 @@ def _spec_json(spec: CourseSpec) -> dict[str, Any]:
 
 
 # ----------------------------------------------------------------------------- reading
+def _show(value: Any) -> str:
+    """A bad value as a message shows it: short and on one line, whatever it is."""
+    if isinstance(value, (dict, list)):
+        kind, items = ("object", "keys") if isinstance(value, dict) else ("list", "items")
+        return f"an empty {kind}" if not value else f"a {kind} of {len(value)} {items}"
+    if isinstance(value, int) and value.bit_length() > 64:  # repr may refuse past 4300 digits
+        return f"a {value.bit_length()}-bit integer"
+    text = repr(value) if isinstance(value, (str, int, float)) or value is None else \
+        type(value).__name__
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 class _Reader:
-    """Strict field access that names the offending place in the file."""
+    """Strict field access that names the offending place in the file. Types are checked
+    before use: numpy would take strings and booleans for numbers and overflow on huge
+    integers, and unhashable values would fail dictionary look-ups."""
 
     def __init__(self, source: str):
         self.source = source
@@ -111,9 +155,14 @@ class _Reader:
     def fail(self, where: str, msg: str):
         raise RoughdogError(f"{self.source}: {where}: {msg}")
 
-    def obj(self, value: Any, where: str) -> dict:
+    def obj(self, value: Any, where: str, keys: tuple[str, ...] | None = None) -> dict:
+        """An object, with none but `keys` (any, if None)."""
         if not isinstance(value, dict):
-            self.fail(where, f"expected an object, got {type(value).__name__}")
+            self.fail(where, f"expected an object, got {_show(value)}")
+        unknown = [] if keys is None else [k for k in value if k not in keys]
+        if unknown:
+            self.fail(where, f"unknown key(s) {', '.join(map(_show, unknown[:5]))}"
+                             f"{' ...' if len(unknown) > 5 else ''}; known: {', '.join(keys)}")
         return value
 
     def field(self, d: dict, key: str, where: str) -> Any:
@@ -121,41 +170,82 @@ class _Reader:
             self.fail(where, f"missing {key!r}")
         return d[key]
 
-    def array(self, value: Any, where: str, shape: tuple[int | None, ...]) -> np.ndarray:
-        try:
-            a = np.array(value, dtype=float)
-        except (TypeError, ValueError):
-            self.fail(where, "expected an array of numbers")
-        if a.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, a.shape)):
-            want = " x ".join("K" if s is None else str(s) for s in shape)
-            self.fail(where, f"expected shape {want}, got {' x '.join(map(str, a.shape))}")
-        if not np.all(np.isfinite(a)):
-            self.fail(where, "contains NaN or infinite values")
-        return a
+    def list(self, value: Any, where: str, limit: int) -> list:
+        if not isinstance(value, list):
+            self.fail(where, f"expected a list, got {_show(value)}")
+        if len(value) > limit:
+            self.fail(where, f"{len(value)} entries; at most {limit}")
+        return value
+
+    def text(self, value: Any, where: str) -> str:
+        if not isinstance(value, str) or not value or len(value) > MAX_LABEL_CHARS \
+                or not value.isprintable():
+            self.fail(where, f"expected a name of 1 to {MAX_LABEL_CHARS} printable characters, "
+                             f"got {_show(value)}")
+        return value
 
     def number(self, value: Any, where: str) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-            self.fail(where, f"expected a finite number, got {value!r}")
-        return float(value)
+        x = math.nan
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            try:
+                x = float(value)
+            except OverflowError:
+                pass
+        if not math.isfinite(x):
+            self.fail(where, f"expected a finite number, got {_show(value)}")
+        return x
+
+    def array(self, value: Any, where: str, shape: tuple[int, ...], limit: int = 0) -> np.ndarray:
+        """Numbers nested as `shape` says; a 0 is any length up to `limit`."""
+        want = " x ".join(str(d or "K") for d in shape)
+
+        def rows(v: Any, at: str, dims: tuple[int, ...]) -> list:
+            n = dims[0] or None
+            if not isinstance(v, list) or (n is not None and len(v) != n):
+                self.fail(at, f"expected shape {want}, got {_show(v)}")
+            if n is None and len(v) > limit:
+                self.fail(at, f"{len(v)} entries; at most {limit}")
+            if len(dims) == 1:
+                return [self.number(x, f"{at}[{i}]") for i, x in enumerate(v)]
+            return [rows(x, f"{at}[{i}]", dims[1:]) for i, x in enumerate(v)]
+
+        return np.array(rows(value, where, shape), dtype=float).reshape(
+            [d or -1 for d in shape])
 
 
-def _course_spec(r: _Reader, d: dict, where: str, base: Path) -> CourseSpec:
+def _route_size(r: _Reader, path: np.ndarray, where: str) -> None:
+    """Refuse a route the learner could not use (a point) or should not take on (the limits)."""
+    if len(path) < 2:
+        r.fail(where, "needs at least two points")
+    if len(path) > MAX_ROUTE_POINTS:
+        r.fail(where, f"{len(path)} points; at most {MAX_ROUTE_POINTS}")
+    length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    if length > MAX_ROUTE_LENGTH_M:
+        r.fail(where, f"{length:.4g} m long; at most {MAX_ROUTE_LENGTH_M:g} m")
+
+
+def _course_spec(r: _Reader, d: Any, where: str, base: Path) -> CourseSpec:
+    d = r.obj(d, where, ("terrain", "height_cm", "board_seed", "family"))
     terrain = r.field(d, "terrain", where)
-    if not isinstance(terrain, str) or not terrain:
-        r.fail(where, "terrain must be a class name or a .npz path")
-    unknown = sorted(set(d) - {"terrain", "height_cm", "board_seed", "family"})
-    if unknown:
-        r.fail(where, f"unknown key(s) {', '.join(unknown)}")
+    if not isinstance(terrain, str) or not terrain.isprintable() or not terrain:
+        r.fail(f"{where}.terrain", f"expected a class name or a .npz path, got {_show(terrain)}")
     if terrain.endswith(".npz"):
+        if len(d) > 1:
+            r.fail(where, "a .npz course takes no height_cm, board_seed or family")
         path = Path(terrain)
         return CourseSpec(str(path if path.is_absolute() else base / path))
+    if terrain not in TERRAIN_CLASSES:
+        r.fail(f"{where}.terrain", f"unknown {_show(terrain)}; known: {', '.join(TERRAIN_CLASSES)}"
+                                   f" or a .npz path")
     height = r.number(d.get("height_cm", 6.4), f"{where}.height_cm")
+    if not 0.0 < height <= 100 * MAX_HEIGHT_M:
+        r.fail(f"{where}.height_cm", f"{height:g} is outside (0, {100 * MAX_HEIGHT_M:g}] cm")
     seed = d.get("board_seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int):
-        r.fail(f"{where}.board_seed", f"expected an integer, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        r.fail(f"{where}.board_seed", f"expected an integer in [0, 2**63), got {_show(seed)}")
     family = d.get("family", "A")
-    if family not in ("A", "B"):
-        r.fail(f"{where}.family", f"expected 'A' or 'B', got {family!r}")
+    if not isinstance(family, str) or family not in FAMILIES:
+        r.fail(f"{where}.family", f"expected one of {', '.join(FAMILIES)}, got {_show(family)}")
     return CourseSpec(terrain, height, seed, family)
 
 
@@ -163,54 +253,54 @@ def parse_demonstrations(doc: Any, *, source: str = "demonstrations",
                          base: Path = Path(".")) -> Demonstrations:
     """Demonstrations from a parsed JSON document; anything malformed is refused by name."""
     r = _Reader(source)
-    doc = r.obj(doc, "top level")
+    doc = r.obj(doc, "top level", ("format", "courses", "route_advice", "footstep_advice"))
     if doc.get("format") != FORMAT:
-        r.fail("format", f"expected {FORMAT!r}, got {doc.get('format')!r}")
-    unknown = sorted(set(doc) - {"format", "courses", "route_advice", "footstep_advice"})
-    if unknown:
-        r.fail("top level", f"unknown key(s) {', '.join(unknown)}")
-    courses = {k: _course_spec(r, r.obj(v, f"courses.{k}"), f"courses.{k}", base)
-               for k, v in r.obj(doc.get("courses", {}), "courses").items()}
+        r.fail("format", f"expected {FORMAT!r}, got {_show(doc.get('format'))}")
+    listed = r.obj(doc.get("courses", {}), "courses")
+    if len(listed) > MAX_COURSES:
+        r.fail("courses", f"{len(listed)} courses; at most {MAX_COURSES}")
+    courses = {r.text(k, "courses"): _course_spec(r, v, f"courses.{k}", base)
+               for k, v in listed.items()}
 
     def course_of(d: dict, where: str) -> str:
         name = r.field(d, "course", where)
+        if not isinstance(name, str):
+            r.fail(f"{where}.course", f"expected a course label, got {_show(name)}")
         if name not in courses:
-            r.fail(f"{where}.course", f"{name!r} is not listed in 'courses'")
+            r.fail(f"{where}.course", f"{_show(name)} is not listed in 'courses'")
         return name
 
     routes, steps = [], []
-    for k, item in enumerate(_list(r, doc, "route_advice")):
+    for k, item in enumerate(r.list(doc.get("route_advice", []), "route_advice",
+                                    MAX_ROUTE_ADVICE)):
         where = f"route_advice[{k}]"
-        d = r.obj(item, where)
-        path = r.array(r.field(d, "path_xy_m", where), f"{where}.path_xy_m", (None, 2))
-        if len(path) < 2:
-            r.fail(f"{where}.path_xy_m", "needs at least two points")
+        d = r.obj(item, where, ("course", "path_xy_m"))
+        path = r.array(r.field(d, "path_xy_m", where), f"{where}.path_xy_m", (0, 2),
+                       MAX_ROUTE_POINTS)
+        _route_size(r, path, f"{where}.path_xy_m")
         routes.append(RouteAdvice(course_of(d, where), path))
-    for k, item in enumerate(_list(r, doc, "footstep_advice")):
+    for k, item in enumerate(r.list(doc.get("footstep_advice", []), "footstep_advice",
+                                    MAX_FOOTSTEP_ADVICE)):
         where = f"footstep_advice[{k}]"
-        d = r.obj(item, where)
+        d = r.obj(item, where, ("course", "leg", "stance_W_m", "box_centre_xy_m",
+                                "box_yaw_rad", "foothold_xy_m"))
         leg = r.field(d, "leg", where)
-        if leg not in Leg.__members__:
-            r.fail(f"{where}.leg", f"expected one of {', '.join(Leg.__members__)}, got {leg!r}")
+        if not isinstance(leg, str) or leg not in Leg.__members__:
+            r.fail(f"{where}.leg", f"expected one of {', '.join(Leg.__members__)}, "
+                                   f"got {_show(leg)}")
         steps.append(FootstepAdvice(
             course_of(d, where), Leg[leg],
             r.array(r.field(d, "stance_W_m", where), f"{where}.stance_W_m", (4, 3)),
             r.array(r.field(d, "box_centre_xy_m", where), f"{where}.box_centre_xy_m", (2,)),
             r.number(r.field(d, "box_yaw_rad", where), f"{where}.box_yaw_rad"),
             r.array(r.field(d, "foothold_xy_m", where), f"{where}.foothold_xy_m", (2,))))
-    return Demonstrations(courses, tuple(routes), tuple(steps))
-
-
-def _list(r: _Reader, doc: dict, key: str) -> list:
-    value = doc.get(key, [])
-    if not isinstance(value, list):
-        r.fail(key, f"expected a list, got {type(value).__name__}")
-    return value
+    return Demonstrations(courses, tuple(routes), tuple(steps), source)
 
 
 def load_demonstrations(path: str | os.PathLike) -> Demonstrations:
+    """The demonstrations in a file, refused by name if malformed or over the limits."""
     p = Path(path)
-    doc = read_json(p)
+    doc = read_json(p, max_bytes=MAX_FILE_BYTES)
     return parse_demonstrations(doc, source=str(p), base=p.parent)
 
 
@@ -230,5 +320,6 @@ def save_demonstrations(demos: Demonstrations, path: str | os.PathLike) -> Path:
     return p
 
 
-__all__ = ["FORMAT", "Demonstrations", "FootstepAdvice", "RouteAdvice", "load_demonstrations",
-           "parse_demonstrations", "save_demonstrations"]
+__all__ = ["FORMAT", "MAX_COURSES", "MAX_FILE_BYTES", "MAX_FOOTSTEP_ADVICE", "MAX_ROUTE_ADVICE",
+           "MAX_ROUTE_LENGTH_M", "MAX_ROUTE_POINTS", "Demonstrations", "FootstepAdvice",
+           "RouteAdvice", "load_demonstrations", "parse_demonstrations", "save_demonstrations"]

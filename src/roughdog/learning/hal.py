@@ -100,7 +100,8 @@ def footstep_rows(advice: FootstepAdvice,
                   course: AdvisedCourse) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(phi of the expert's foothold (25,), phi of every other reachable candidate (M, 25),
     their distances from the expert's (M,) m). The foothold is snapped to the nearest
-    candidate of that step's search box."""
+    candidate of that step's search box; advice outside the box, or with no other reachable
+    candidate (M = 0), is refused rather than left to add no constraint."""
     cand = course.footsteps.evaluate(advice.stance_W_m, advice.leg,
                                      frame=(advice.box_centre_xy_m, advice.box_yaw_rad))
     d = np.linalg.norm(cand.p_W[:, :2] - advice.foothold_xy_m, axis=1)
@@ -111,6 +112,11 @@ def footstep_rows(advice: FootstepAdvice,
                             f"outside that step's search box on course {advice.course!r}")
     others = cand.feasible.copy()
     others[k] = False
+    if not others.any():  # nothing to prefer it to: the advice would teach nothing
+        x, y = advice.foothold_xy_m
+        raise RoughdogError(f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m: no "
+                            f"other foothold of that step's search box is reachable from its "
+                            f"stance on course {advice.course!r}")
     return cand.phi[k], cand.phi[others], d[others]
 
 
@@ -138,6 +144,36 @@ def route_counts(advice: RouteAdvice, course: AdvisedCourse, path: np.ndarray) -
         raise RoughdogError(f"route advice on course {advice.course!r}: {exc}") from None
 
 
+def check_advice(demos: Demonstrations, courses: dict[str, AdvisedCourse]) -> None:
+    """Refuse, by name, advice whose stance feet, foothold or route points are off its course's
+    map: there the planners have no candidates or features, and the advice would be dropped
+    or mispriced without a word."""
+    def on_map(where: str, name: str, xy: np.ndarray, index: bool = True) -> None:
+        course = courses[name].course
+        off = ~course.contains(xy[:, 0], xy[:, 1])
+        if off.any():
+            k = int(np.argmax(off))
+            x0, x1, y0, y1 = course.extent_m
+            raise RoughdogError(
+                f"{demos.source}: {where}{f'[{k}]' if index else ''}: ({xy[k, 0]:.4g}, "
+                f"{xy[k, 1]:.4g}) m is off the map of course {name!r} (x {x0:.3f} to {x1:.3f} m,"
+                f" y {y0:.3f} to {y1:.3f} m)")
+
+    for i, a in enumerate(demos.footstep_advice):
+        on_map(f"footstep_advice[{i}].stance_W_m", a.course, a.stance_W_m[:, :2])
+        on_map(f"footstep_advice[{i}].foothold_xy_m", a.course, a.foothold_xy_m[None], False)
+    for j, a in enumerate(demos.route_advice):
+        on_map(f"route_advice[{j}].path_xy_m", a.course, a.path_xy_m)
+
+
+def _named(demos: Demonstrations, where: str, fn, *args):
+    """fn(*args), its refusal prefixed with the file and the place it was given."""
+    try:
+        return fn(*args)
+    except RoughdogError as exc:
+        raise RoughdogError(f"{demos.source}: {where}: {exc}") from None
+
+
 def _hausdorff_m(a: np.ndarray, b: np.ndarray) -> float:
     d = np.linalg.norm(a[:, None] - b[None], axis=2)
     return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
@@ -145,18 +181,24 @@ def _hausdorff_m(a: np.ndarray, b: np.ndarray) -> float:
 
 # ----------------------------------------------------------------------------- the QP
 def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalResult:
-    """Weights from the demonstrations' footstep and route advice (either may be empty)."""
+    """Weights from the demonstrations' footstep and route advice (either may be empty).
+    Every advice is checked before solving and refused by its place in the file if it could
+    not contribute its constraints (off the map, outside its search box, nothing to beat)."""
     if not demos.footstep_advice and not demos.route_advice:
-        raise RoughdogError("demonstrations: no advice to learn from")
-    courses = {name: advised_course(spec) for name, spec in demos.courses.items()}
-    steps = [footstep_rows(a, courses[a.course]) for a in demos.footstep_advice]
-    expert_paths = [expert_path(a, courses[a.course]) for a in demos.route_advice]
-    expert_mu = [route_counts(a, courses[a.course], path)
-                 for a, path in zip(demos.route_advice, expert_paths)]
+        raise RoughdogError(f"{demos.source}: no advice to learn from")
     used = {a.course for a in demos.footstep_advice} | {a.course for a in demos.route_advice}
+    courses = {name: _named(demos, f"courses.{name}", advised_course, spec)
+               for name, spec in demos.courses.items() if name in used}
+    check_advice(demos, courses)
+    steps = [_named(demos, f"footstep_advice[{i}]", footstep_rows, a, courses[a.course])
+             for i, a in enumerate(demos.footstep_advice)]
+    expert_paths = [_named(demos, f"route_advice[{j}]", expert_path, a, courses[a.course])
+                    for j, a in enumerate(demos.route_advice)]
+    expert_mu = [_named(demos, f"route_advice[{j}]", route_counts, a, courses[a.course], path)
+                 for j, (a, path) in enumerate(zip(demos.route_advice, expert_paths))]
     s = config.cell_stride
     cells = np.vstack([c.features.mu[::s, ::s][c.features.valid[::s, ::s]]
-                       for name, c in courses.items() if name in used])
+                       for c in courses.values()])
     scale = _feature_scale(steps, expert_mu, cells)
 
     diffs = [(e[None] - o) / scale for e, o, _ in steps]  # w.(phi' - phi'') <= -margin + xi
@@ -169,9 +211,8 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
     status, converged, rounds, w = "unsolved", False, 0, np.zeros(N_FOOTSTEP_FEATURES)
     for rounds in range(1, config.max_rounds + 1):
         cons = [(cells / scale) @ v >= config.min_cell_cost]
-        for i, d in enumerate(diffs):
-            if len(d):
-                cons.append(d @ v <= -margins[i] + xi[i])
+        for i, d in enumerate(diffs):  # never empty: footstep_rows refuses such advice
+            cons.append(d @ v <= -margins[i] + xi[i])
         for j, paths in enumerate(generated):
             for mu, m in paths:
                 cons.append(((expert_mu[j] - mu) / scale) @ v <= -m + eta[j])
@@ -234,5 +275,5 @@ def _feature_scale(steps, expert_mu, cells) -> np.ndarray:
     return np.where(spread > 1e-12, spread, 1.0)
 
 
-__all__ = ["AdvisedCourse", "HalConfig", "HalResult", "advised_course", "expert_path", "footstep_rows", "learn_costs",
-           "route_counts"]
+__all__ = ["AdvisedCourse", "HalConfig", "HalResult", "advised_course", "check_advice",
+           "expert_path", "footstep_rows", "learn_costs", "route_counts"]
