@@ -6,6 +6,7 @@ Exit codes: 0 ok (crossed / behaviour finished), 1 behaviour failed, 2 bad input
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -14,12 +15,55 @@ from roughdog import RoughdogError
 
 DEFAULT_COURSE = ("rocks", 6.4)
 WALK_ELEMENTS = ("recovery", "stabilization", "foot_feedback")
+MAX_HEIGHT_CM = 30.0  # taller than the robot: no generated board is meant to be higher
+MAX_TIME_LIMIT_S = 3600.0
+MAX_SEED = 2**32 - 1
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         sys.exit(2)
+
+
+def _number(lo: float, hi: float, *, lo_open: bool = False):
+    """An argparse type: a finite number in [lo, hi] ((lo, hi] with lo_open)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or value > hi or value < lo or (lo_open and value == lo):
+            span = f"{'(' if lo_open else '['}{lo:g}, {hi:g}]"
+            raise argparse.ArgumentTypeError(f"{text!r} is outside {span}")
+        return value
+    return parse
+
+
+def _integer(lo: int, hi: int):
+    """An argparse type: an integer in [lo, hi]."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{value} is outside [{lo}, {hi}]")
+        return value
+    return parse
+
+
+def _check_outputs(args, *names: str) -> None:
+    """Refuse unwritable output paths before any work (see `files.check_output`)."""
+    from roughdog.files import check_output
+
+    kinds = {"json": ((".json",), False), "video": ((".mp4",), False),
+             "plot": ((".png",), False)}
+    for name in names:
+        value = getattr(args, name, None)
+        if value:
+            suffixes, directory = kinds[name]
+            check_output(value, what=f"--{name}", suffixes=suffixes, directory=directory)
 
 
 def _write_atomic(path: str | Path, text: str) -> None:
@@ -34,9 +78,10 @@ def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
     nargs = "?" if optional else None
     p.add_argument("terrain", nargs=nargs, default=DEFAULT_COURSE[0] if optional else None,
                    help="a terrain class (see `roughdog terrain list`) or a .npz course file")
-    p.add_argument("--height-cm", type=float, default=DEFAULT_COURSE[1],
-                   help="max obstacle height of a generated course (cm)")
-    p.add_argument("--seed", type=int, default=0, help="board seed (generated) / trial seed")
+    p.add_argument("--height-cm", type=_number(0.0, MAX_HEIGHT_CM, lo_open=True),
+                   default=DEFAULT_COURSE[1], help="max obstacle height of a generated course (cm)")
+    p.add_argument("--seed", type=_integer(0, MAX_SEED), default=0,
+                   help="board seed (generated) / trial seed")
     p.add_argument("--family", default="A", choices=("A", "B"),
                    help="board family: A for development, B for evaluation")
 
@@ -61,9 +106,11 @@ def cmd_terrain_list(args) -> int:
 def cmd_terrain_make(args) -> int:
     from roughdog.terrain import save_npz
 
-    if not args.output.endswith(".npz"):
-        raise RoughdogError(f"-o {args.output}: the output must end in .npz")
+    from roughdog.files import check_output
+
+    check_output(args.output, what="-o", suffixes=(".npz",))
     _, course = _course(args)
+    Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     save_npz(course, args.output)
     print(f"wrote {args.output}: {course.name}, {course.nx}x{course.ny} cells at "
           f"{100 * course.resolution:g} cm, max obstacle {100 * course.max_height_m:.1f} cm")
@@ -73,8 +120,9 @@ def cmd_terrain_make(args) -> int:
 def cmd_terrain_show(args) -> int:
     from roughdog.experiments.plots import plot_course
 
-    if not args.output.lower().endswith(".png"):
-        raise RoughdogError(f"-o {args.output}: the output must end in .png")
+    from roughdog.files import check_output
+
+    check_output(args.output, what="-o", suffixes=(".png",))
     _, course = _course(args)
     plot_course(course, args.output)
     print(f"wrote {args.output}")
@@ -85,6 +133,8 @@ def cmd_terrain_show(args) -> int:
 def _finish_trial(args, result, rollout, course) -> int:
     from roughdog.sim.video import RenderUnavailable, render_rollout
 
+    if result.error:
+        raise RoughdogError(f"the simulation blew up ({result.error}); that is not a result")
     if result.success:
         state = "done" if args.cmd == "stand" else "crossed"
     else:
@@ -106,6 +156,7 @@ def _finish_trial(args, result, rollout, course) -> int:
 def cmd_stand(args) -> int:
     from roughdog.experiments.trial import TrialConfig, run_trial
 
+    _check_outputs(args, "json", "video")
     spec, course = _course(args)
     config = TrialConfig(name="stand", behaviour="stand", profile=args.profile)
     config.validate()
@@ -118,6 +169,7 @@ def cmd_cross(args) -> int:
     from roughdog.experiments.plots import plot_crossing
     from roughdog.experiments.trial import TrialConfig, run_trial
 
+    _check_outputs(args, "json", "video", "plot")
     spec, course = _course(args)
     options = {"motion_planner": args.motion_planner, "route": args.route}
     for name in filter(None, (w.strip() for w in (args.without or "").split(","))):
@@ -144,6 +196,9 @@ def cmd_learn_costs(args) -> int:
     from roughdog.learning.hal import learn_costs
     from roughdog.planning.footstep_cost import save_weights
 
+    from roughdog.files import check_output
+
+    check_output(args.out, what="-o", suffixes=(".json",))
     demos = load_demonstrations(args.demos)
     if args.only == "footstep":
         demos = dataclasses.replace(demos, route_advice=())
@@ -153,8 +208,7 @@ def cmd_learn_costs(args) -> int:
     if not result.ok:
         raise RoughdogError(f"the HAL problem was not solved (status {result.status})")
     out = Path(args.out)
-    if not out.parent.is_dir():
-        raise RoughdogError(f"-o {out}: directory {out.parent} does not exist")
+    out.parent.mkdir(parents=True, exist_ok=True)
     save_weights(result.weights, out)
     n_steps, n_routes = len(demos.footstep_advice), len(demos.route_advice)
     print(f"learned from {n_steps} footstep and {n_routes} route advice: {result.status}, "
@@ -173,6 +227,9 @@ def cmd_teach(args) -> int:
     from roughdog.teach.server import serve
     from roughdog.teach.session import TeachSession
 
+    from roughdog.files import check_output
+
+    check_output(args.out, what="-o", suffixes=(".json",))
     spec, _ = _course(args)
     weights = load_weights(args.costs) if args.costs else CostWeights()
     session = TeachSession(spec, args.out, weights)
@@ -199,10 +256,11 @@ def cmd_campaign(args) -> int:
     from roughdog.experiments.courses import pool_labels
     from roughdog.experiments.report import campaign_report, summarize, text_table
 
+    from roughdog.files import check_output
+
     spec = load_spec(args.spec)
-    if args.workers < 1:
-        raise RoughdogError("--workers must be at least 1")
-    out = Path(args.out or Path("out") / "campaigns" / spec.name)
+    out = check_output(args.out or Path("out") / "campaigns" / spec.name, what="--out",
+                       directory=True)
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
@@ -228,7 +286,9 @@ def cmd_demo(args) -> int:
     from roughdog.experiments.trial import TrialConfig, run_trial
     from roughdog.sim.video import RenderUnavailable, render_rollout
 
-    out = Path(args.out)
+    from roughdog.files import check_output
+
+    out = check_output(args.out, what="--out", directory=True)
     spec = CourseSpec(*DEFAULT_COURSE)
     course = load_course(spec)
     plot_course(course, out / "course.png")
@@ -238,6 +298,8 @@ def cmd_demo(args) -> int:
         run = run_trial(course, seed=0, config=TrialConfig(name, behaviour, "hw"),
                         terrain_label=spec.label)
         r = run.result
+        if r.error:
+            raise RoughdogError(f"the simulation blew up ({r.error}); that is not a result")
         state = "ok" if r.success else ("fell" if r.fell else "timed out")
         print(f"{name} on {spec.label} (hw profile): {state} in {r.time_s:.1f} s, "
               f"{r.speed_cm_s:.2f} cm/s, {r.recoveries} recoveries, "
@@ -293,7 +355,8 @@ def build_parser() -> argparse.ArgumentParser:
     cross.add_argument("--without", default="",
                        help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS))
     cross.add_argument("--costs", help="footstep cost weights (JSON) instead of the defaults")
-    cross.add_argument("--time-limit", type=float, default=120.0, help="seconds of simulated time")
+    cross.add_argument("--time-limit", type=_number(0.0, MAX_TIME_LIMIT_S, lo_open=True),
+                       default=120.0, help="seconds of simulated time")
     cross.add_argument("--video", help="write an MP4 of the run")
     cross.add_argument("--json", help="write the TrialResult as JSON")
     cross.add_argument("--plot", help="write a PNG: height map, footsteps, body path")
@@ -311,13 +374,14 @@ def build_parser() -> argparse.ArgumentParser:
     teach.add_argument("-o", "--out", required=True,
                        help="DEMOS.json to write (advice is added to it if it exists)")
     teach.add_argument("--costs", help="start from these weights (JSON) instead of the defaults")
-    teach.add_argument("--port", type=int, default=0, help="local port (default: a free one)")
+    teach.add_argument("--port", type=_integer(0, 65535), default=0,
+                       help="local port (default: a free one)")
     teach.add_argument("--no-browser", action="store_true", help="do not open a browser")
     teach.set_defaults(func=cmd_teach)
 
     camp = sub.add_parser("campaign", help="run a TOML campaign of trials, resumably")
     camp.add_argument("spec", help="SPEC.toml")
-    camp.add_argument("--workers", type=int, default=max(1, (os.cpu_count() or 2)),
+    camp.add_argument("--workers", type=_integer(1, 256), default=max(1, (os.cpu_count() or 2)),
                       help="parallel worker processes")
     camp.add_argument("--out", help="output folder (default out/campaigns/NAME)")
     camp.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -60,4 +60,32 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     return p
 
 
-__all__ = ["read_json", "write_text_atomic"]
+def check_output(path: str | Path, *, what: str, directory: bool = False,
+                 suffixes: tuple[str, ...] = ()) -> Path:
+    """Refuse, before any work, an output that could not be written: a file path that is a
+    folder (or a folder path that is a file), a wrong suffix, or a place that takes no files
+    (under a regular file, /proc, a read-only folder). The nearest existing folder is probed
+    with a temporary file; missing folders are left to the writer to make."""
+    p = Path(path)
+    if suffixes and p.suffix.lower() not in suffixes:
+        raise RoughdogError(f"{what} {p}: the name must end in {' or '.join(suffixes)}")
+    if directory and p.exists() and not p.is_dir():
+        raise RoughdogError(f"{what} {p}: exists and is not a folder")
+    if not directory and p.is_dir():
+        raise RoughdogError(f"{what} {p}: is a folder, not a file")
+    folder = p if directory else p.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise RoughdogError(f"{what} {p}: {folder} is not a folder")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".roughdog-probe.", dir=folder)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise RoughdogError(f"{what} {p}: cannot write in {folder} "
+                            f"({exc.strerror or exc})") from None
+    return p
+
+
+__all__ = ["check_output", "read_json", "write_text_atomic"]

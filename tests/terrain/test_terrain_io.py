@@ -122,3 +122,49 @@ def test_failed_save_leaves_existing_file_intact(tmp_path, monkeypatch):
 def test_save_into_missing_directory_is_refused(tmp_path):
     with pytest.raises(RoughdogError, match="does not exist"):
         save_npz(HeightMap(**good_fields()), tmp_path / "nowhere" / "x.npz")
+
+
+def _write_npz(path, heights, **over):
+    keys = dict(heights=heights, resolution=0.005, origin=[0.0, 0.0], start=[0.5, 0.5, 0.0],
+                goal=[1.0, 0.5])
+    keys.update(over)
+    np.savez_compressed(path, **keys)
+
+
+def test_a_small_file_declaring_a_huge_grid_is_refused_before_it_is_read(tmp_path):
+    """20000 x 2000 zeros compress to a few hundred kB; the header is read, not the array."""
+    path = tmp_path / "big.npz"
+    _write_npz(path, np.zeros((20000, 2000)))
+    assert path.stat().st_size < 1_000_000
+    with pytest.raises(RoughdogError, match="heights: declares more than"):
+        load_npz(path)
+
+
+def test_a_lying_header_cannot_make_us_allocate(tmp_path):
+    """A (100000, 100000) header over a few bytes of data: refused from the header."""
+    import io
+    import zipfile
+
+    buf = io.BytesIO()
+    np.lib.format.write_array_header_1_0(buf, {"descr": "<f8", "fortran_order": False,
+                                               "shape": (100000, 100000)})
+    path = tmp_path / "lie.npz"
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr("heights.npy", buf.getvalue() + b"\0" * 64)
+        for key, value in (("resolution", 0.005), ("origin", [0.0, 0.0]),
+                           ("start", [0.5, 0.5, 0.0]), ("goal", [1.0, 0.5])):
+            b = io.BytesIO()
+            np.save(b, np.asarray(value))
+            z.writestr(f"{key}.npy", b.getvalue())
+    with pytest.raises(RoughdogError, match="declares more than"):
+        load_npz(path)
+
+
+@pytest.mark.parametrize("heights, over, message", [
+    (np.full((200, 300), 1e6), {}, "heights: 1e\\+06 m from zero"),
+    (np.zeros((200, 300)), {"start": [0.5, 0.5, 1e300]}, "start: yaw"),
+])
+def test_absurd_heights_and_yaws_are_refused(tmp_path, heights, over, message):
+    _write_npz(tmp_path / "x.npz", heights, **over)
+    with pytest.raises(RoughdogError, match=message):
+        load_npz(tmp_path / "x.npz")

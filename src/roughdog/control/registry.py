@@ -6,6 +6,7 @@ Walking gaits join this registry as they land; unknown names fail listing the kn
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any, Callable, NamedTuple
 
 from roughdog import RoughdogError
@@ -38,21 +39,37 @@ def get_behaviour(name: str) -> Behaviour:
 
 
 def make_behaviour_config(name: str, options: dict[str, Any]):
-    """The behaviour's frozen config with `options` replacing defaults; unknown keys fail."""
+    """The behaviour's frozen config with `options` replacing defaults. Unknown keys, wrong
+    types (a bool for a number, 1.7 for an integer), non-finite numbers and numbers outside the
+    config's `RANGES` are refused, naming the option."""
     cls = get_behaviour(name).config_cls
     fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(options) - set(fields))
+    unknown = sorted(set(options) - set(fields), key=str)
     if unknown:
-        raise RoughdogError(f"unknown option(s) {', '.join(unknown)} for behaviour {name!r}; "
-                            f"known: {', '.join(fields)}")
+        raise RoughdogError(f"unknown option(s) {', '.join(map(str, unknown))} for behaviour "
+                            f"{name!r}; known: {', '.join(fields)}")
     cfg = cls()
+    ranges = getattr(cls, "RANGES", {})
+    values = {}
     for key, value in options.items():
         default = getattr(cfg, key)
-        if isinstance(default, bool) and not isinstance(value, bool):
-            raise RoughdogError(f"option {key!r} of {name!r} must be true or false, got {value!r}")
-        if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
-            value = float(value)
-        if type(default) is not type(value):
-            raise RoughdogError(f"option {key!r} of {name!r} must be "
-                                f"{type(default).__name__}, got {value!r}")
-    return dataclasses.replace(cfg, **options)
+        where = f"option {key!r} of {name!r}"
+        if isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise RoughdogError(f"{where} must be true or false, got {value!r}")
+        elif isinstance(default, (int, float)):
+            kinds = (int,) if isinstance(default, int) else (int, float)
+            if isinstance(value, bool) or not isinstance(value, kinds):
+                raise RoughdogError(f"{where} must be {'an integer' if kinds == (int,) else 'a number'}"
+                                    f", got {value!r}")
+            lo, hi = ranges.get(key, (-math.inf, math.inf))
+            if not (math.isfinite(value) and lo <= value <= hi):
+                raise RoughdogError(f"{where} must be in [{lo:g}, {hi:g}], got {value!r}")
+            value = type(default)(value)
+        elif type(default) is not type(value):
+            raise RoughdogError(f"{where} must be {type(default).__name__}, got {value!r}")
+        values[key] = value
+    cfg = dataclasses.replace(cfg, **values)
+    if hasattr(cfg, "validate"):
+        cfg.validate()
+    return cfg

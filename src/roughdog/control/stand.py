@@ -9,6 +9,7 @@ where they started; joint set-points come from IK of the desired body pose to th
 from __future__ import annotations
 
 import dataclasses
+from typing import ClassVar
 
 import numpy as np
 
@@ -31,6 +32,11 @@ class StandConfig:
     lower_s: float = 0.3
     lift_height_m: float = 0.03
     feedforward: bool = True  # gravity torques on the stance legs
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {  # inclusive, checked on options
+        "settle_s": (0.0, 10.0), "shift_s": (0.01, 10.0), "lift_s": (0.01, 10.0),
+        "hold_s": (0.0, 10.0), "lower_s": (0.01, 10.0), "lift_height_m": (0.0, 0.1),
+    }
 
 
 @dataclasses.dataclass(frozen=True)

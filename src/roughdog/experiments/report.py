@@ -22,6 +22,7 @@ class SummaryRow:
     recoveries: float
     tracking_cm: float
     realtime_factor: float
+    errors: int = 0  # trials whose simulation blew up: not results, so not in n or the rates
 
 
 def summarize(results: Sequence[TrialResult],
@@ -33,16 +34,18 @@ def summarize(results: Sequence[TrialResult],
     for r in results:
         groups.setdefault((pool.get(r.terrain, r.terrain), r.config), []).append(r)
     rows = []
-    for (terrain, config), rs in groups.items():
+    for (terrain, config), all_rs in groups.items():
+        rs = [r for r in all_rs if not r.error]
         ok = [r for r in rs if r.success]
         tracking = [r.foot_tracking_error_cm for r in rs if r.foot_tracking_error_cm is not None]
         rows.append(SummaryRow(
             terrain, config, len(rs),
             rate([r.success for r in rs]), rate([r.fell for r in rs]),
             mean_ci95([r.speed_cm_s for r in ok]), mean_ci95([r.time_s for r in ok]),
-            sum(r.recoveries for r in rs) / len(rs),
+            sum(r.recoveries for r in rs) / len(rs) if rs else float("nan"),
             sum(tracking) / len(tracking) if tracking else float("nan"),
-            sum(r.realtime_factor for r in rs) / len(rs)))
+            sum(r.realtime_factor for r in rs) / len(rs) if rs else float("nan"),
+            len(all_rs) - len(rs)))
     return rows
 
 
@@ -69,7 +72,7 @@ def paired_rows(results: Sequence[TrialResult], rows: Sequence[SummaryRow],
     better than comparing two success rates."""
     pool = pool or {}
     outcome: dict[tuple[str, str], dict[tuple[str, int], bool]] = {}
-    for r in results:
+    for r in (r for r in results if not r.error):
         row_key = (pool.get(r.terrain, r.terrain), r.config)
         outcome.setdefault(row_key, {})[(r.terrain, r.seed)] = r.success
     first: dict[str, str] = {}
@@ -117,21 +120,30 @@ HEADER = ("terrain", "config", "n", "success %", "fell %", "speed cm/s", "time s
           "recoveries", "track cm", "RTF")
 
 
-def _cells(row: SummaryRow) -> tuple[str, ...]:
-    return (row.terrain, row.config, str(row.n), f"{row.success_pct:.0f}", f"{row.fell_pct:.0f}",
-            _pm(row.speed_cm_s), _pm(row.time_s, 1), _num(row.recoveries),
-            _num(row.tracking_cm), _num(row.realtime_factor, 1))
+def _cells(row: SummaryRow, errors: bool = False) -> tuple[str, ...]:
+    cells = (row.terrain, row.config, str(row.n), _num(row.success_pct, 0),
+             _num(row.fell_pct, 0), _pm(row.speed_cm_s), _pm(row.time_s, 1),
+             _num(row.recoveries), _num(row.tracking_cm), _num(row.realtime_factor, 1))
+    return cells + (str(row.errors),) if errors else cells
+
+
+def _header(rows: Sequence[SummaryRow]) -> tuple[tuple[str, ...], bool]:
+    """The columns; an "errors" column (blown-up runs, not results) only when there are any."""
+    errors = any(r.errors for r in rows)
+    return (HEADER + ("errors",) if errors else HEADER), errors
 
 
 def markdown_table(rows: Sequence[SummaryRow]) -> str:
-    lines = ["| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
-    lines += ["| " + " | ".join(_cells(r)) + " |" for r in rows]
+    header, errors = _header(rows)
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(_cells(r, errors)) + " |" for r in rows]
     return "\n".join(lines)
 
 
 def text_table(rows: Sequence[SummaryRow]) -> str:
-    table = [HEADER] + [_cells(r) for r in rows]
-    widths = [max(len(r[i]) for r in table) for i in range(len(HEADER))]
+    header, errors = _header(rows)
+    table = [header] + [_cells(r, errors) for r in rows]
+    widths = [max(len(r[i]) for r in table) for i in range(len(header))]
     fmt = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths))  # noqa: E731
     return "\n".join([fmt(table[0]), "  ".join("-" * w for w in widths)] + [fmt(r) for r in table[1:]])
 

@@ -3,16 +3,23 @@
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
+import math
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
+from roughdog import RoughdogError
 from roughdog.control.registry import get_behaviour, make_behaviour_config
 from roughdog.experiments.metrics import progress_m
 from roughdog.sim.profiles import Profile, get_profile, profile_variant
 from roughdog.sim.simulator import Outcome, Rollout, Simulator
+from roughdog.sim.start import check_start
 from roughdog.terrain import HeightMap
+
+MAX_TIME_LIMIT_S = 3600.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -26,21 +33,67 @@ class TrialConfig:
     options: tuple[tuple[str, Any], ...] = ()  # behaviour config overrides
 
     @classmethod
-    def from_dict(cls, name: str, table: dict[str, Any]) -> TrialConfig:
-        """From a campaign TOML table: known keys here, the rest are behaviour options."""
-        table = dict(table)
-        behaviour = table.pop("behaviour", "stand")
-        profile = table.pop("profile", "ideal")
-        if isinstance(profile, dict):
-            profile = profile_variant(profile)
-        time_limit = float(table.pop("time_limit_s", cls.time_limit_s))
-        cfg = cls(name, behaviour, profile, time_limit, tuple(sorted(table.items())))
-        cfg.validate()
+    def from_dict(cls, name: str, table: dict[str, Any], *, where: str = "") -> TrialConfig:
+        """From a campaign TOML table: known keys here, the rest are behaviour options; every
+        value is checked for its type and range (errors name `where`)."""
+        try:
+            table = dict(table)
+            behaviour = table.pop("behaviour", "stand")
+            if not isinstance(behaviour, str):
+                raise RoughdogError(f"'behaviour' must be a name, got {behaviour!r}")
+            profile = table.pop("profile", "ideal")
+            if isinstance(profile, dict):
+                profile = profile_variant(profile)
+            elif not isinstance(profile, str):
+                raise RoughdogError(f"'profile' must be a name or a table, got {profile!r}")
+            time_limit = table.pop("time_limit_s", cls.time_limit_s)
+            if (isinstance(time_limit, bool) or not isinstance(time_limit, (int, float))
+                    or not math.isfinite(time_limit) or not 0 < time_limit <= MAX_TIME_LIMIT_S):
+                raise RoughdogError(f"'time_limit_s' must be a number in (0, "
+                                    f"{MAX_TIME_LIMIT_S:g}], got {time_limit!r}")
+            cfg = cls(name, behaviour, profile, float(time_limit), tuple(sorted(table.items())))
+            cfg.validate()
+        except RoughdogError as exc:
+            raise RoughdogError(f"{where}: {exc}" if where else str(exc)) from None
         return cfg
 
     def validate(self) -> None:
         get_profile(self.profile)
         make_behaviour_config(self.behaviour, dict(self.options))
+
+    def resolved(self) -> dict[str, Any]:
+        """Everything that decides a trial besides its course and seed, defaults filled in:
+        the behaviour's whole config, the whole profile, the time limit (and the contents of
+        a costs file it names)."""
+        behaviour = make_behaviour_config(self.behaviour, dict(self.options))
+        doc = {"behaviour": self.behaviour, "config": dataclasses.asdict(behaviour),
+               "profile": dataclasses.asdict(get_profile(self.profile)),
+               "time_limit_s": self.time_limit_s}
+        costs = doc["config"].get("costs")
+        if costs:
+            doc["costs_sha256"] = _file_sha256(costs)
+        return json.loads(json.dumps(doc))  # tuples as lists, as read back from a file
+
+
+def _file_sha256(path: str | Path) -> str:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return "unreadable"
+
+
+def course_identity(spec) -> dict[str, Any]:
+    """What decides a course: its spec, and a file course's contents."""
+    doc = dataclasses.asdict(spec)
+    if spec.is_file:
+        doc = {"terrain": Path(spec.terrain).name, "sha256": _file_sha256(spec.terrain)}
+    return doc
+
+
+def trial_identity(course: dict[str, Any], config: dict[str, Any]) -> str:
+    """A short hash of a trial's course and resolved configuration (its seed is kept apart)."""
+    text = json.dumps({"course": course, "config": config}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,13 +114,35 @@ class TrialResult:
     steps: int
     wall_s: float
     realtime_factor: float
+    error: str = ""  # not a result: the simulation blew up (NaN, Inf, a MuJoCo warning)
+    identity: str = ""  # `trial_identity` of its course and configuration
+
+    @property
+    def outcome(self) -> str:
+        if self.error:
+            return "error"
+        return "success" if self.success else ("fell" if self.fell else "timeout")
 
     def to_json(self) -> str:
         return json.dumps(dataclasses.asdict(self), sort_keys=False)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> TrialResult:
-        return cls(**{f.name: d[f.name] for f in dataclasses.fields(cls)})
+        """From a parsed line; every field's type checked (TypeError or KeyError if wrong)."""
+        values = {}
+        for f in dataclasses.fields(cls):
+            if f.name not in d and f.default is not dataclasses.MISSING:
+                continue
+            v = d[f.name]
+            kinds = _FIELD_KINDS.get(str(f.type), (str,))
+            if isinstance(v, bool) and bool not in kinds or not isinstance(v, kinds):
+                raise TypeError(f"{f.name}: {v!r}")
+            values[f.name] = v
+        return cls(**values)
+
+
+_FIELD_KINDS = {"str": (str,), "bool": (bool,), "int": (int,), "float": (int, float),
+                "float | None": (int, float, type(None))}
 
 
 class TrialRun(NamedTuple):
@@ -78,7 +153,9 @@ class TrialRun(NamedTuple):
 
 def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
               terrain_label: str | None = None) -> TrialRun:
-    """Run one crossing (or behaviour) and measure it."""
+    """Run one crossing (or behaviour) and measure it; a start the robot cannot stand on is
+    refused (RoughdogError) before anything runs."""
+    check_start(course)
     behaviour = get_behaviour(config.behaviour)
     controller = behaviour.make(make_behaviour_config(config.behaviour, dict(config.options)),
                                 course)
@@ -88,10 +165,14 @@ def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
                       stop_at_goal=behaviour.crosses)
     p1 = sim.physics.body_position()
     crossed = rollout.outcome is Outcome.CROSSED
+    if rollout.outcome is Outcome.ERROR:
+        p1 = p0
     success = crossed if behaviour.crosses else rollout.outcome is Outcome.DONE
     distance = (float(np.linalg.norm(course.goal - course.start[:2])) if crossed
                 else progress_m(p0[:2], p1[:2], course.direction))
     err = getattr(controller, "foot_tracking_error_m", None)
+    if err is not None and not np.isfinite(err):
+        err = None
     result = TrialResult(
         terrain=terrain_label or course.name or "course",
         terrain_id=course.terrain_id,
@@ -109,5 +190,6 @@ def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
         steps=int(getattr(controller, "steps", 0)),
         wall_s=round(rollout.wall_s, 3),
         realtime_factor=round(rollout.realtime_factor, 2),
+        error=rollout.error,
     )
     return TrialRun(result, rollout, controller)

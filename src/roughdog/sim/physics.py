@@ -12,6 +12,10 @@ import numpy as np
 from roughdog.conventions import LEGS
 from roughdog.robot import mjcf
 
+WARNING_NAMES = tuple(sorted((n.removeprefix("mjWARN_") for n, w in
+                             mujoco.mjtWarning.__members__.items() if n.startswith("mjWARN_")),
+                            key=lambda n: int(mujoco.mjtWarning.__members__["mjWARN_" + n])))
+
 
 class Physics:
     """MjModel + MjData with named, leg-ordered accessors."""
@@ -52,6 +56,17 @@ class Physics:
 
     def forward(self) -> None:
         mujoco.mj_forward(self.model, self.data)
+
+    def blow_up(self) -> str:
+        """Why the state is no longer physics ("" if it is): a NaN or Inf in the state, or a
+        warning MuJoCo raised (it resets a diverged state by itself, which would hide it)."""
+        d = self.data
+        for name, w in zip(WARNING_NAMES, d.warning):
+            if w.number > 0:
+                return f"MuJoCo warning {name} at t = {d.time:.3f} s"
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            return f"NaN or Inf in the state at t = {d.time:.3f} s"
+        return ""
 
     # ----- placement (only before a trial starts) -----
     def place(self, p_WB: np.ndarray, quat_wxyz: np.ndarray, q: np.ndarray) -> None:

@@ -36,6 +36,7 @@ class Outcome(enum.Enum):
     FELL = "fell"
     DONE = "done"  # the behaviour finished by itself (e.g. stand)
     TIMEOUT = "timeout"
+    ERROR = "error"  # the simulation blew up (NaN, Inf, a MuJoCo warning): not a result
 
 
 @dataclasses.dataclass
@@ -55,6 +56,7 @@ class Rollout:
     q_des: np.ndarray  # (T, 4, 3) commanded set-points
     qpos: np.ndarray  # (T, nq) full simulator state, for rendering
     fall_reason: str = ""
+    error: str = ""  # why the run is not a result (Outcome.ERROR)
 
     @property
     def realtime_factor(self) -> float:
@@ -159,7 +161,7 @@ class Simulator:
         est = self.estimate()
         controller.reset(est)
         logs: dict[str, list] = collections.defaultdict(list)
-        outcome, reason = Outcome.TIMEOUT, ""
+        outcome, reason, error = Outcome.TIMEOUT, "", ""
         t_start = self.physics.time_s
         wall0 = time.perf_counter()
         n_cycles = int(round(time_limit_s / CONTROL_DT_S))
@@ -167,6 +169,10 @@ class Simulator:
             command = controller(est)
             est = self.cycle(command)
             self._log(logs, command, est)
+            error = self.physics.blow_up()
+            if error:
+                outcome = Outcome.ERROR
+                break
             reason = self.fall_reason()
             if reason:
                 outcome = Outcome.FELL
@@ -180,7 +186,7 @@ class Simulator:
         wall = time.perf_counter() - wall0
         arr = {k: np.array(v) for k, v in logs.items()}
         return Rollout(outcome=outcome, time_s=self.physics.time_s - t_start, wall_s=wall,
-                       fall_reason=reason, **arr)
+                       fall_reason=reason, error=error, **arr)
 
     def _log(self, logs: dict[str, list], command: JointCommand, est: StateEstimate) -> None:
         ph = self.physics

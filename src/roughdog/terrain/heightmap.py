@@ -16,6 +16,9 @@ from roughdog import RoughdogError
 
 RESOLUTION_MIN_M = 0.0005
 RESOLUTION_MAX_M = 0.2
+MAX_CELLS = 4_000_000  # 10 m x 10 m at the paper's 5 mm: bigger is a mistake, not a course
+MAX_ABS_HEIGHT_M = 10.0
+MAX_ABS_YAW_RAD = 2.0 * np.pi
 
 
 def _float_array(value: object, key: str) -> np.ndarray:
@@ -66,8 +69,14 @@ class HeightMap:
                 "heights: expected a 2-D array (ny, nx) with ny, nx >= 2, "
                 f"got shape {heights.shape}"
             )
+        if heights.size > MAX_CELLS:
+            raise RoughdogError(f"heights: {heights.shape[0]} x {heights.shape[1]} cells, at most "
+                                f"{MAX_CELLS} in all")
         if not np.all(np.isfinite(heights)):
             raise RoughdogError("heights: contains NaN or infinite values")
+        if np.abs(heights).max() > MAX_ABS_HEIGHT_M:
+            raise RoughdogError(f"heights: {np.abs(heights).max():.4g} m from zero, at most "
+                                f"{MAX_ABS_HEIGHT_M:g} (heights are in metres)")
         res = _float_array(self.resolution, "resolution")
         if res.size != 1:
             raise RoughdogError(f"resolution: expected a scalar, got shape {res.shape}")
@@ -80,6 +89,8 @@ class HeightMap:
         origin = _vector(self.origin, "origin", 2)
         start = _vector(self.start, "start", 3)
         goal = _vector(self.goal, "goal", 2)
+        if abs(start[2]) > MAX_ABS_YAW_RAD:
+            raise RoughdogError(f"start: yaw {start[2]:.4g} rad is outside [-2 pi, 2 pi]")
         for key, value in (("terrain_id", self.terrain_id), ("name", self.name)):
             if not isinstance(value, str):
                 raise RoughdogError(f"{key}: expected a string, got {type(value).__name__}")

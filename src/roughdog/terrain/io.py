@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.terrain.heightmap import HeightMap
+from roughdog.terrain.heightmap import MAX_CELLS, HeightMap
 
 REQUIRED_KEYS = ("heights", "resolution", "origin", "start", "goal")
 OPTIONAL_KEYS = ("terrain_id", "name")
@@ -82,6 +82,20 @@ def load_npz(path: str | os.PathLike) -> HeightMap:
         raise RoughdogError(f"{path}: {exc}") from None
 
 
+def _declared_size(archive: np.lib.npyio.NpzFile, key: str) -> int:
+    """The number of elements an archive member's .npy header declares, read before the
+    array itself, so that a small file cannot make us allocate a huge one."""
+    try:
+        with archive.zip.open(f"{key}.npy") as f:
+            version = np.lib.format.read_magic(f)
+            read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
+                    else np.lib.format.read_array_header_2_0)
+            shape, _, dtype = read(f)
+    except (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+        raise RoughdogError(f"{key}: unreadable ({exc})") from None
+    return int(np.prod(shape, dtype=object)) * max(1, dtype.itemsize // 8)
+
+
 def _fields(archive: np.lib.npyio.NpzFile) -> dict[str, object]:
     """HeightMap keyword arguments from an open archive; string keys decoded."""
     fields: dict[str, object] = {}
@@ -90,6 +104,9 @@ def _fields(archive: np.lib.npyio.NpzFile) -> dict[str, object]:
             if key in REQUIRED_KEYS:
                 raise RoughdogError(f"missing required key '{key}'")
             continue
+        limit = MAX_CELLS if key == "heights" else 1024
+        if _declared_size(archive, key) > limit:
+            raise RoughdogError(f"{key}: declares more than {limit} elements")
         try:
             value = archive[key]
         except (ValueError, OSError, zipfile.BadZipFile) as exc:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import ClassVar
 
 from roughdog.planning.feasibility import CollisionSpec
 from roughdog.planning.footsteps import FootstepConfig
@@ -121,6 +122,24 @@ class WalkConfig:
     recovery_lower_s: float = 0.3  # time to put a swinging foot down
     replan_tolerance_m: float = 0.015  # a background plan is reused if feet are within this
     costs: str = ""  # a JSON file of footstep cost weights; empty: the hand-set defaults
+
+    # Each number's allowed range (inclusive), checked wherever a config is made from options.
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "alpha": (0.0, 1.0), "pose_filter_s": (0.0, 1.0), "route_replan_m": (0.001, 1.0),
+        "horizon": (1, 6), "branching": (1, 10), "d_body_m": (0.01, 0.2),
+        "cog_margin_m": (0.0, 0.05), "max_foothold_slope_deg": (1.0, 90.0),
+        "foothold_slope_radius_m": (0.001, 0.05), "body_height_m": (0.05, 0.3),
+        "tilt_gain": (0.0, 1.0), "trunk_clearance_radius_m": (0.0, 0.1),
+        "shift_s": (0.01, 5.0), "shift_speed_m_s": (0.0, 1.0), "swing_lead_s": (0.0, 0.5),
+        "swing_ramp_cone_m": (0.001, 0.1), "swing_speed_m_s": (0.01, 5.0),
+        "touchdown_force_n": (0.0, 50.0), "early_touchdown_after": (0.0, 1.0),
+        "early_touchdown_radius_m": (0.0, 0.1), "swing_press_m": (0.0, 0.05),
+        "late_touchdown_speed_m_s": (0.0, 1.0), "late_touchdown_depth_m": (0.0, 0.1),
+        "settle_s": (0.0, 5.0), "unload_s": (0.0, 2.0), "load_gain_m_s_per_n": (0.0, 0.1),
+        "load_level_max_m": (0.0, 0.05), "preload_m": (0.0, 0.02), "liftoff_max_n": (0.0, 50.0),
+        "max_wait_s": (0.0, 10.0), "recovery_margin_m": (0.0, 0.1),
+        "recovery_lower_s": (0.01, 5.0), "replan_tolerance_m": (0.0, 0.1),
+    }
 
     def footstep_config(self) -> FootstepConfig:
         """The footstep planner's configuration for this walk: what the walk plans, and so
