@@ -163,10 +163,8 @@ def test_bad_walk_configs_are_refused():
         WalkConfig(max_foothold_slope_deg=0.0).validate()
     with pytest.raises(RoughdogError, match="swing_ramp_cone_m"):
         WalkConfig(swing_ramp_cone_m=-0.01).validate()
-    with pytest.raises(RoughdogError, match="early_touchdown_radius_m"):
-        WalkConfig(early_touchdown_radius_m=-1.0).validate()
-    with pytest.raises(RoughdogError, match="swing_press_m"):
-        WalkConfig(swing_press_m=-0.002).validate()
+    with pytest.raises(RoughdogError, match="trunk_clearance_radius_m"):
+        WalkConfig(trunk_clearance_radius_m=-0.01).validate()
 
 
 def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
@@ -220,10 +218,12 @@ def test_the_body_pose_settings_reach_both_planners():
     assert planner.cog_config.shift_speed_m_s == 0.07
 
 
-def _held_errors(config: WalkConfig, t_s: float) -> np.ndarray:
-    """How far each touching stance foot is from where the controller holds it, each cycle."""
+def _held_errors(config: WalkConfig, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """How far each touching stance foot is, each cycle, from where the controller holds it,
+    and from where it came down (what a foothold held fixed would be)."""
     sim, ctrl, est = _walker(config)
-    errors = []
+    rolling, fixed = [], []
+    down_at: dict[int, np.ndarray] = {}
     for _ in range(int(t_s / 0.01)):
         est = sim.cycle(ctrl(est))
         k, _ = ctrl.plan.swing_at(ctrl.t_plan)
@@ -231,37 +231,20 @@ def _held_errors(config: WalkConfig, t_s: float) -> np.ndarray:
         feet = sim.physics.foot_positions_W()
         for leg in range(4):
             if leg != moving and est.contact[leg]:
-                errors.append(np.linalg.norm((feet[leg] - ctrl.stance_W[leg])[:2]))
-    return np.array(errors)
+                down_at.setdefault(leg, ctrl.stance_W[leg].copy())
+                rolling.append(np.linalg.norm((feet[leg] - ctrl.stance_W[leg])[:2]))
+                fixed.append(np.linalg.norm((feet[leg] - down_at[leg])[:2]))
+            else:
+                down_at.pop(leg, None)
+    return np.array(rolling), np.array(fixed)
 
 
 def test_held_stance_feet_roll_with_their_balls():
     """A ball foot rolls as its lower leg turns; held where it came down, the controller's
-    foothold is soon a centimetre off the real one."""
-    rolling = _held_errors(WalkConfig(), 6.0)
-    fixed = _held_errors(WalkConfig(rolling_feet=False), 6.0)
+    foothold would soon be a centimetre off the real one."""
+    rolling, fixed = _held_errors(WalkConfig(), 6.0)
     assert np.percentile(fixed, 95) > 0.007
     assert np.percentile(rolling, 95) < 0.6 * np.percentile(fixed, 95)
-
-
-def test_velocity_set_points_move_the_feet_at_their_planned_velocities():
-    from roughdog.robot.kinematics import feet_jacobians_B
-
-    ctrl, est = _in_swing(WalkConfig(velocity_setpoints=True), (0.3, 0.7))
-    plan, t = ctrl.plan, ctrl.t_plan
-    k, tau = plan.swing_at(t)
-    cmd = ctrl(est)
-    assert cmd.qd_des is not None
-    _, R_des = plan.body_pose(t)
-    v_body = np.r_[plan.body.velocity_xy(t), 0.0]
-    v_rel_B = np.tile(-v_body, (4, 1))
-    t_cmd = min(tau + ctrl.config.swing_lead_s, plan.swings[k].duration)  # the swing lead
-    v_rel_B[plan.legs[k]] += plan.swings[k].velocity(t_cmd)
-    v_rel_B = v_rel_B @ R_des
-    J = feet_jacobians_B(cmd.q_des)
-    np.testing.assert_allclose(np.einsum("lij,lj->li", J, cmd.qd_des), v_rel_B,
-                               atol=0.05 * np.abs(v_rel_B).max())
-    assert np.abs(v_rel_B[plan.legs[k]]).max() > 0.05  # a swing under way, not a standstill
 
 
 def _swing_end_heights(config: WalkConfig, t_s: float) -> tuple[np.ndarray, WalkController]:
@@ -298,18 +281,6 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
     assert plain_ctrl.time_s[late] > 1.5 * led_ctrl.time_s[late] > 0.0
 
 
-def test_a_pressed_swing_end_touches_down_on_time():
-    """With the swing's command pressed 6 mm into the ground at its end, the lagging foot
-    meets the ground as the swing's time is up, so the plan clock seldom stands still while
-    a foot is lowered."""
-    _, plain = _swing_end_heights(WalkConfig(), 14.0)
-    _, pressed = _swing_end_heights(WalkConfig(swing_press_m=0.006), 14.0)
-    late = "late touchdown"
-    assert plain.time_s[late] > 0.5
-    assert pressed.time_s[late] < 0.4 * plain.time_s[late]
-    assert pressed.steps >= plain.steps  # the time saved goes into walking
-
-
 def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):
     """Feed `ticks` estimates with the swinging foot pressed on the ground at its foothold
     plus `offset_W`; the number of touchdowns the controller counted meanwhile."""
@@ -325,51 +296,27 @@ def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):
     return ctrl.steps - before
 
 
-def test_a_knock_on_the_way_is_not_a_touchdown():
-    """With a 1 cm radius, contact late in a swing 2.5 cm from the foothold (a rock's edge 2 cm
-    above it, say) lets the swing go on; contact at the foothold ends it; radius 0 takes any
-    contact."""
-    knock = np.array([0.015, 0.0, 0.02])
-    ctrl, est = _in_swing(WalkConfig(early_touchdown_radius_m=0.01), phase=(0.7, 0.8))
-    assert _touch(ctrl, est, knock) == 0
+def test_contact_late_in_a_swing_ends_it_wherever_the_foot_is():
+    """Past `early_touchdown_after` of a swing, two cycles of contact are its touchdown, at
+    the foothold or 2.5 cm from it (on a rock's edge 2 cm above it, say); earlier, none is."""
+    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))
+    assert _touch(ctrl, est, np.array([0.015, 0.0, 0.02])) == 1
+    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))
     assert _touch(ctrl, est, np.zeros(3)) == 1
-    ctrl, est = _in_swing(WalkConfig(), phase=(0.7, 0.8))  # the default: radius 0
-    assert _touch(ctrl, est, knock) == 1
+    ctrl, est = _in_swing(WalkConfig(), phase=(0.1, 0.3))
+    assert _touch(ctrl, est, np.zeros(3)) == 0
 
 
 def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
     # A support foot that found no ground is stepped again before the walk goes on: to its
     # spot under the feet's present centre, not a stride ahead as in the walk.
-    targets = {}
-    for in_place in (True, False):
-        ctrl, est = _started(WalkConfig(replace_in_place=in_place), t_s=2.0)
-        ctrl._replace_foot(est, 2)  # BL
-        assert ctrl.plan.kind == "repair" and ctrl.plan.legs == (2,)
-        targets[in_place] = ctrl.plan.targets_W[0]
-        centre_x = ctrl.stance_W[:, 0].mean()
+    ctrl, est = _started(WalkConfig(), t_s=2.0)
+    ctrl._replace_foot(est, 2)  # BL
+    assert ctrl.plan.kind == "repair" and ctrl.plan.legs == (2,)
+    target = ctrl.plan.targets_W[0]
+    centre_x = ctrl.stance_W[:, 0].mean()
     home_x = home_offsets_B()[2, 0]  # BL's place relative to the feet's centre (yaw ~ 0)
-    assert abs(targets[True][0] - (centre_x + home_x)) < 0.045  # within the search box
-    assert targets[False][0] - targets[True][0] > 0.05  # the walk's step: d_body ahead
+    assert abs(target[0] - (centre_x + home_x)) < 0.045  # within the search box, not a
+    # stride (8 cm) ahead
 
 
-def test_the_body_rises_over_a_ridge_its_trunk_would_hit():
-    # A ridge between the feet, higher than the trunk's bottom in the nominal pose: the first
-    # plan's end pose would put the trunk into it; lifted, its bottom clears it by the margin.
-    X, Y = np.meshgrid(FLAT.x_m, FLAT.y_m)
-    x0, y0, _ = FLAT.start
-    ridge_m = 0.10
-    on = (X > x0 + 0.125) & (X < x0 + 0.6) & (np.abs(Y - y0) < 0.02)
-    course = FLAT.with_heights(np.where(on, ridge_m, 0.0))
-    hx, hy, hz = LITTLEDOG.body_box_half_m
-    bottom_B = np.array([[x, y, -hz] for x in np.linspace(-hx, hx, 9) for y in (-hy, 0.0, hy)])
-    lowest = {}
-    for lift in (False, True):
-        _, ctrl, _ = _walker(WalkConfig(lift_body=lift, route="straight"), course)
-        p, R = ctrl.plan.body_pose(ctrl.plan.duration_s)
-        bottom_W = p + bottom_B @ R.T
-        over = course.height(bottom_W[:, 0], bottom_W[:, 1]) > 0.0
-        assert over.any()  # the end pose's trunk is over the ridge
-        lowest[lift] = float(bottom_W[over, 2].min())
-    margin = ctrl.planner.footsteps.checker.spec.margin_m
-    assert lowest[False] < ridge_m
-    assert lowest[True] >= ridge_m + margin - 1e-9

@@ -209,31 +209,3 @@ def test_a_given_start_attitude_and_height_begin_the_plan():
     assert not np.allclose(nominal.pose(0.0)[1], R0, atol=0.05)
 
 
-def _zmp_margin_m(pb, plan):
-    """The least margin of cog - (h / g) * acceleration over the support triangles at
-    waypoints 2..K-2 (h: the body's height over the mean start foot)."""
-    s = plan.spline
-    h_s2 = (plan.data.z_body - pb.p_W_feet[:, 2].mean()) / 9.81
-    return min(triangle_margin_m(plan.cog_xy(s.knots[k]) - h_s2[k] * s.acceleration(s.knots[k]),
-                                 t) for k in range(2, 8) for t in _triangles(pb))
-
-
-@pytest.mark.parametrize("seed", range(4))
-def test_the_zero_moment_point_stays_in_the_support_triangles_too(seed):
-    rng = np.random.default_rng(seed)
-    pb = _problem(rng.uniform(0.05, 0.09), rng=rng, shift_s=0.15)
-    plan = plan_cog(pb, config=CogConfig(zmp=True))
-    assert plan.status is PlanStatus.SOLVED and plan.n_moves == 2
-    margin = CogConfig().margin_m
-    assert _zmp_margin_m(pb, plan) >= margin - TOL
-    assert min(triangle_margin_m(plan.cog_xy(plan.spline.knots[k]), t)
-               for k in range(2, 8) for t in _triangles(pb)) >= margin - TOL
-
-
-def test_a_fast_static_plan_lets_the_zero_moment_point_out():
-    """The rows bite: a quick shift planned for the COG alone brakes with its zero-moment
-    point 1 cm past the inset triangle (it would tip the robot over its edge)."""
-    rng = np.random.default_rng(0)
-    pb = _problem(rng.uniform(0.05, 0.09), rng=rng, shift_s=0.15)
-    static = plan_cog(pb, config=CogConfig(zmp=False))
-    assert _zmp_margin_m(pb, static) < CogConfig().margin_m - 0.008

@@ -14,7 +14,7 @@ from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
                                          box_offsets, next_leg, separated_best)
 from roughdog.planning.footsteps_async import AsyncFootstepPlanner
-from roughdog.terrain.features import foothold_slope, sphere_rest
+from roughdog.terrain.features import foothold_slope
 from roughdog.planning.route import Route
 from roughdog.planning.stance import body_pose_over, home_feet_W
 from roughdog.robot.kinematics import feet_positions_B
@@ -95,39 +95,6 @@ def test_collision_of_default_pose():
         assert chk.collides(FLAT.with_heights(np.where(post, top_m + 0.002, 0.0)), p, R, feet)[0]
         low = FLAT.with_heights(np.where(post, top_m - 0.01, 0.0))
         assert not chk.collides(low, p, R, feet)[0]
-
-
-def test_body_lift_clears_a_post_under_the_trunk_by_the_margin():
-    chk = stance_checker()
-    feet = stance_on(FLAT)[None]
-    p, R = body_poses_over(feet, 0.0)
-    assert chk.trunk_lift_m(FLAT, p, R)[0] == 0.0
-    trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
-
-    def post_at(xy_B, top_m):
-        return post_on_flat(p[0, :2] + np.asarray(xy_B), top_m)
-
-    course = post_at((0.06, 0.0), trunk_z + 0.02)  # under a point the collision checks
-    assert chk.collides(course, p, R, feet)[0]
-    lift = chk.trunk_lift_m(course, p, R)[0]
-    np.testing.assert_allclose(lift, 0.02 + chk.spec.margin_m, atol=1e-5)
-    raised = p + np.array([0.0, 0.0, lift])
-    assert not chk.collides(course, raised, R, feet)[0]
-    # Between the collision check's points the lift still sees a post (its denser points
-    # clear the highest terrain around them).
-    between = post_at((0.09, 0.02), trunk_z + 0.02)
-    np.testing.assert_allclose(chk.trunk_lift_m(between, p, R)[0], lift, atol=1e-9)
-    # The footstep search checks the feet against the raised pose: out of reach, a
-    # stance is infeasible.
-    planner = FootstepPlanner(course, Route.straight(course),
-                              config=FootstepConfig(lift_body=True))
-    p_lift, _ = planner.body_poses(feet, 0.0)
-    np.testing.assert_allclose(p_lift, raised, atol=1e-12)
-    tall = post_at((0.06, 0.0), trunk_z + 0.08)
-    p_tall, R_tall = FootstepPlanner(tall, Route.straight(tall),
-                                     config=FootstepConfig(lift_body=True)).body_poses(feet, 0.0)
-    assert chk.in_workspace(p, R, feet).all()
-    assert not chk.in_workspace(p_tall, R_tall, feet).all()
 
 
 def test_a_clearance_radius_makes_the_trunk_check_see_posts_between_its_points():
@@ -289,71 +256,39 @@ def test_plan_times():
     assert out[1] < 0.01 and out[3] < 0.2  # generous: shared CI machines
 
 
-def _steepness(c, p_W, edges: bool):
-    """Each spot's steepness (rad), from first principles: the steepest grid step near it,
-    or (`edges`) the tilt of the contact normal where the foot would rest on a rock's edge."""
+def _steepness(c, p_W):
+    """Each spot's steepness (rad), from first principles: the steepest grid step near it."""
     slope = foothold_slope(c, FootstepConfig().slope_radius_m)[c.nearest_cell(p_W[:, 0],
                                                                             p_W[:, 1])]
-    edge = sphere_rest(c, p_W[:, 0], p_W[:, 1], R_FOOT).edge_sin_tilt if edges else 0.0
-    return np.maximum(np.arctan(slope), np.arcsin(edge))
+    return np.arctan(slope)
 
 
-@pytest.mark.parametrize("rest_on_edges", [False, True])
-def test_no_foothold_on_ground_steeper_than_the_limit(rest_on_edges):
+def test_no_foothold_on_ground_steeper_than_the_limit():
     c = make_course("rocks", height_m=0.105, seed=2)
     feet = stance_on(c, (1.0, 0.0))
-    cfg = FootstepConfig(rest_on_edges=rest_on_edges)
+    cfg = FootstepConfig()
     free = FootstepPlanner(c, Route.straight(c),
                            config=dataclasses.replace(cfg, max_slope_deg=None))
     limited = FootstepPlanner(c, Route.straight(c), config=cfg)
     limit = np.radians(30.0)
-    edges = 0
     for leg in LEGS:
         every = free.evaluate(feet, leg)
         kept = limited.evaluate(feet, leg)
-        s = _steepness(c, kept.p_W, rest_on_edges)
-        edges += (sphere_rest(c, kept.p_W[:, 0], kept.p_W[:, 1], R_FOOT).edge_sin_tilt
-                  > 0.5).sum()
+        s = _steepness(c, kept.p_W)
         assert not (kept.feasible & ~every.feasible).any()  # the limit only removes spots
         if (every.feasible & (s <= limit)).any():
             assert (s[kept.feasible] <= limit).all()
             assert (kept.feasible == (every.feasible & (s <= limit))).all()
         res = limited.plan(feet, leg, horizon=1)
-        assert (_steepness(c, res.p_W_target[None], rest_on_edges)[0]
+        assert (_steepness(c, res.p_W_target[None])[0]
                 <= max(limit, s[every.feasible].min()))
-    assert edges > 0  # some spots would rest on a steep edge: the edge test can bite
     # Nothing is that gentle: the gentlest reachable spots are left, not none.
     strict = FootstepPlanner(c, Route.straight(c),
                              config=dataclasses.replace(cfg, max_slope_deg=0.01))
     every = free.evaluate(feet, Leg.FL)
     kept = strict.evaluate(feet, Leg.FL)
-    s = _steepness(c, kept.p_W, rest_on_edges)
+    s = _steepness(c, kept.p_W)
     assert kept.feasible.any()
     np.testing.assert_allclose(s[kept.feasible], s[every.feasible].min())
 
 
-def test_candidate_feet_rest_on_the_rocks_and_enter_them_nowhere():
-    """With `rest_on_edges`, each candidate's centre is where the foot sphere rests on the heightfield (touching a
-    rock's edge beside it, not sunk into it): its least clearance over the grid nodes within
-    its radius is zero, to the interpolation between cell centres."""
-    course = make_course("rocks", height_m=0.105, seed=2)
-    fp = FootstepPlanner(course, Route.straight(course),
-                         config=FootstepConfig(rest_on_edges=True))
-    H, res, org = np.asarray(course.heights), course.resolution, np.asarray(course.origin)
-    k = int(np.ceil(R_FOOT / res)) + 1
-    worst, sunk_before = [], 0
-    for x in (0.7, 0.9, 1.1, 1.3):
-        c = fp.evaluate(stance_on(course, (x, 0.0)), Leg.FL)
-        for p in c.p_W:
-            i0, j0 = np.round((p[:2] - org) / res).astype(int)
-            ii, jj = np.meshgrid(np.arange(i0 - k, i0 + k + 1), np.arange(j0 - k, j0 + k + 1))
-            d2 = ((org[0] + res * ii - p[0]) ** 2 + (org[1] + res * jj - p[1]) ** 2).ravel()
-            near = d2 <= R_FOOT ** 2
-            h = H[jj.ravel()[near], ii.ravel()[near]]
-            lift = np.sqrt(R_FOOT ** 2 - d2[near])
-            worst.append(np.min(p[2] - lift - h))
-            plain_z = course.height(p[0], p[1]) + R_FOOT  # the centre over the ground beneath
-            sunk_before += np.min(plain_z - lift - h) < -0.005
-    worst = np.array(worst)
-    assert worst.min() > -0.003 and np.abs(worst).max() < 0.003
-    assert sunk_before > 0  # the check bites: the plain offset would sink some feet 5 mm in

@@ -60,11 +60,6 @@ class CollisionSpec:
     margin_m: float = 0.01  # terrain must stay this far below the checked points
     body_grid: tuple[int, int] = (5, 3)  # points along x and y on the trunk's bottom face
     shin_fractions: tuple[float, ...] = (0.15, 0.375, 0.6)  # along knee -> foot: the capsule
-    # The body lift (`StanceChecker.trunk_lift_m`): a denser grid on the trunk's bottom, each
-    # point clearing the highest terrain within `lift_radius_m` (which covers the gaps between
-    # the points and a few centimetres of travel toward the pose)
-    lift_grid: tuple[int, int] = (9, 3)
-    lift_radius_m: float = 0.025
     # The trunk's bottom points clear the highest terrain within this radius of each (0: the
     # terrain under each): it covers part of the gaps between the points and the body's
     # travel between the checked poses, which put the trunk's nose into the first tall rock
@@ -75,7 +70,6 @@ class CollisionSpec:
 
 
 _DILATED: dict = {}
-_LIFT_EPS_M = 1e-6  # a raised pose clears by a hair more than the margin: `collides` is strict
 
 
 def dilated_heights(hm: HeightMap, radius_m: float) -> np.ndarray:
@@ -109,7 +103,6 @@ class StanceChecker:
         for k, w in enumerate(ws):
             self.A[k, :len(w.b)], self.b[k, :len(w.b)] = w.A, w.b
         self.p_B_bottom = _bottom_grid(params, spec.body_grid)
-        self.p_B_lift = _bottom_grid(params, spec.lift_grid)
         self.params, self.spec = params, spec
         self._leg_clear_m = params.shin_capsule_radius_m + spec.margin_m
         self._fractions = np.array(spec.shin_fractions)
@@ -126,15 +119,6 @@ class StanceChecker:
         A, b = self.A[legs], self.b[legs]  # (k, m, 3), (k, m)
         viol = p_B_feet.transpose(1, 0, 2) @ A.transpose(0, 2, 1) - b[:, None, :]  # (k, N, m)
         return (viol <= tol_m).all(axis=-1).T
-
-    def trunk_lift_m(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
-        """(N,) how far N body poses must rise for the trunk's bottom to clear the terrain
-        near it by the margin (0 where it already does)."""
-        n = len(p_WB)
-        pts = to_world(p_WB, R_WB, np.broadcast_to(self.p_B_lift, (n, *self.p_B_lift.shape)))
-        H = dilated_heights(hm, self.spec.lift_radius_m)
-        need = _nearest_height(hm, H, pts[..., 0], pts[..., 1]) + self.spec.margin_m - pts[..., 2]
-        return np.maximum(need.max(axis=1) + _LIFT_EPS_M, 0.0)
 
     def collides(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
                  p_W_feet: np.ndarray) -> np.ndarray:

@@ -37,7 +37,7 @@ from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, fo
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import SphereRest, feature_maps, foothold_slope, sphere_rest
+from roughdog.terrain.features import feature_maps, foothold_slope
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -58,18 +58,11 @@ class FootstepConfig:
     forbid_collision: bool = True  # default-pose collision makes a candidate infeasible ...
     relax_collision: bool = True  # ... unless no candidate of the box is collision-free
     reach_from_start: bool = False  # also: the candidate in the workspace of the start pose
-    lift_body: bool = False  # the body over a stance raised until the trunk clears the terrain
-    # (`StanceChecker.trunk_lift_m`), the feet then checked against that pose
     workspace_tol_m: float = 0.0
     # No foothold where the ground within `slope_radius_m` of the spot is steeper than this
     # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
     max_slope_deg: float | None = 30.0
     slope_radius_m: float = 0.005
-    # A foot's centre over a spot: False, the ground there + the foot's radius; True, where
-    # its sphere rests (on a rock's edge within its radius, the edge's contact tilt then
-    # counting toward the slope limit). Off: no better on the development boards, and worse
-    # on one (see WalkConfig.foot_rests_on_edges).
-    rest_on_edges: bool = False
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -174,15 +167,9 @@ class FootstepPlanner:
                                      config.spacing_m)
 
     def foot_centre_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
-        """The planned height of a foot's centre over (x, y) (see `rest_on_edges`)."""
-        return self._rest(x, y).z
-
-    def _rest(self, x: np.ndarray | float, y: np.ndarray | float) -> SphereRest:
-        r = self.params.foot_radius_m
-        if self.config.rest_on_edges:
-            return sphere_rest(self.course, x, y, r)
-        z = self.course.height(x, y) + r
-        return SphereRest(z, np.zeros_like(z))
+        """The planned height of a foot's centre over (x, y): the ground there plus the
+        foot's radius."""
+        return self.course.height(x, y) + self.params.foot_radius_m
 
     # ------------------------------------------------------------------ one search box
     def _frame(self, p_W_feet: np.ndarray, d_m: float) -> tuple[np.ndarray, float, float]:
@@ -224,8 +211,7 @@ class FootstepPlanner:
         nominal_xy = target + R2 @ self._home[int(leg)]
         xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T
         xy = np.vstack([xy, nominal_xy])
-        rest = self._rest(xy[:, 0], xy[:, 1])
-        p_W = np.column_stack([xy, rest.z])
+        p_W = np.column_stack([xy, self.foot_centre_z(xy[:, 0], xy[:, 1])])
         p_W, p_nom = p_W[:-1], p_W[-1]
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)
         stances = np.repeat(base[None], len(p_W), axis=0)
@@ -233,29 +219,25 @@ class FootstepPlanner:
         ok, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
             ok = self._reachable  # nothing collision-free: the collision feature's cost decides
-        ok = self._gentle(p_W, rest.edge_sin_tilt[:-1], ok)
+        ok = self._gentle(p_W, ok)
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
 
-    def _gentle(self, p_W: np.ndarray, edge_sin_tilt: np.ndarray,
-                ok: np.ndarray) -> np.ndarray:
-        """`ok` without the spots steeper than the limit (the gentlest if none is): the ground
-        near the spot, or the contact's normal where the foot would rest on a rock's edge."""
+    def _gentle(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
+        """`ok` without the spots whose ground is steeper than the limit (the gentlest if
+        none is)."""
         cfg = self.config
         if cfg.max_slope_deg is None or not ok.any():
             return ok
         slope = self._slope[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
-        steep = np.maximum(np.arctan(slope), np.arcsin(np.clip(edge_sin_tilt, 0.0, 1.0)))
+        steep = np.arctan(slope)
         limit = max(math.radians(cfg.max_slope_deg), float(steep[ok].min()))
         return ok & (steep <= limit)
 
     def body_poses(self, stances: np.ndarray, yaw: float) -> tuple[np.ndarray, np.ndarray]:
         """The body poses (N, 3), (N, 3, 3) the planner assumes over stances (N, 4, 3)."""
-        p, R = body_poses_over(stances, yaw, self.config.stance)
-        if self.config.lift_body:
-            p[:, 2] += self.checker.trunk_lift_m(self.course, p, R)
-        return p, R
+        return body_poses_over(stances, yaw, self.config.stance)
 
     def _check(self, feet_before: np.ndarray, stances: np.ndarray, yaw0: float, yaw: float,
                moving: list[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -27,7 +27,7 @@ from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
-from roughdog.robot.kinematics import feet_ik_B, feet_jacobians_B, lower_leg_rotations_B
+from roughdog.robot.kinematics import feet_ik_B, lower_leg_rotations_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
@@ -42,8 +42,6 @@ PHASES = ("shift", "swing", "recovery", "repair", "hold", "late touchdown",
           "waiting for support", "waiting for unload")
 
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
-_DLS_DAMPING_M2 = 1e-4  # (1 cm)^2: damped least squares for the joint velocities
-_QD_MAX_RAD_S = 10.0
 
 
 class WalkController:
@@ -52,7 +50,7 @@ class WalkController:
     def __init__(self, config: WalkConfig, course: HeightMap, *,
                  params: LittleDogParams = LITTLEDOG, planner: WalkPlanner | None = None):
         config.validate()
-        self.config = config
+        self.config = config.effective()
         self.course = course
         self.params = params
         self.planner = planner or WalkPlanner(course, config, params=params)
@@ -137,8 +135,7 @@ class WalkController:
         if moving is not None:
             stance[moving] = False
 
-        if cfg.rolling_feet:
-            self._roll_stance_feet(est, stance)
+        self._roll_stance_feet(est, stance)
         self._press_unloaded_feet(est, stance)
         load_w = self._load_weights(plan, stance)
         cog_prev_B = cog_B(self._q_prev, self.params)  # the COG of the last command, in B
@@ -177,24 +174,18 @@ class WalkController:
             feet_B[stance] = w * held[stance] + (1.0 - w) * feet_B[stance]
 
         # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
-        v_W_feet = np.zeros((4, 3))  # planned foot velocities
         if moving is not None:
             swing = plan.swings[k]
             t_cmd = min(tau + cfg.swing_lead_s, swing.duration)  # ahead of the servo lag
-            press = cfg.swing_press_m * min(max((t_cmd / swing.duration - 0.7) / 0.3, 0.0), 1.0)
-            drop = np.array([0.0, 0.0, self._late_drop_m + press])
+            drop = np.array([0.0, 0.0, self._late_drop_m])
             p_plan = np.asarray(swing.position(tau), dtype=float) - drop
             p_swing = np.asarray(swing.position(t_cmd), dtype=float) - drop
-            v_W_feet[moving] = swing.velocity(t_cmd) if self._late_drop_m == 0 else 0.0
             pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
             feet_B[moving] = inverse_transform_points(*pose, p_swing)
             self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_plan))
             self._err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
-        qd = None
-        if cfg.velocity_setpoints and not self._held:
-            qd = self._joint_velocities(q, R_des, v_W_feet, plan.body.velocity_xy(self.t_plan))
         tau_ff = None
         if cfg.feedforward:
             tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), load_w,
@@ -204,18 +195,7 @@ class WalkController:
 
         # 5. Touchdowns, then advance the plan clock.
         self.time_s[self._advance(est, plan, k, tau, moving)] += CONTROL_DT_S
-        return JointCommand(q_des=q, tau_ff=tau_ff, qd_des=qd)
-
-    def _joint_velocities(self, q: np.ndarray, R_WB: np.ndarray, v_W_feet: np.ndarray,
-                          v_W_body_xy: np.ndarray) -> np.ndarray:
-        """Joint velocities (4, 3) that move the feet at their planned world velocities while
-        the body moves at its planned one (its turning neglected): a damped least-squares
-        solve per leg, so a leg near full stretch asks for no wild speeds."""
-        v_B = (v_W_feet - np.r_[np.asarray(v_W_body_xy, dtype=float)[:2], 0.0]) @ R_WB
-        J = feet_jacobians_B(q, self.params)
-        JJt = J @ J.transpose(0, 2, 1) + _DLS_DAMPING_M2 * np.eye(3)
-        qd = (J.transpose(0, 2, 1) @ np.linalg.solve(JJt, v_B[..., None]))[..., 0]
-        return np.clip(qd, -_QD_MAX_RAD_S, _QD_MAX_RAD_S)
+        return JointCommand(q_des=q, tau_ff=tau_ff)
 
     def _roll_stance_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
         """Move each stance foot's held position as its ball rolls: the centre of a ball that
@@ -330,8 +310,7 @@ class WalkController:
             down = est.contact[moving] and force > cfg.touchdown_force_n
             self._down_ticks = self._down_ticks + 1 if down else 0
             ending = tau + dt >= swing.duration
-            if (self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration
-                    and (ending or self._near_foothold(est, plan, k))):
+            if self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
                 self._touchdown(est, moving)
             elif ending:  # the swing ends without contact: keep lowering
                 if self._late_drop_m < cfg.late_touchdown_depth_m:
@@ -359,13 +338,6 @@ class WalkController:
                     self._touchdown(est, leg)
             self._finish_plan(est)
         return phase
-
-    def _near_foothold(self, est: StateEstimate, plan: StepPlan, k: int) -> bool:
-        """Whether swing k's foot is close enough to its foothold for an early contact to be
-        its touchdown."""
-        radius = self.config.early_touchdown_radius_m
-        return radius <= 0 or float(np.linalg.norm(est.p_W_feet[plan.legs[k]]
-                                                   - plan.targets_W[k])) <= radius
 
     def _touchdown(self, est: StateEstimate, leg: int) -> None:
         self._touched.add(leg)
@@ -397,7 +369,7 @@ class WalkController:
         p_WB, R_WB = self.plan.body_pose(self.t_plan)
         plan = self.planner.plan(self.stance_W, (leg,), p_WB=p_WB, R_WB=R_WB,
                                  v_body_xy=np.zeros(2), q=est.q, horizon=1, fresh=True,
-                                 in_place=self.config.replace_in_place)
+                                 in_place=True)
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0

@@ -24,7 +24,6 @@ from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingCon
 from roughdog.planning.motion.qp import reset_warm_starts
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
-from roughdog.planning.stance import body_poses_over
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain import HeightMap
@@ -62,7 +61,6 @@ class WalkPlanner:
                                                     speed_m_s=config.swing_speed_m_s,
                                                     ramp_cone_m=config.swing_ramp_cone_m)
             self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m,
-                                                  zmp=config.zmp,
                                                   stance=self.footsteps.config.stance,
                                                   shift_speed_m_s=config.shift_speed_m_s)
             self.margin_m = config.cog_margin_m
@@ -162,11 +160,10 @@ class WalkPlanner:
             p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
             yaw_rad=yaw, shift_s=self.shift_s,
             swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings),
-            lift1_m=self._lift(stance_W, legs, targets, yaw), **self._body_start(p_WB, R_WB))
+            R_W_body0=np.asarray(R_WB, dtype=float), z_body0_m=float(p_WB[2]))
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
-            problem = dataclasses.replace(problem.single_step(),
-                                          lift1_m=self._lift(stance_W, legs[:1], targets[:1], yaw))
+            problem = problem.single_step()
             cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable:
             return None
@@ -176,22 +173,6 @@ class WalkPlanner:
         return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
                         targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
                         body=CogBody(cog), duration_s=float(cog.knots[-1]))
-
-    def _lift(self, stance_W: np.ndarray, legs: tuple[int, ...], targets: np.ndarray,
-              yaw: float) -> float:
-        """How far the body's pose over the feet after the moves is raised above the nominal
-        one (0 unless `lift_body`)."""
-        if not self.config.lift_body:
-            return 0.0
-        after = stance_W.copy()
-        after[list(legs)] = targets
-        p, R = body_poses_over(after[None], yaw, self.footsteps.config.stance)
-        return float(self.footsteps.checker.trunk_lift_m(self.course, p, R)[0])
-
-    def _body_start(self, p_WB: np.ndarray, R_WB: np.ndarray) -> dict:
-        if not self.config.continuous_body:
-            return {}
-        return {"R_W_body0": np.asarray(R_WB, dtype=float), "z_body0_m": float(p_WB[2])}
 
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""

@@ -34,7 +34,7 @@ import numpy as np
 from roughdog.planning.motion.cog_data import (CogConfig, CogData, CogProblem, cog_B_home,
                                                cog_data, rotations)
 from roughdog.planning.motion.qp import PlanStatus, QpSettings, StructuredQp
-from roughdog.planning.splines import CubicSpline, c2_matrices, knot_acceleration_weights
+from roughdog.planning.splines import CubicSpline, c2_matrices
 from roughdog.robot.workspace import leg_workspaces
 
 _INF = np.inf
@@ -70,7 +70,6 @@ class _Layout:
     m: int  # rows
     nv: int  # variables: x (2K, dim-major), v (2K), w (3 P)
     tri_rows: np.ndarray  # (K-3, 3n) row of each (waypoint 2..K-2, halfplane)
-    zmp_rows: np.ndarray  # (K-3, 3n) the same halfplanes for the zero-moment point, or (0, 3n)
     ws_r: np.ndarray  # (P, faces, 3) row / column of each kept workspace-facet entry
     ws_c: np.ndarray
     ws_A: np.ndarray  # (4, 24, 3) leg polytopes in B, and their b (4, 24)
@@ -81,7 +80,7 @@ class _Layout:
 
 
 @functools.lru_cache(maxsize=16)
-def _layout(K: int, n_half: int, faces: int, zmp: bool = False) -> _Layout:
+def _layout(K: int, n_half: int, faces: int) -> _Layout:
     ws = leg_workspaces()
     ws_A, ws_b = np.stack([w.A for w in ws]), np.stack([w.b for w in ws])
     n_pts = (K - 1) * 4
@@ -89,8 +88,6 @@ def _layout(K: int, n_half: int, faces: int, zmp: bool = False) -> _Layout:
     r0 = 2 * (K - 2) + 8
     tri_rows = r0 + np.arange((K - 3) * n_half).reshape(K - 3, n_half)
     r1 = r0 + tri_rows.size
-    zmp_rows = r1 + np.arange((K - 3 if zmp else 0) * n_half).reshape(-1, n_half)
-    r1 += zmp_rows.size
     ws_r = np.broadcast_to((r1 + np.arange(n_pts * faces)).reshape(n_pts, faces, 1),
                            (n_pts, faces, 3))
     ws_c = np.broadcast_to((4 * K + np.arange(3 * n_pts)).reshape(n_pts, 1, 3), ws_r.shape)
@@ -103,7 +100,7 @@ def _layout(K: int, n_half: int, faces: int, zmp: bool = False) -> _Layout:
     x_idx = np.array([np.concatenate([np.arange(d * K, (d + 1) * K),
                                       np.arange((2 + d) * K, (3 + d) * K)]) for d in range(2)])
     q_idx = np.concatenate([np.arange(1, K), np.arange(K + 1, 2 * K)])
-    return _Layout(K, r1 + n_pts * faces, nv, tri_rows, zmp_rows, ws_r, ws_c, ws_A, ws_b,
+    return _Layout(K, r1 + n_pts * faces, nv, tri_rows, ws_r, ws_c, ws_A, ws_b,
                    F.T @ F, x_idx, q_idx)
 
 
@@ -130,7 +127,7 @@ def cog_matrices(d: CogData, faces: int = 24,
     facets with the least slack at a nominal body path; the pattern depends on K, n, faces.
     `ws_W`: `workspace_faces_W(d)` when already computed."""
     K = len(d.knots)
-    L = _layout(K, d.tri_n.shape[1], faces, d.zmp_s2 is not None)
+    L = _layout(K, d.tri_n.shape[1], faces)
     A = np.zeros((L.m, L.nv))
     lo, hi = np.full(L.m, -_INF), np.full(L.m, _INF)
     H1, H2 = c2_matrices(d.knots)
@@ -147,15 +144,6 @@ def cog_matrices(d: CogData, faces: int = 24,
     A[L.tri_rows, wp[:, None]] = d.tri_n[wp, :, 0]
     A[L.tri_rows, K + wp[:, None]] = d.tri_n[wp, :, 1]
     lo[L.tri_rows] = d.tri_beta[wp] - np.einsum("kjd,kd->kj", d.tri_n[wp], d.off_xy[wp])
-    if d.zmp_s2 is not None:  # n . (x_k - zmp_s2_k * a_k) + n . off_k >= beta
-        Ax, Av = knot_acceleration_weights(d.knots)
-        c = d.zmp_s2[wp, None]
-        Zx, Zv = np.eye(K)[wp] - c * Ax[wp], -c * Av[wp]  # (K-3, K)
-        for dim in range(2):
-            n = d.tri_n[wp, :, dim][:, :, None]  # (K-3, 3n, 1)
-            A[L.zmp_rows, dim * K:(dim + 1) * K] = n * Zx[:, None, :]
-            A[L.zmp_rows, (2 + dim) * K:(3 + dim) * K] = n * Zv[:, None, :]
-        lo[L.zmp_rows] = lo[L.tri_rows]
     AW, bW = workspace_faces_W(d) if ws_W is None else ws_W
     f = _residual_base(d)
     if faces < AW.shape[1]:  # nominal body: 0 -> entry (waypoint 2) -> end, linear in index
@@ -187,8 +175,7 @@ def cog_matrices(d: CogData, faces: int = 24,
 
 
 @functools.lru_cache(maxsize=16)
-def _structure(K: int, n_half: int, faces: int, qp: QpSettings,
-               zmp: bool = False) -> StructuredQp:
+def _structure(K: int, n_half: int, faces: int, qp: QpSettings) -> StructuredQp:
     """The OSQP instance for K waypoints: its pattern from a generic (random) problem."""
     rng = np.random.default_rng(K)
     R = np.linalg.qr(rng.normal(size=(K, 3, 3)))[0]
@@ -196,7 +183,7 @@ def _structure(K: int, n_half: int, faces: int, qp: QpSettings,
                 rng.normal(size=2), rng.normal(size=2), rng.normal(size=(K, 2)),
                 rng.normal(size=K), R, rng.normal(size=(K, 4, 3)),
                 rng.normal(size=(K, n_half, 2)), rng.normal(size=(K, n_half)),
-                np.zeros((2, 2)), 0.0, 1.0, rng.uniform(0.01, 0.02, K) if zmp else None)
+                np.zeros((2, 2)), 0.0, 1.0)
     P, _, A, _, _ = cog_matrices(d, faces)
     return StructuredQp(P != 0, A != 0, qp)
 
@@ -208,7 +195,7 @@ def _solve(d: CogData, config: CogConfig):
     AW, bW = workspace_faces_W(d)
     faces = min(config.workspace_faces, AW.shape[1])
     while True:
-        qp = _structure(K, n_half, faces, config.qp, d.zmp_s2 is not None)
+        qp = _structure(K, n_half, faces, config.qp)
         res = qp.solve(*cog_matrices(d, faces, (AW, bW)))
         if res.x is None or faces == AW.shape[1]:
             return res

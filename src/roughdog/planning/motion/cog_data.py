@@ -7,7 +7,7 @@ import functools
 
 import numpy as np
 
-from roughdog.conventions import GRAVITY_M_S2, LEGS, Leg
+from roughdog.conventions import LEGS, Leg
 from roughdog.planning.motion.polygon import (clip_polygon, nearest_in_polygon, polygon_area,
                                               polygon_centroid, triangle_halfplanes)
 from roughdog.planning.motion.qp import QpSettings
@@ -25,8 +25,6 @@ class CogConfig:
     lambda_feas: float = 100.0
     entry_toward_centre: float = 0.5
     shift_speed_m_s: float = 0.0  # the shift lasts at least distance / this (0: no minimum)
-    zmp: bool = False  # keep the zero-moment point (cart-table model) in the support region
-    # too, not only the COG: a COG braking at the triangle's edge tips the robot over it
     swing_lift_m: float = 0.03  # arch assumed for a move given without its swing spline
     min_region_m2: float = 1e-6  # a smaller inset support region counts as empty
     workspace_faces: int = 12  # facets per foot point in the QP (all 24 if the solution
@@ -54,7 +52,6 @@ class CogProblem:
     # can be 10 degrees of roll away from where the last plan left the body.
     R_W_body0: np.ndarray | None = None
     z_body0_m: float | None = None
-    lift1_m: float = 0.0  # the end pose this much above the nominal one (trunk clearance)
 
     def single_step(self) -> CogProblem:
         return dataclasses.replace(self, legs=self.legs[:1], p_W_targets=self.p_W_targets[:1],
@@ -79,8 +76,6 @@ class CogData:
     roll_pitch: np.ndarray  # (2, 2) start and end (roll, pitch) rad
     yaw_rad: float
     lambda_feas: float
-    zmp_s2: np.ndarray | None = None  # (K,) COG height over the feet / g: the support rows
-    # then hold for the zero-moment point cog - zmp_s2 * acceleration as well (None: static)
 
 
 @functools.lru_cache(maxsize=1)
@@ -169,12 +164,10 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         tri_n[:, 3 * j:3 * j + 3] = nj
         tri_beta[first:last + 1, 3 * j:3 * j + 3] = bj
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
-    z_body = (1 - s) * z0 + s * (p1[2] + pb.lift1_m)
+    z_body = (1 - s) * z0 + s * p1[2]
     return CogData(knots, np.asarray(pb.p_W_cog_xy) - off[0], np.asarray(pb.v_W_cog_xy, float),
                    entry - off[2], end - off[-1], off, z_body, R, feet, tri_n, tri_beta, rp,
-                   float(pb.yaw_rad), config.lambda_feas,
-                   (z_body - float(np.mean(pb.p_W_feet[:, 2]))) / GRAVITY_M_S2 if config.zmp
-                   else None)
+                   float(pb.yaw_rad), config.lambda_feas)
 
 
 __all__ = ["CogConfig", "CogData", "CogProblem", "cog_B_home", "cog_data", "rotations"]
