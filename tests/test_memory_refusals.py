@@ -15,7 +15,6 @@ import zlib
 import numpy as np
 import pytest
 
-from roughdog.terrain import HeightMap, save_npz
 
 GIB = 1 << 30
 WRAPPER = textwrap.dedent("""
@@ -132,11 +131,12 @@ def files(tmp_path_factory):
     (d / "seeds.toml").write_text(spec.format(seeds="100000000", boards=""))
     (d / "boards.toml").write_text(spec.format(
         seeds="[0]", boards="board_seeds = {first = 0, count = 100000000}"))
-    # 1000 x 1000 cells at 5 mm whose goal is too near the far edge to be reached.
-    n, res = 1000, 0.005
-    save_npz(HeightMap(np.zeros((n, n)), res, np.array([0.0, -(n - 1) * res / 2]),
-                       np.array([0.25, 0.0, 0.0]), np.array([(n - 1) * res - 0.05, 0.0])),
-             d / "wide.npz")
+    # 700 x 700 cells at 5 mm (within MAX_CELLS) whose goal is too near the far edge to be
+    # reached, refused only by the route planner; and 1000 x 1000, refused by its size.
+    for name, n, res in (("wide.npz", 700, 0.005), ("huge.npz", 1000, 0.005)):
+        np.savez(d / name, heights=np.zeros((n, n)), resolution=res,
+                 origin=np.array([0.0, -(n - 1) * res / 2]), start=np.array([0.25, 0.0, 0.0]),
+                 goal=np.array([(n - 1) * res - 0.05, 0.0]))
     return d
 
 
@@ -170,28 +170,19 @@ def test_the_worst_inputs_are_refused_in_under_1_gib(files, args, needle):
 
 
 # ----------------------------------------------------------------------------- found bugs
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="a 1000 x 1000 map (within "
-                   "MAX_CELLS) is refused by the route planner (planning/route_planner.py:56) "
-                   "only after its route features are built: about 1.4 GiB, and 4.7 GiB at 3.5 "
-                   "million cells")
 def test_a_big_map_whose_goal_cannot_be_reached_is_refused_in_under_1_gib(files):
     r, rss = run("cross", "wide.npz", "--time-limit", "0.05", cwd=files)
     refused_in_1_gib(r, rss, "route")
+    r, rss = run("cross", "huge.npz", "--time-limit", "0.05", cwd=files)
+    refused_in_1_gib(r, rss, "heights")
 
 
 @pytest.mark.parametrize("args", [
-    pytest.param(["campaign", "/dev/zero", "--out", "camp"], id="campaign-spec",
-                 marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason="load_spec "
-                                         "checks the size of regular files only, then reads "
-                                         "/dev/zero whole (experiments/campaign.py:194)")),
+    pytest.param(["campaign", "/dev/zero", "--out", "camp"], id="campaign-spec"),
     pytest.param(["cross", "flat", "--costs", "/dev/zero", "--time-limit", "0.05"],
-                 id="cross-costs", marks=pytest.mark.xfail(
-                     strict=True, raises=AssertionError, reason="load_weights reads with no "
-                     "size limit (planning/footstep_cost.py:128, read_json without max_bytes)")),
+                 id="cross-costs"),
     pytest.param(["teach", "flat", "--costs", "/dev/zero", "-o", "d.json", "--no-browser"],
-                 id="teach-costs", marks=pytest.mark.xfail(
-                     strict=True, raises=AssertionError, reason="load_weights reads with no "
-                     "size limit (planning/footstep_cost.py:128, read_json without max_bytes)")),
+                 id="teach-costs"),
 ])
 def test_an_endless_input_is_refused_in_under_1_gib(files, args):
     r, rss = run(*args, cwd=files)

@@ -355,7 +355,7 @@ def build_parser() -> argparse.ArgumentParser:
     cross.add_argument("--without", default="",
                        help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS))
     cross.add_argument("--costs", help="footstep cost weights (JSON) instead of the defaults")
-    cross.add_argument("--time-limit", type=_number(0.0, MAX_TIME_LIMIT_S, lo_open=True),
+    cross.add_argument("--time-limit", type=_number(0.01, MAX_TIME_LIMIT_S),
                        default=120.0, help="seconds of simulated time")
     cross.add_argument("--video", help="write an MP4 of the run")
     cross.add_argument("--json", help="write the TrialResult as JSON")

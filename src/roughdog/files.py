@@ -41,6 +41,12 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return d
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_text_atomic(path: str | Path, text: str) -> Path:
     """Write `text` to a temp file beside `path`, synced, then rename it over `path`: a
     failure leaves any existing file whole and no temp file behind."""
@@ -49,6 +55,7 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
         raise RoughdogError(f"{p}: directory {p.parent} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # as open() would make it, not mkstemp's 0600
         with os.fdopen(fd, "w") as f:
             f.write(text)
             f.flush()

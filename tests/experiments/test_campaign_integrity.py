@@ -104,3 +104,15 @@ def test_a_simulator_blow_up_is_an_error_never_a_result():
     assert row.n == 1 and row.errors == 1 and row.success_pct == 100.0
     assert "errors" in markdown_table([row]).splitlines()[0]
     assert "errors" not in markdown_table(summarize([ok])).splitlines()[0]
+
+
+@pytest.mark.parametrize("behaviour", ["stand", "walk"])
+def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
+    from roughdog.control.registry import get_behaviour
+
+    cls = get_behaviour(behaviour).config_cls
+    numbers = {f.name for f in dataclasses.fields(cls)
+               if type(getattr(cls(), f.name)) in (int, float)}
+    assert numbers == set(cls.RANGES)
+    for name, (lo, hi) in cls.RANGES.items():
+        assert lo <= getattr(cls(), name) <= hi, name

@@ -54,26 +54,6 @@ def json_values(max_leaves: int = 10):
 # ----------------------------------------------------------------------------- the check
 KNOWN_BUGS: dict[str, tuple[str, str, str, str]] = {
     # name: (exception type name, file under src/roughdog, function, text in the message)
-    "npz: corrupt deflate data": ("error", "terrain/io.py", "_declared_size", ""),
-    "npz: unbalanced .npy header": ("TokenError", "terrain/io.py", "_declared_size", ""),
-    "npz: zip member needs a newer unzip": ("NotImplementedError", "terrain/io.py", "load_npz",
-                                            ""),
-    "npz: zip member encrypted": ("RuntimeError", "terrain/io.py", "_declared_size", ""),
-    "npz: unknown zip compression": ("NotImplementedError", "terrain/io.py", "_declared_size",
-                                     ""),
-    "HeightMap: ragged lists": ("ValueError", "terrain/heightmap.py", "_float_array",
-                                "inhomogeneous"),
-    "campaign height_cm past 1e308": ("OverflowError", "experiments/campaign.py", "_height_cm",
-                                      "int too large"),
-    "time_limit_s past 1e308": ("OverflowError", "experiments/trial.py", "from_dict",
-                                "int too large"),
-    "behaviour option past 1e308": ("OverflowError", "control/registry.py",
-                                    "make_behaviour_config", "int too large"),
-    "a time limit under one control cycle": ("TypeError", "sim/simulator.py", "run",
-                                             "missing"),
-    # Anywhere: an error message that prints an integer of over 4300 decimal digits (a TOML
-    # hex literal) with str/repr, or tomllib reading a decimal one, raises ValueError.
-    "integer past 4300 digits": ("ValueError", "*", "*", "integer string conversion"),
 }
 
 

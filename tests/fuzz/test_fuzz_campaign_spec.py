@@ -225,9 +225,7 @@ SPEC = 'name = "t"\nseeds = [0]\n[[courses]]\nterrain = "flat"\n{course}\n' \
 
 
 def overflow(course, config, where, id):
-    return pytest.param(course, config, id=id, marks=pytest.mark.xfail(
-        strict=True, raises=OverflowError,
-        reason=f"OverflowError from math.isfinite escapes parse_spec ({where})"))
+    return pytest.param(course, config, id=id)
 
 
 @pytest.mark.parametrize("course, config", [
@@ -246,9 +244,7 @@ HEX = "0x" + "f" * 4000  # tomllib reads hex integers of any length
 
 
 def too_long(spec, where):
-    return pytest.param(spec, id=where, marks=pytest.mark.xfail(
-        strict=True, raises=ValueError, reason="ValueError (int to str past 4300 digits) "
-        f"escapes parse_spec at {where}"))
+    return pytest.param(spec, id=where)
 
 
 @pytest.mark.parametrize("text", [

@@ -362,18 +362,12 @@ def test_a_refusal_leaves_what_the_command_would_write_alone(case):
 
 # ----------------------------------------------------------------------------- found bugs
 # Minimal cases of what the properties above found (see fuzzvalues.KNOWN_BUGS, known_change).
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="a --time-limit under one 10 ms "
-                   "control cycle runs no cycle, and Rollout() is built without its logs: "
-                   "TypeError at sim/simulator.py:198 (Simulator.run)")
 def test_a_time_limit_under_one_control_cycle_is_not_a_crash():
     with workspace():
         code, _, stderr = run_cli(["cross", "flat", "--time-limit", "0.001"])
     assert code in (1, 2), stderr
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="read_results cuts a torn last "
-                   "line off trials.jsonl before it refuses the file "
-                   "(experiments/campaign.py:210-215): a refused campaign changed its folder")
 def test_a_refused_campaign_leaves_a_torn_trials_file_alone():
     with workspace() as tmp:
         make_inputs(tmp)
@@ -384,10 +378,6 @@ def test_a_refused_campaign_leaves_a_torn_trials_file_alone():
         assert (tmp / "camp" / "trials.jsonl").read_bytes() == b"garbage\n" + GOOD_LINE[:20]
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="parse_spec takes any string for "
-                   "a walk's 'costs' file; the missing file is found by the first trial, after "
-                   "run_campaign has rewritten identities.json (experiments/campaign.py:316, "
-                   "_record_identities)")
 def test_a_campaign_refused_for_a_missing_costs_file_leaves_its_folder_alone(monkeypatch):
     monkeypatch.setattr(campaign_module, "_map", REAL_MAP)
     spec = SPEC.replace(b'behaviour = "stand"\ntime_limit_s = 1.0',

@@ -217,9 +217,7 @@ def unknown_compression(path):
 
 
 def bug(damage, escapes, where):
-    name = f"{escapes.__module__}.{escapes.__name__}".removeprefix("builtins.")
-    return pytest.param(damage, id=damage.__name__, marks=pytest.mark.xfail(
-        strict=True, raises=escapes, reason=f"{name} escapes load_npz ({where})"))
+    return pytest.param(damage, id=damage.__name__)
 
 
 @pytest.mark.parametrize("damage", [
@@ -236,8 +234,6 @@ def test_damaged_zip_members_are_refused(tmp_path, damage):
         load_npz(path)
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="np.asarray's ValueError for ragged "
-                   "lists escapes HeightMap (terrain/heightmap.py:26, _float_array)")
 def test_ragged_heights_are_refused():
     fields = valid_fields()
     fields["heights"] = [[0.0, 0.0], [0.0]]

@@ -6,10 +6,9 @@ Walking gaits join this registry as they land; unknown names fail listing the kn
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Any, Callable, NamedTuple
 
-from roughdog import RoughdogError
+from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.base import Controller
 from roughdog.control.stand import StandConfig, StandController
 from roughdog.control.walk.config import WalkConfig
@@ -56,18 +55,18 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
         where = f"option {key!r} of {name!r}"
         if isinstance(default, bool):
             if not isinstance(value, bool):
-                raise RoughdogError(f"{where} must be true or false, got {value!r}")
+                raise RoughdogError(f"{where} must be true or false, got {show_value(value)}")
         elif isinstance(default, (int, float)):
             kinds = (int,) if isinstance(default, int) else (int, float)
             if isinstance(value, bool) or not isinstance(value, kinds):
-                raise RoughdogError(f"{where} must be {'an integer' if kinds == (int,) else 'a number'}"
-                                    f", got {value!r}")
-            lo, hi = ranges.get(key, (-math.inf, math.inf))
-            if not (math.isfinite(value) and lo <= value <= hi):
-                raise RoughdogError(f"{where} must be in [{lo:g}, {hi:g}], got {value!r}")
+                kind = "an integer" if kinds == (int,) else "a number"
+                raise RoughdogError(f"{where} must be {kind}, got {show_value(value)}")
+            lo, hi = ranges[key]  # every number has a range (tested)
+            if not (is_finite_number(value) and lo <= value <= hi):
+                raise RoughdogError(f"{where} must be in [{lo:g}, {hi:g}], got {show_value(value)}")
             value = type(default)(value)
         elif type(default) is not type(value):
-            raise RoughdogError(f"{where} must be {type(default).__name__}, got {value!r}")
+            raise RoughdogError(f"{where} must be {type(default).__name__}, got {show_value(value)}")
         values[key] = value
     cfg = dataclasses.replace(cfg, **values)
     if hasattr(cfg, "validate"):

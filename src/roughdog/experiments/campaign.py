@@ -23,7 +23,6 @@ from __future__ import annotations
 import dataclasses
 import fcntl
 import json
-import math
 import multiprocessing as mp
 import os
 import re
@@ -31,7 +30,7 @@ import tomllib
 from pathlib import Path
 from typing import Iterable
 
-from roughdog import RoughdogError
+from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.experiments.trial import (TrialConfig, TrialResult, course_identity, run_trial,
                                         trial_identity)
@@ -84,7 +83,7 @@ def _seed_list(raw, what: str) -> tuple[int, ...]:
         if len(raw) > MAX_SEEDS:
             raise RoughdogError(f"{what}: {len(raw)} entries, at most {MAX_SEEDS}")
         if max(raw) > MAX_SEED:
-            raise RoughdogError(f"{what}: {max(raw)} is above {MAX_SEED}")
+            raise RoughdogError(f"{what}: {show_value(max(raw))} is above {MAX_SEED}")
         repeated = sorted({s for s in raw if raw.count(s) > 1})
         if repeated:
             raise RoughdogError(f"{what}: {', '.join(map(str, repeated))} listed twice (the "
@@ -94,17 +93,16 @@ def _seed_list(raw, what: str) -> tuple[int, ...]:
         raise RoughdogError(f"{what} must be a positive integer, {{first, count}} or a list of "
                             "distinct integers >= 0")
     if count > MAX_SEEDS:
-        raise RoughdogError(f"{what}: {count} of them, at most {MAX_SEEDS}")
+        raise RoughdogError(f"{what}: {show_value(count)} of them, at most {MAX_SEEDS}")
     if first + count - 1 > MAX_SEED:
-        raise RoughdogError(f"{what}: {first + count - 1} is above {MAX_SEED}")
+        raise RoughdogError(f"{what}: {show_value(first + count - 1)} is above {MAX_SEED}")
     return tuple(range(first, first + count))
 
 
 def _height_cm(value, where: str) -> float:
-    if (isinstance(value, bool) or not isinstance(value, (int, float))
-            or not math.isfinite(value) or not 0.0 < value <= MAX_HEIGHT_CM):
+    if not (is_finite_number(value) and 0.0 < value <= MAX_HEIGHT_CM):
         raise RoughdogError(f"{where}: 'height_cm' must be a number in (0, {MAX_HEIGHT_CM:g}], "
-                            f"got {value!r}")
+                            f"got {show_value(value)}")
     return float(value)
 
 
@@ -123,18 +121,18 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
         board = table.get("board_seed", 0)
         if not (_integer(board) and 0 <= board <= MAX_SEED):
             raise RoughdogError(f"{where}: 'board_seed' must be an integer in [0, {MAX_SEED}], "
-                                f"got {board!r}")
+                                f"got {show_value(board)}")
         boards = (board,)
     terrain = _need(table, "terrain", where)
     if not isinstance(terrain, str) or not terrain:
         raise RoughdogError(f"{where}: 'terrain' must be a class name or a .npz path, "
-                            f"got {terrain!r}")
+                            f"got {show_value(terrain)}")
     if terrain.endswith(".npz") and base_dir is not None and not Path(terrain).is_absolute():
         terrain = str(base_dir / terrain)
     height = _height_cm(table.get("height_cm", 6.4), where)
     family = table.get("family", "A")
     if family not in ("A", "B"):
-        raise RoughdogError(f"{where}: 'family' must be \"A\" or \"B\", got {family!r}")
+        raise RoughdogError(f"{where}: 'family' must be \"A\" or \"B\", got {show_value(family)}")
     specs = [CourseSpec(terrain, height, board, family) for board in boards]
     for spec in specs:
         try:
@@ -148,15 +146,17 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
     """Parse and validate a campaign spec; every problem is a one-line RoughdogError."""
     try:
         raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise RoughdogError(f"{source}: not valid TOML ({str(exc).splitlines()[0]})") from None
+    except (tomllib.TOMLDecodeError, ValueError) as exc:  # ValueError: an integer past
+        # Python's digit limit
+        raise RoughdogError(f"{source}: not valid TOML ({str(exc).splitlines()[0][:200]})") \
+            from None
     unknown = set(raw) - {"name", "seeds", "courses", "configs"}
     if unknown:
         raise RoughdogError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
     name = raw.get("name", "campaign")
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
         raise RoughdogError(f"{source}: 'name' must be letters, digits, '.', '_' or '-' (at most "
-                            f"100, not starting with '.' or '-'), got {name!r}")
+                            f"100, not starting with '.' or '-'), got {show_value(name)}")
     seeds = _seed_list(_need(raw, "seeds", source), f"{source}: 'seeds'")
     tables = _need(raw, "courses", source)
     if not isinstance(tables, list) or not tables:
@@ -189,9 +189,11 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
 def load_spec(path: str | Path) -> CampaignSpec:
     path = Path(path)
     try:
-        if path.is_file() and path.stat().st_size > MAX_SPEC_BYTES:
+        with path.open("rb") as f:  # read no further than the cap: /dev/zero is endless
+            data = f.read(MAX_SPEC_BYTES + 1)
+        if len(data) > MAX_SPEC_BYTES:
             raise RoughdogError(f"{path}: larger than {MAX_SPEC_BYTES >> 10} KiB; not a spec")
-        text = path.read_bytes().decode("utf-8")
+        text = data.decode("utf-8")
     except OSError as exc:
         raise RoughdogError(f"cannot read campaign spec {path}: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
@@ -210,11 +212,9 @@ def read_results(path: Path) -> list[TrialResult]:
     if not path.is_file():
         raise RoughdogError(f"{path}: not a file")
     raw = path.read_bytes()
-    if raw and not raw.endswith(b"\n"):
-        keep = raw.rfind(b"\n") + 1
-        with open(path, "r+b") as f:
-            f.truncate(keep)
-        raw = raw[:keep]
+    torn = bool(raw) and not raw.endswith(b"\n")
+    keep = raw.rfind(b"\n") + 1
+    raw = raw[:keep]
     results = []
     for n, line in enumerate(raw.split(b"\n"), 1):
         if not line.strip():
@@ -226,6 +226,9 @@ def read_results(path: Path) -> list[TrialResult]:
             results.append(TrialResult.from_dict(doc))
         except (ValueError, KeyError, TypeError, RecursionError):
             raise RoughdogError(f"{path}: line {n} is not a trial result") from None
+    if torn:  # only once the rest has been read as results: a refused file is left as it is
+        with open(path, "r+b") as f:
+            f.truncate(keep)
     return results
 
 
@@ -246,7 +249,7 @@ def _changes(old: dict, new: dict, prefix: str = "") -> list[str]:
         if isinstance(a, dict) and isinstance(b, dict):
             out += _changes(a, b, f"{prefix}{key}.")
         elif a != b:
-            out.append(f"{prefix}{key}: {a!r} -> {b!r}")
+            out.append(f"{prefix}{key}: {show_value(a)} -> {show_value(b)}")
     return out
 
 

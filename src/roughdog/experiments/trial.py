@@ -5,13 +5,12 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
 
-from roughdog import RoughdogError
+from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.registry import get_behaviour, make_behaviour_config
 from roughdog.experiments.metrics import progress_m
 from roughdog.sim.profiles import Profile, get_profile, profile_variant
@@ -19,6 +18,7 @@ from roughdog.sim.simulator import Outcome, Rollout, Simulator
 from roughdog.sim.start import check_start
 from roughdog.terrain import HeightMap
 
+MIN_TIME_LIMIT_S = 0.01  # one control cycle
 MAX_TIME_LIMIT_S = 3600.0
 
 
@@ -40,17 +40,17 @@ class TrialConfig:
             table = dict(table)
             behaviour = table.pop("behaviour", "stand")
             if not isinstance(behaviour, str):
-                raise RoughdogError(f"'behaviour' must be a name, got {behaviour!r}")
+                raise RoughdogError(f"'behaviour' must be a name, got {show_value(behaviour)}")
             profile = table.pop("profile", "ideal")
             if isinstance(profile, dict):
                 profile = profile_variant(profile)
             elif not isinstance(profile, str):
-                raise RoughdogError(f"'profile' must be a name or a table, got {profile!r}")
+                raise RoughdogError(f"'profile' must be a name or a table, got {show_value(profile)}")
             time_limit = table.pop("time_limit_s", cls.time_limit_s)
-            if (isinstance(time_limit, bool) or not isinstance(time_limit, (int, float))
-                    or not math.isfinite(time_limit) or not 0 < time_limit <= MAX_TIME_LIMIT_S):
-                raise RoughdogError(f"'time_limit_s' must be a number in (0, "
-                                    f"{MAX_TIME_LIMIT_S:g}], got {time_limit!r}")
+            if not (is_finite_number(time_limit) and MIN_TIME_LIMIT_S <= time_limit
+                    <= MAX_TIME_LIMIT_S):
+                raise RoughdogError(f"'time_limit_s' must be a number in [{MIN_TIME_LIMIT_S:g}, "
+                                    f"{MAX_TIME_LIMIT_S:g}], got {show_value(time_limit)}")
             cfg = cls(name, behaviour, profile, float(time_limit), tuple(sorted(table.items())))
             cfg.validate()
         except RoughdogError as exc:

@@ -45,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from roughdog import RoughdogError
+from roughdog import RoughdogError, show_value
 from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec
 from roughdog.files import read_json, write_text_atomic
@@ -132,16 +132,7 @@ def _spec_json(spec: CourseSpec) -> dict[str, Any]:
 
 
 # ----------------------------------------------------------------------------- reading
-def _show(value: Any) -> str:
-    """A bad value as a message shows it: short and on one line, whatever it is."""
-    if isinstance(value, (dict, list)):
-        kind, items = ("object", "keys") if isinstance(value, dict) else ("list", "items")
-        return f"an empty {kind}" if not value else f"a {kind} of {len(value)} {items}"
-    if isinstance(value, int) and value.bit_length() > 64:  # repr may refuse past 4300 digits
-        return f"a {value.bit_length()}-bit integer"
-    text = repr(value) if isinstance(value, (str, int, float)) or value is None else \
-        type(value).__name__
-    return text if len(text) <= 40 else text[:37] + "..."
+_show = show_value
 
 
 class _Reader:

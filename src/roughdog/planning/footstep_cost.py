@@ -125,7 +125,7 @@ def save_weights(weights: CostWeights, path: str | pathlib.Path) -> None:
 def load_weights(path: str | pathlib.Path) -> CostWeights:
     """Read weights written by `save_weights` (all 25 names); refuses anything malformed."""
     p = pathlib.Path(path)
-    doc = read_json(p)
+    doc = read_json(p, max_bytes=1 << 20)  # a weights file is a few hundred bytes
     if not isinstance(doc, dict) or not isinstance(doc.get("weights"), dict):
         raise RoughdogError(f"{p}: expected an object with a 'weights' object of name: number")
     try:

@@ -164,7 +164,7 @@ class Simulator:
         outcome, reason, error = Outcome.TIMEOUT, "", ""
         t_start = self.physics.time_s
         wall0 = time.perf_counter()
-        n_cycles = int(round(time_limit_s / CONTROL_DT_S))
+        n_cycles = max(1, int(round(time_limit_s / CONTROL_DT_S)))
         for _ in range(n_cycles):
             command = controller(est)
             est = self.cycle(command)

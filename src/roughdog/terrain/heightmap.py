@@ -16,14 +16,18 @@ from roughdog import RoughdogError
 
 RESOLUTION_MIN_M = 0.0005
 RESOLUTION_MAX_M = 0.2
-MAX_CELLS = 4_000_000  # 10 m x 10 m at the paper's 5 mm: bigger is a mistake, not a course
+MAX_CELLS = 500_000  # 5 m x 2.5 m at the paper's 5 mm; a course's planning takes about
+# 1.3 kB a cell, so this keeps any map, accepted or refused, under 1 GiB
 MAX_ABS_HEIGHT_M = 10.0
 MAX_ABS_YAW_RAD = 2.0 * np.pi
 
 
 def _float_array(value: object, key: str) -> np.ndarray:
     """`value` as a float64 array; refuses non-numeric input naming `key`."""
-    arr = np.asarray(value)
+    try:
+        arr = np.asarray(value)
+    except (ValueError, TypeError) as exc:  # ragged nested lists, say
+        raise RoughdogError(f"{key}: not an array ({str(exc)[:80]})") from None
     if arr.dtype.kind not in "biuf":
         raise RoughdogError(f"{key}: expected a real numeric array, got dtype {arr.dtype}")
     return arr.astype(np.float64)

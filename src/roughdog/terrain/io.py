@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import os
 import tempfile
+import tokenize
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +21,10 @@ from roughdog import RoughdogError
 from roughdog.terrain.heightmap import MAX_CELLS, HeightMap
 
 REQUIRED_KEYS = ("heights", "resolution", "origin", "start", "goal")
+# What a damaged or hostile archive raises from zipfile, zlib and numpy's header parser
+# (an unsupported compression or zip version, an encrypted member, a garbled header).
+_UNREADABLE = (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile, zlib.error,
+               NotImplementedError, RuntimeError, SyntaxError, tokenize.TokenError)
 OPTIONAL_KEYS = ("terrain_id", "name")
 
 
@@ -70,7 +76,7 @@ def load_npz(path: str | os.PathLike) -> HeightMap:
         raise RoughdogError(f"{path}: no such terrain file")
     try:
         archive = np.load(path, allow_pickle=False)
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile) as exc:
+    except _UNREADABLE as exc:
         raise RoughdogError(f"{path}: not a readable .npz archive ({exc})") from None
     if not isinstance(archive, np.lib.npyio.NpzFile):
         raise RoughdogError(f"{path}: a single .npy array, not an .npz archive")
@@ -91,7 +97,7 @@ def _declared_size(archive: np.lib.npyio.NpzFile, key: str) -> int:
             read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
                     else np.lib.format.read_array_header_2_0)
             shape, _, dtype = read(f)
-    except (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile) as exc:
+    except _UNREADABLE as exc:
         raise RoughdogError(f"{key}: unreadable ({exc})") from None
     return int(np.prod(shape, dtype=object)) * max(1, dtype.itemsize // 8)
 
@@ -109,7 +115,7 @@ def _fields(archive: np.lib.npyio.NpzFile) -> dict[str, object]:
             raise RoughdogError(f"{key}: declares more than {limit} elements")
         try:
             value = archive[key]
-        except (ValueError, OSError, zipfile.BadZipFile) as exc:
+        except _UNREADABLE as exc:
             raise RoughdogError(f"{key}: unreadable ({exc})") from None
         fields[key] = _string(value, key) if key in OPTIONAL_KEYS else value
     return fields

@@ -137,6 +137,10 @@ class WalkConfig:
         for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
             if not getattr(self, name) > 0.0:
                 raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
+        if self.costs:
+            from roughdog.planning.footstep_cost import load_weights
+
+            load_weights(self.costs)  # refused now, not in the first trial
         if self.trunk_clearance_radius_m < 0.0:
             raise RoughdogError(f"trunk_clearance_radius_m must be at least 0, "
                                 f"got {self.trunk_clearance_radius_m}")
