@@ -13,7 +13,7 @@ def show_value(value) -> str:
     """A bad value as an error message shows it: short and on one line, whatever it is (repr
     refuses integers past 4300 digits, and a 10^6-item list is no message)."""
     if isinstance(value, (dict, list, tuple)):
-        kind, items = ("table", "keys") if isinstance(value, dict) else ("list", "items")
+        kind, items = ("object", "keys") if isinstance(value, dict) else ("list", "items")
         return f"an empty {kind}" if not value else f"a {kind} of {len(value)} {items}"
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
         return f"a {value.bit_length()}-bit integer"
