@@ -1,4 +1,4 @@
-"""Footstep cost C(s) = w . phi(s) over 25 named features (paper sec. 6, ALGORITHMS.md sec. 10).
+"""Footstep cost C(s) = w . phi(s) over 25 named features (paper sec. 6).
 
 phi for a candidate foothold of a moving leg:
   * the 20 local terrain features at the foothold (`terrain.features`), with the slopes turned

@@ -1,4 +1,4 @@
-"""Walking footstep planner (paper sec. 3.3.1, ALGORITHMS.md sec. 5).
+"""Walking footstep planner (paper sec. 3.3.1).
 
 One step for leg L from stance p_W_feet (4, 3):
   centre = mean of the four feet; target = `route.point_ahead(centre, d_body)`; nominal foot =

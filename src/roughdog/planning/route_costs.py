@@ -1,4 +1,4 @@
-"""The body cost map of the route planner (paper sec. 3.1 and eq. 38, ALGORITHMS.md sec. 10).
+"""The body cost map of the route planner (paper sec. 3.1 and eq. 38).
 
 A route cell is a body-centre position (x, y) on the height map's own grid, the body yawed
 along the course direction. Its feature vector mu is the mean, over the four legs, of the

@@ -1,4 +1,4 @@
-"""Cubic-spline algebra, linear in the waypoints (paper sec. 5.1, ALGORITHMS.md sec. 6).
+"""Cubic-spline algebra, linear in the waypoints (paper sec. 5.1).
 
 A spline has knot times t_0..t_{K-1} (h_i = t_{i+1} - t_i), positions x (K, n) and velocities
 v (K, n). Segment i is the cubic Hermite interpolant of (x_i, v_i) -> (x_{i+1}, v_{i+1}):

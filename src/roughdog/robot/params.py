@@ -1,7 +1,8 @@
 """LittleDog physical parameters: the single source of every number in the model.
 
-Values from `shared/robot/LITTLEDOG.md` (URDF masses, inertias and frames; BDI example PD gains;
-the paper's torque limits). Leg geometry is given for FL and mirrored: `side_sign` flips y,
+Values from the LittleDog's public URDF (masses, inertias and frames), Boston Dynamics'
+example PD gains and the paper's torque limits; docs/robot-model.md says where the model
+departs from them. Leg geometry is given for FL and mirrored: `side_sign` flips y,
 `fore_sign` flips the knee->foot x offset and the sagittal joint limits of the hind legs.
 """
 

@@ -1,4 +1,4 @@
-"""Body (COG) trajectory for the next two foot moves (paper eqs. 30-36, ALGORITHMS.md sec. 6).
+"""Body (COG) trajectory for the next two foot moves (paper eqs. 30-36).
 
 Nine waypoints, knot times: 0, shift/2, shift (waypoints 0..2 move the COG into the support
 region), then three per swing at 1/3, 2/3, 3/3 of it (3..5, 6..8). The QP is over the xy of

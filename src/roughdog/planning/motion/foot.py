@@ -1,4 +1,4 @@
-"""Foot swing trajectory by cubic spline optimisation (paper eqs. 17-29, ALGORITHMS.md sec. 6).
+"""Foot swing trajectory by cubic spline optimisation (paper eqs. 17-29).
 
 Initial plan: a trapezoid from start to target. Each ramp rises (falls) to the top height with
 three waypoints (end, middle, corner); the corners sit `ramp_offset_m` toward each other
