@@ -81,6 +81,8 @@ class Simulator:
     def reset(self) -> StateEstimate:
         """Place the robot standing in the home pose at the course start."""
         self.rng = np.random.default_rng(self.seed)
+        # The faults draw from generators of their own, so they leave self.rng's stream as is.
+        self._random_pushes = self.profile.random_pushes(np.random.default_rng([self.seed, 1]))
         self._draw_friction()
         x, y, yaw = (float(v) for v in self.course.start)
         R_WB = Rz(yaw)
@@ -96,14 +98,20 @@ class Simulator:
         return self.estimate()
 
     def _draw_friction(self) -> None:
-        fr = self.profile.friction_range
-        if fr is None:
+        fr, slip = self.profile.friction_range, self.profile.slip_fraction
+        if fr is None and slip == 0:
             self._friction_grid = None
             return
         x0, x1, y0, y1 = self.course.extent_m
         patch = self.profile.friction_patch_m
         shape = (int(np.ceil((y1 - y0) / patch)) + 1, int(np.ceil((x1 - x0) / patch)) + 1)
-        self._friction_grid = self.rng.uniform(fr[0], fr[1], shape)
+        if fr is None:
+            self._friction_grid = np.full(shape, self.params.foot_friction)
+        else:
+            self._friction_grid = self.rng.uniform(fr[0], fr[1], shape)
+        if slip > 0:
+            slippery = self.profile.slippery_patches(shape, np.random.default_rng([self.seed, 2]))
+            self._friction_grid[slippery] = self.profile.slip_friction
 
     def _update_friction(self) -> None:
         if self._friction_grid is None:
@@ -137,6 +145,8 @@ class Simulator:
         for t0, fx, fy, dur in self.profile.push:
             if t0 <= t_s < t0 + dur:
                 f[:2] += (fx, fy)
+        if self._random_pushes is not None:
+            f[:2] += self._random_pushes.force_xy(t_s)
         return f
 
     # ----- referee -----
