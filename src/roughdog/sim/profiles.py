@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from roughdog import RoughdogError
+from roughdog import RoughdogError, is_finite_number, show_value
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,7 +74,8 @@ def get_profile(name: str | Profile) -> Profile:
     try:
         return PROFILES[name]
     except (KeyError, TypeError):
-        raise RoughdogError(f"unknown profile {name!r}; known: {', '.join(PROFILES)}") from None
+        raise RoughdogError(f"unknown profile {show_value(name)}; known: "
+                            f"{', '.join(PROFILES)}") from None
 
 
 class RandomPushes:
@@ -132,8 +133,7 @@ _TUNABLE = ("friction_range", "friction_patch_m", "noise_position_m", "noise_att
             "push_duration_s", "push_interval_s", "slip_fraction", "slip_friction")
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+_is_number = is_finite_number
 
 
 def _checked(key: str, value):
@@ -144,23 +144,23 @@ def _checked(key: str, value):
             and 0 < value[0] <= value[1] <= _FRICTION_MAX))
         if not ok:
             raise RoughdogError(f"profile: friction_range must be [] or [low, high] with "
-                                f"0 < low <= high <= {_FRICTION_MAX:g}, got {value!r}")
+                                f"0 < low <= high <= {_FRICTION_MAX:g}, got {show_value(value)}")
         return tuple(float(v) for v in value) or None
     if key == "shin_collisions":
         if not isinstance(value, bool):
-            raise RoughdogError(f"profile: shin_collisions must be true or false, got {value!r}")
+            raise RoughdogError(f"profile: shin_collisions must be true or false, got {show_value(value)}")
         return value
     if key == "latency_cycles":
         if not (isinstance(value, int) and not isinstance(value, bool)
                 and 0 <= value <= _LATENCY_MAX):
             raise RoughdogError(f"profile: latency_cycles must be an integer in "
-                                f"[0, {_LATENCY_MAX}], got {value!r}")
+                                f"[0, {_LATENCY_MAX}], got {show_value(value)}")
         return value
     low, high, low_open = _NUMBERS[key]
     if not (_is_number(value) and (value > low if low_open else value >= low) and value <= high):
         interval = f"{'(' if low_open else '['}{low:g}, {high:g}]"
         raise RoughdogError(f"profile: {key} must be a finite number in {interval}, "
-                            f"got {value!r}")
+                            f"got {show_value(value)}")
     return float(value)
 
 
@@ -174,7 +174,8 @@ def profile_variant(spec: dict) -> Profile:
     unknown = [k for k in spec if k not in _TUNABLE]
     if unknown:
         raise RoughdogError(f"profile: unknown key{'s' if len(unknown) > 1 else ''} "
-                            f"{', '.join(map(repr, unknown))}; known: base, {', '.join(_TUNABLE)}")
+                            f"{', '.join(show_value(k) for k in unknown[:5])}; known: base, "
+                            f"{', '.join(_TUNABLE)}")
     changes = {key: _checked(key, value) for key, value in spec.items()}
     profile = dataclasses.replace(base, **changes)
     if profile.push_force_n > 0 and profile.push_interval_s <= profile.push_duration_s:
