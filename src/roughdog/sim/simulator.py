@@ -16,18 +16,17 @@ import numpy as np
 
 from roughdog.control.base import Controller
 from roughdog.conventions import CONTROL_DT_S, PHYSICS_STEPS_PER_CONTROL
-from roughdog.robot.kinematics import feet_positions_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
-from roughdog.robot.transforms import R_to_quat_wxyz, Rz
+from roughdog.robot.transforms import R_to_quat_wxyz
 from roughdog.sim.estimator import estimate_state
 from roughdog.sim.physics import Physics
 from roughdog.sim.profiles import Profile, get_profile
+from roughdog.sim.start import start_pose
 from roughdog.sim.world import build_model
 from roughdog.terrain import HeightMap
 
 FALL_TILT_RAD = np.deg2rad(60.0)
-PLACEMENT_CLEARANCE_M = 0.001
 
 
 class Outcome(enum.Enum):
@@ -84,14 +83,9 @@ class Simulator:
         # The faults draw from generators of their own, so they leave self.rng's stream as is.
         self._random_pushes = self.profile.random_pushes(np.random.default_rng([self.seed, 1]))
         self._draw_friction()
-        x, y, yaw = (float(v) for v in self.course.start)
-        R_WB = Rz(yaw)
         q_home = self.params.q_home_all
-        p_W_feet_xy = (R_WB @ feet_positions_B(q_home).T).T[:, :2] + [x, y]
-        z_ground = float(np.max(self.course.height(p_W_feet_xy[:, 0], p_W_feet_xy[:, 1])))
-        z_body = z_ground - float(feet_positions_B(q_home)[:, 2].min()) \
-            + self.params.foot_radius_m + PLACEMENT_CLEARANCE_M
-        self.physics.place(np.array([x, y, z_body]), R_to_quat_wxyz(R_WB), q_home)
+        p_WB, R_WB, _ = start_pose(self.course, self.params)
+        self.physics.place(p_WB, R_to_quat_wxyz(R_WB), q_home)
         self._pending: collections.deque[JointCommand] = collections.deque()
         self._last_command = JointCommand(q_home.copy())
         self._update_friction()
