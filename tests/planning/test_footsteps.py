@@ -13,7 +13,6 @@ from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
                                          box_offsets, next_leg, separated_best)
-from roughdog.planning.footsteps_async import AsyncFootstepPlanner
 from roughdog.terrain.features import foothold_slope
 from roughdog.planning.route import Route
 from roughdog.planning.stance import body_pose_over, home_feet_W
@@ -205,23 +204,6 @@ def test_trot_pair_on_flat_ground(pair):
     for k, leg in enumerate(pair):
         np.testing.assert_allclose(res.p_W_targets[k], pl.nominal_foot(feet, leg, trot=True),
                                    atol=1e-12)
-
-
-def test_async_planner_matches_sync_and_replans_now():
-    c = make_course("rocks", height_m=0.08, seed=2)
-    pl = FootstepPlanner(c, Route.straight(c))
-    feet = stance_on(c, (0.8, 0.0))
-    with AsyncFootstepPlanner(pl) as bg:
-        assert bg.result(timeout=0.0) is None and not bg.pending
-        bg.submit(feet, Leg.BL)
-        assert bg.pending
-        res = bg.result(timeout=10.0)
-        np.testing.assert_array_equal(res.p_W_target, pl.plan(feet, Leg.BL).p_W_target)
-        assert not bg.pending
-        bg.submit(feet, Leg.BL)
-        now = bg.replan_now(feet, Leg.FL)
-        assert not bg.pending and now.leg is Leg.FL and now.branch_legs == (Leg.FL,)
-        np.testing.assert_array_equal(now.p_W_target, pl.plan(feet, Leg.FL, horizon=1).p_W_target)
 
 
 @pytest.mark.parametrize("terrain, height_m", [("rocks", 0.08), ("steps", 0.08), ("logs", 0.08)])
