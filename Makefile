@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test test-fast bench clean venv
+.PHONY: demo test test-fast bench clean venv format
 
 venv: $(STAMP)
 
@@ -21,6 +21,8 @@ demo: $(STAMP)
 	elif [ $$rc -ne 0 ]; then exit $$rc; fi
 
 test: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 bench: $(STAMP)
@@ -30,6 +32,10 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_footsteps.py
 	$(BIN)/python benchmarks/bench_walk.py
 	$(BIN)/python benchmarks/bench_route.py
+
+format: $(STAMP)
+	$(BIN)/ruff check --fix .
+	$(BIN)/ruff format .
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

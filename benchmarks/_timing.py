@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import statistics
 import time
-from typing import Callable
+from collections.abc import Callable
 
 
 def median_time_s(fn: Callable[[], object], *, repeats: int, number: int = 1) -> float:

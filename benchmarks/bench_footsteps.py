@@ -24,8 +24,9 @@ from roughdog.terrain.features import compute_feature_maps  # noqa: E402
 def main() -> None:
     course = make_course("rocks", height_m=0.108, seed=0)
     ny, nx = course.heights.shape
-    t_maps = median_time_s(lambda: compute_feature_maps(course.heights, course.resolution,
-                                                        course.origin), repeats=15)
+    t_maps = median_time_s(
+        lambda: compute_feature_maps(course.heights, course.resolution, course.origin), repeats=15
+    )
     row(f"feature maps, {nx}x{ny} rocks course (median)", 1e3 * t_maps, "ms")
     planner = FootstepPlanner(course, Route.straight(course))
     feet = home_feet_W(course.start[:2], 0.0, 0.0)
@@ -39,11 +40,13 @@ def main() -> None:
     on_board = stances[20:]
     n = len(planner.evaluate(*on_board[0]).p_W)
     for h, reps in ((1, 21), (3, 7)):
-        t = median_time_s(lambda: [planner.plan(f, leg, horizon=h) for f, leg in on_board],
-                          repeats=reps) / len(on_board)
+        t = median_time_s(
+            lambda h=h: [planner.plan(f, leg, horizon=h) for f, leg in on_board], repeats=reps
+        ) / len(on_board)
         row(f"plan, horizon {h}, branching 3, {n} candidates/box (median)", 1e3 * t, "ms")
-    t = median_time_s(lambda: [planner.plan_trot_pair(f, (Leg.FL, Leg.BR)) for f, _ in on_board],
-                      repeats=21) / len(on_board)
+    t = median_time_s(
+        lambda: [planner.plan_trot_pair(f, (Leg.FL, Leg.BR)) for f, _ in on_board], repeats=21
+    ) / len(on_board)
     row("trot pair plan, greedy one step (median)", 1e3 * t, "ms")
 
 

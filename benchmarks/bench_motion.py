@@ -43,8 +43,9 @@ def _random_case(course, rng):
     legs = PAIRS[rng.integers(2)]
     fwd = np.array([np.cos(yaw), np.sin(yaw)])
     step = rng.uniform(0.04, 0.10)
-    targets = _on_ground(course, feet[list(legs), :2] + step * fwd
-                         + rng.uniform(-0.01, 0.01, (2, 2)))
+    targets = _on_ground(
+        course, feet[list(legs), :2] + step * fwd + rng.uniform(-0.01, 0.01, (2, 2))
+    )
     cog = feet[:, :2].mean(axis=0) + rng.uniform(-0.015, 0.015, 2)
     return feet, legs, targets, cog, rng.uniform(-0.03, 0.03, 2), yaw
 
@@ -80,8 +81,9 @@ def main(n: int = 400) -> None:
             swing = plan_swing(feet[int(legs[0])], targets[0], course)
         t1 = time.perf_counter()
         spline = swing.spline if swing.status.usable else None
-        pb = CogProblem(feet, legs, targets, cog, v, yaw, swing_s=(swing.duration_s, 0.4),
-                        swings=(spline, None))
+        pb = CogProblem(
+            feet, legs, targets, cog, v, yaw, swing_s=(swing.duration_s, 0.4), swings=(spline, None)
+        )
         with _OsqpClock() as cclock:
             plan = plan_cog(pb)
         t2 = time.perf_counter()
@@ -104,8 +106,12 @@ def main(n: int = 400) -> None:
     row("COG QP plan (median)", med(cog_t), "ms", f"p95 {p95(cog_t):.3f} ms, target <= 1.5")
     row("COG QP, OSQP run time (median)", med(cog_osqp), "ms")
     row("COG QP solved", cog_ok / m, "frac", f"two-move plans {cog_two / m:.3f}")
-    row("horizon-1 replan, foot + COG (median)", med(both_t), "ms",
-        f"p95 {p95(both_t):.3f} ms, target <= 5")
+    row(
+        "horizon-1 replan, foot + COG (median)",
+        med(both_t),
+        "ms",
+        f"p95 {p95(both_t):.3f} ms, target <= 5",
+    )
 
 
 if __name__ == "__main__":

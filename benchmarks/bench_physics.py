@@ -46,8 +46,10 @@ def main() -> None:
     t_loop = median_time_s(full_loop, repeats=7)
     row("physics only, realtime factor (median)", SIM_S / t_phys, "x")
     row("100 Hz loop + hw estimate, realtime factor (median)", SIM_S / t_loop, "x")
-    rtfs = [run_trial(course, seed=s, config=TrialConfig("stand", "stand", "hw"))[0]
-            .realtime_factor for s in range(3)]
+    rtfs = [
+        run_trial(course, seed=s, config=TrialConfig("stand", "stand", "hw"))[0].realtime_factor
+        for s in range(3)
+    ]
     rtfs.sort()
     row("stand behaviour end to end, realtime factor (median)", rtfs[1], "x")
 

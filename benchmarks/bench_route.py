@@ -29,8 +29,12 @@ def main() -> None:
     goal[:, -1] = True
     solve_values(cost, goal)  # warm the neighbour index of this shape
     t = median_time_s(lambda: solve_values(cost, goal), repeats=5)
-    row(f"values of {side * side:,} states, 8-connected (median)", 1e3 * t, "ms",
-        "target <= 300 ms (paper: 5 s)")
+    row(
+        f"values of {side * side:,} states, 8-connected (median)",
+        1e3 * t,
+        "ms",
+        "target <= 300 ms (paper: 5 s)",
+    )
 
     course = make_course("rocks", height_m=0.117, seed=0)
     ny, nx = course.heights.shape
@@ -40,8 +44,12 @@ def main() -> None:
     row(f"values of the course's {ny * nx:,} states", 1e3 * planner.solve_time_s, "ms")
     starts = [np.array([x, y]) for x in np.linspace(0.3, 1.6, 14) for y in (-0.05, 0.0, 0.05)]
     times = [median_time_s(lambda p=p: planner.route_from(p), repeats=5) for p in starts]
-    row("replan: descent + smoothing from a body position (median)", 1e3 * float(np.median(times)),
-        "ms", "target <= 1 ms")
+    row(
+        "replan: descent + smoothing from a body position (median)",
+        1e3 * float(np.median(times)),
+        "ms",
+        "target <= 1 ms",
+    )
 
 
 if __name__ == "__main__":

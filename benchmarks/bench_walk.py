@@ -37,24 +37,54 @@ def main() -> None:
         if n % 50 == 25:
             p_WB, R_WB = ctrl.plan.body_pose(ctrl.t_plan)
             t0 = time.perf_counter()
-            ctrl.planner.plan(ctrl.stance_W, ctrl._next_legs(), p_WB=p_WB, R_WB=R_WB,
-                              v_body_xy=est.v_WB[:2], q=est.q, horizon=1, fresh=True)
+            ctrl.planner.plan(
+                ctrl.stance_W,
+                ctrl._next_legs(),
+                p_WB=p_WB,
+                R_WB=R_WB,
+                v_body_xy=est.v_WB[:2],
+                q=est.q,
+                horizon=1,
+                fresh=True,
+            )
             replans.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
-            ctrl.planner.plan(ctrl.stance_W, ctrl._next_legs()[:1], p_WB=p_WB, R_WB=R_WB,
-                              v_body_xy=est.v_WB[:2], q=est.q, horizon=1, fresh=True)
+            ctrl.planner.plan(
+                ctrl.stance_W,
+                ctrl._next_legs()[:1],
+                p_WB=p_WB,
+                R_WB=R_WB,
+                v_body_xy=est.v_WB[:2],
+                q=est.q,
+                horizon=1,
+                fresh=True,
+            )
             singles.append(time.perf_counter() - t0)
         est = sim.cycle(cmd)
         if sim.fall_reason() or sim.crossed_goal():
             break
-    row("controller tick, median", 1e3 * statistics.median(ticks), "ms",
-        f"(p95 {1e3 * sorted(ticks)[int(0.95 * len(ticks))]:.2f} ms, ticks that plan included)")
-    row("replan after a failure, one step (footstep h=1, swing, COG)",
-        1e3 * statistics.median(singles), "ms", "target <= 5")
-    row("replan after a failure, a two-step pair, median",
-        1e3 * statistics.median(replans), "ms", f"({len(replans)} replans)")
-    rtfs = sorted(run_trial(course, seed=s, config=TrialConfig("walk", "walk", "hw"))
-                  .result.realtime_factor for s in range(3))
+    row(
+        "controller tick, median",
+        1e3 * statistics.median(ticks),
+        "ms",
+        f"(p95 {1e3 * sorted(ticks)[int(0.95 * len(ticks))]:.2f} ms, ticks that plan included)",
+    )
+    row(
+        "replan after a failure, one step (footstep h=1, swing, COG)",
+        1e3 * statistics.median(singles),
+        "ms",
+        "target <= 5",
+    )
+    row(
+        "replan after a failure, a two-step pair, median",
+        1e3 * statistics.median(replans),
+        "ms",
+        f"({len(replans)} replans)",
+    )
+    rtfs = sorted(
+        run_trial(course, seed=s, config=TrialConfig("walk", "walk", "hw")).result.realtime_factor
+        for s in range(3)
+    )
     row("full crossing (rocks 6.4 cm, hw), realtime factor, median", rtfs[1], "x")
 
 

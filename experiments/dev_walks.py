@@ -21,8 +21,9 @@ def walk(height_cm: float, board: int):
     from roughdog.experiments.trial import TrialConfig, run_trial
 
     course = load_course(CourseSpec("rocks", height_cm, board, "A"))
-    return course, run_trial(course, seed=0, config=TrialConfig.from_dict(
-        "walk", {"behaviour": "walk", "profile": "hw"}))
+    return course, run_trial(
+        course, seed=0, config=TrialConfig.from_dict("walk", {"behaviour": "walk", "profile": "hw"})
+    )
 
 
 def over_boards(one_board: Callable[[tuple[float, int]], T]) -> list[T]:
@@ -34,8 +35,10 @@ def over_boards(one_board: Callable[[tuple[float, int]], T]) -> list[T]:
 
 def setting() -> str:
     """The runs, in words, for a report's opening."""
-    return (f"The default walk, `hw`, one run on each of family A boards 0-{BOARDS - 1} at "
-            f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm.")
+    return (
+        f"The default walk, `hw`, one run on each of family A boards 0-{BOARDS - 1} at "
+        f"{' and '.join(f'{h:g}' for h in HEIGHTS_CM)} cm."
+    )
 
 
 def write_report(name: str, lines: list[str]) -> None:

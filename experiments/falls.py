@@ -40,13 +40,19 @@ def one_board(args: tuple[float, int]) -> dict:
     onset = None if run.result.success else fall_onset_index(tilt_deg(ro.rpy), ONSET_DEG)
     end = len(ro.t_s) if onset is None else onset
     ends = range(end, n - 1, -n)  # last second first
-    seconds = [(ro.shin_contact[i - n:i],
-                bool(feet_slid_between(ro.t_s, ro.contact, ro.p_W_feet, i - n, i, SLID_M)))
-               for i in ends]
-    return {"success": run.result.success,
-            "reason": ro.fall_reason or ("timeout" if not run.result.success else ""),
-            "onset_to_end_s": None if onset is None else float(ro.t_s[-1] - ro.t_s[onset]),
-            "seconds": seconds}
+    seconds = [
+        (
+            ro.shin_contact[i - n : i],
+            bool(feet_slid_between(ro.t_s, ro.contact, ro.p_W_feet, i - n, i, SLID_M)),
+        )
+        for i in ends
+    ]
+    return {
+        "success": run.result.success,
+        "reason": ro.fall_reason or ("timeout" if not run.result.success else ""),
+        "onset_to_end_s": None if onset is None else float(ro.t_s[-1] - ro.t_s[onset]),
+        "seconds": seconds,
+    }
 
 
 def leaning(window: np.ndarray) -> bool:
@@ -64,34 +70,55 @@ def main() -> None:
     last = [r["seconds"][0] for r in falls]
     earlier = [sec for r in falls for sec in r["seconds"][1:]]
     reasons = collections.Counter(r["reason"] for r in runs if not r["success"])
-    legs = collections.Counter(LEG_NAMES[k] for w, _ in last if leaning(w)
-                               for k in np.flatnonzero(w.mean(axis=0) >= LEANING))
+    legs = collections.Counter(
+        LEG_NAMES[k]
+        for w, _ in last
+        if leaning(w)
+        for k in np.flatnonzero(w.mean(axis=0) >= LEANING)
+    )
     both = collections.Counter((leaning(w), slid) for w, slid in last)
     to_end = np.array([r["onset_to_end_s"] for r in falls])
-    rows = [("the second before a fall's onset", last), ("the falls' earlier seconds", earlier),
-            ("every second of the runs that crossed", crossed)]
+    rows = [
+        ("the second before a fall's onset", last),
+        ("the falls' earlier seconds", earlier),
+        ("every second of the runs that crossed", crossed),
+    ]
     text = [
-        "# How falls begin", "",
+        "# How falls begin",
+        "",
         f"Regenerate with `python experiments/falls.py`. {setting()} A fall's onset is where "
         f"the trunk's tilt last rose past {ONSET_DEG:g} degrees; a second is *leaning* if a "
         f"shin touched the terrain for at least {100 * LEANING:g} % of it, and a foot *slid* "
-        f"in it if a standing foot first sank more than {100 * SLID_M:g} cm below where it came down.", "",
+        f"in it if a standing foot first sank more than {100 * SLID_M:g} cm below where it came "
+        "down.",
+        "",
         f"{len(runs)} runs, {sum(r['success'] for r in runs)} crossed. Not crossed: "
-        + ", ".join(f"{reason} {k}" for reason, k in reasons.most_common()) + ".", "",
+        + ", ".join(f"{reason} {k}" for reason, k in reasons.most_common())
+        + ".",
+        "",
         f"From onset to the end of the run: median {np.median(to_end):.2f} s "
         f"(quartiles {np.percentile(to_end, 25):.2f}-{np.percentile(to_end, 75):.2f} s) "
-        f"over {len(falls)} falls with an onset.", "",
+        f"over {len(falls)} falls with an onset.",
+        "",
         "| seconds | leaning | share of time a shin touched | a foot slid |",
         "|---|---|---|---|",
-        *(f"| {name} | {share(sum(leaning(w) for w, _ in ws), len(ws))} | "
-          f"{100 * float(np.mean([w.any(axis=1).mean() for w, _ in ws])):.1f} % | "
-          f"{share(sum(s for _, s in ws), len(ws))} |"
-          if ws else f"| {name} | - | - | - |" for name, ws in rows), "",
+        *(
+            f"| {name} | {share(sum(leaning(w) for w, _ in ws), len(ws))} | "
+            f"{100 * float(np.mean([w.any(axis=1).mean() for w, _ in ws])):.1f} % | "
+            f"{share(sum(s for _, s in ws), len(ws))} |"
+            if ws
+            else f"| {name} | - | - | - |"
+            for name, ws in rows
+        ),
+        "",
         "Leaning shins in the second before an onset: "
-        + (", ".join(f"{leg} {k}" for leg, k in sorted(legs.items())) or "none") + ".", "",
+        + (", ".join(f"{leg} {k}" for leg, k in sorted(legs.items())) or "none")
+        + ".",
+        "",
         f"The second before an onset, of {len(last)} falls: leaning and a slide "
         f"{both[True, True]}, leaning alone {both[True, False]}, a slide alone "
-        f"{both[False, True]}, neither {both[False, False]}.", "",
+        f"{both[False, True]}, neither {both[False, False]}.",
+        "",
     ]
     write_report("falls", text)
 

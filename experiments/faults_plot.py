@@ -24,8 +24,10 @@ HERE = Path(__file__).resolve().parent
 SPEC = HERE / "faults.toml"
 OUT = HERE / "reports" / "faults"
 # (key in the profile table, axis label, scale from the key's unit to the axis's)
-CURVES = (("push_force_n", "push force (N), 0.1 s every 5 s on average", 1.0),
-          ("slip_fraction", "slippery patches (% of the 10 cm patches, friction 0.3)", 100.0))
+CURVES = (
+    ("push_force_n", "push force (N), 0.1 s every 5 s on average", 1.0),
+    ("slip_fraction", "slippery patches (% of the 10 cm patches, friction 0.3)", 100.0),
+)
 
 
 def fault_levels(spec: dict) -> dict[str, dict[str, float]]:
@@ -60,8 +62,10 @@ def tally(trials: list[dict], levels: dict[str, dict[str, float]]):
             cell = out[key].setdefault(t["max_height_cm"], {}).setdefault(lv[key], [0, 0])
             cell[0] += bool(t["success"])
             cell[1] += 1
-    return {key: {h: dict(sorted(c.items())) for h, c in sorted(by_h.items())}
-            for key, by_h in out.items()}
+    return {
+        key: {h: dict(sorted(c.items())) for h, c in sorted(by_h.items())}
+        for key, by_h in out.items()
+    }
 
 
 def plot(curves, path: Path) -> None:
@@ -72,9 +76,14 @@ def plot(curves, path: Path) -> None:
             pct = [100.0 * k / n for k, n in cells.values()]
             lo, hi = zip(*(wilson_pct(k, n) for k, n in cells.values()))
             shift = (i - 0.5) * 0.012 * (max(x) - min(x) or 1.0)  # keep the bars apart
-            ax.errorbar([v + shift for v in x], pct,
-                        yerr=[[p - a for p, a in zip(pct, lo)], [b - p for p, b in zip(pct, hi)]],
-                        marker="o", capsize=3, label=f"rocks {height:g} cm (B0)")
+            ax.errorbar(
+                [v + shift for v in x],
+                pct,
+                yerr=[[p - a for p, a in zip(pct, lo)], [b - p for p, b in zip(pct, hi)]],
+                marker="o",
+                capsize=3,
+                label=f"rocks {height:g} cm (B0)",
+            )
         ax.set_xlabel(label)
         ax.set_ylim(-3, 103)
         ax.grid(alpha=0.3)
@@ -88,20 +97,29 @@ def plot(curves, path: Path) -> None:
 
 
 def table(curves) -> str:
-    lines = ["# Faults survived: the walk's success under hw with faults added", "",
-             "From `experiments/faults.toml` (trials in `trials.jsonl`); regenerate with "
-             "`python experiments/faults_plot.py`.", "Success: crossings / trials, percent, "
-             "Wilson 95 % interval. One board a height (B0), 10 seeds; `hw` (the 0 of both "
-             "curves) is Table 2's hw, run for run.", "",
-             f"For scale: a push of F newtons for 0.1 s would change the "
-             f"{LITTLEDOG.total_mass_kg:.2f} kg robot's velocity by F x 0.1 / "
-             f"{LITTLEDOG.total_mass_kg:.2f} m/s if nothing held it; its weight is "
-             f"{LITTLEDOG.total_mass_kg * GRAVITY_M_S2:.1f} N.", ""]
+    lines = [
+        "# Faults survived: the walk's success under hw with faults added",
+        "",
+        "From `experiments/faults.toml` (trials in `trials.jsonl`); regenerate with "
+        "`python experiments/faults_plot.py`.",
+        "Success: crossings / trials, percent, "
+        "Wilson 95 % interval. One board a height (B0), 10 seeds; `hw` (the 0 of both "
+        "curves) is Table 2's hw, run for run.",
+        "",
+        f"For scale: a push of F newtons for 0.1 s would change the "
+        f"{LITTLEDOG.total_mass_kg:.2f} kg robot's velocity by F x 0.1 / "
+        f"{LITTLEDOG.total_mass_kg:.2f} m/s if nothing held it; its weight is "
+        f"{LITTLEDOG.total_mass_kg * GRAVITY_M_S2:.1f} N.",
+        "",
+    ]
     for key, label, scale in CURVES:
         heights = list(curves[key])
-        lines += [f"## Success against {label}", "",
-                  "| level | " + " | ".join(f"rocks {h:g} cm" for h in heights) + " |",
-                  "|---|" + "---|" * len(heights)]
+        lines += [
+            f"## Success against {label}",
+            "",
+            "| level | " + " | ".join(f"rocks {h:g} cm" for h in heights) + " |",
+            "|---|" + "---|" * len(heights),
+        ]
         levels = sorted({lv for cells in curves[key].values() for lv in cells})
         for level in levels:
             row = []
@@ -119,13 +137,16 @@ def table(curves) -> str:
 
 def main() -> None:
     spec = tomllib.loads(SPEC.read_text())
-    trials = [json.loads(line) for line in (OUT / "trials.jsonl").read_text().splitlines()
-              if line.strip()]
+    trials = [
+        json.loads(line) for line in (OUT / "trials.jsonl").read_text().splitlines() if line.strip()
+    ]
     curves = tally(trials, fault_levels(spec))
     plot(curves, OUT / "faults.png")
     (OUT / "curves.md").write_text(table(curves))
-    print(f"wrote {(OUT / 'faults.png').relative_to(HERE.parent)}, "
-          f"{(OUT / 'curves.md').relative_to(HERE.parent)}")
+    print(
+        f"wrote {(OUT / 'faults.png').relative_to(HERE.parent)}, "
+        f"{(OUT / 'curves.md').relative_to(HERE.parent)}"
+    )
 
 
 if __name__ == "__main__":

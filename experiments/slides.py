@@ -42,8 +42,13 @@ def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float]]:
         if d.min() > 0.02:  # the start stance, or a foot that came down far from any plan
             continue
         j, i = course.nearest_cell(*planned[int(np.argmin(d))])
-        rows.append((sink > SLID_M, math.degrees(math.atan(local[j, i])),
-                     math.degrees(math.atan(plane[j, i]))))
+        rows.append(
+            (
+                sink > SLID_M,
+                math.degrees(math.atan(local[j, i])),
+                math.degrees(math.atan(plane[j, i])),
+            )
+        )
     return rows
 
 
@@ -69,16 +74,22 @@ def main() -> None:
     a = np.array(rows, dtype=float)
     slid, local, plane = a[:, 0] > 0, a[:, 1], a[:, 2]
     text = [
-        "# Which footholds slide", "",
+        "# Which footholds slide",
+        "",
         f"Regenerate with `python experiments/slides.py`. {setting()} A stance slid if its "
         f"foot sank more than {100 * SLID_M:g} cm below where it came down. Steepness is taken "
-        "at the planned foothold nearest the touchdown.", "",
-        f"{len(a)} stances, {slid.sum()} slid ({100 * slid.mean():.1f} %).", "",
+        "at the planned foothold nearest the touchdown.",
+        "",
+        f"{len(a)} stances, {slid.sum()} slid ({100 * slid.mean():.1f} %).",
+        "",
         f"ROC area for telling slides apart: the planner's limit measure (steepest ground within "
         f"0.5 cm) {roc_area(local, slid):.2f}; the plane over 2.5 cm "
-        f"{roc_area(plane, slid):.2f}.", "",
-        *table("steepest ground within 0.5 cm", local, slid), "",
-        *table("plane over 2.5 cm", plane, slid), "",
+        f"{roc_area(plane, slid):.2f}.",
+        "",
+        *table("steepest ground within 0.5 cm", local, slid),
+        "",
+        *table("plane over 2.5 cm", plane, slid),
+        "",
     ]
     write_report("slides", text)
 

@@ -14,8 +14,10 @@ from roughdog.planning.footstep_cost import load_weights
 from roughdog.planning.preview import preview_crossing
 
 HERE = Path(__file__).resolve().parent
-COURSES = {"train (8.0 cm, A0)": CourseSpec("rocks", 8.0, 0, "A"),
-           "test (11.7 cm, B0)": CourseSpec("rocks", 11.7, 0, "B")}
+COURSES = {
+    "train (8.0 cm, A0)": CourseSpec("rocks", 8.0, 0, "A"),
+    "test (11.7 cm, B0)": CourseSpec("rocks", 11.7, 0, "B"),
+}
 VARIANTS = ("hal", "footstep-only", "route-only", "hand-set", "uniform")
 
 
@@ -25,8 +27,10 @@ def main() -> None:
         weights = load_weights(HERE / "costs" / f"{variant}.json")
         for name, spec in COURSES.items():
             course = load_course(spec)
-            panels[(variant, name)] = (course, preview_crossing(course, weights,
-                                                                config=WALK_FOOTSTEPS))
+            panels[(variant, name)] = (
+                course,
+                preview_crossing(course, weights, config=WALK_FOOTSTEPS),
+            )
     out = HERE / "reports" / "table6" / "routes.png"
     plot_previews(panels, out)
     print(f"wrote {out.relative_to(HERE.parent)}")

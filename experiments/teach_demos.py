@@ -30,15 +30,23 @@ from pathlib import Path
 import numpy as np
 
 from roughdog.experiments.courses import CourseSpec, load_course
-from roughdog.planning.footstep_cost import CostWeights, FOOTSTEP_FEATURES, save_weights
+from roughdog.planning.footstep_cost import FOOTSTEP_FEATURES, CostWeights, save_weights
 from roughdog.terrain.features import feature_maps
 
 HERE = Path(__file__).resolve().parent
 TRAIN = CourseSpec("rocks", 8.0, 0, "A")
 DEMOS = HERE / "demos" / "train-rocks-A0-8cm.json"
 N_CORRECTIONS = 24
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 def expert_route(course) -> list[list[float]]:
@@ -62,8 +70,11 @@ def expert_route(course) -> list[list[float]]:
 def badness(fm, xy) -> np.ndarray:
     f = fm.at(xy[..., 0], xy[..., 1])
     n = fm.names
-    return (100.0 * f[..., n.index("std_7_m")] - 30.0 * f[..., n.index("min_rel_11_m")]
-            + 20.0 * f[..., n.index("max_rel_7_m")])
+    return (
+        100.0 * f[..., n.index("std_7_m")]
+        - 30.0 * f[..., n.index("min_rel_11_m")]
+        + 20.0 * f[..., n.index("max_rel_7_m")]
+    )
 
 
 def better_spot(fm, step, res) -> list[float] | None:
@@ -82,8 +93,10 @@ def better_spot(fm, step, res) -> list[float] | None:
 
 def to_px(state, x, y, scale=2):
     m = state["map"]
-    return {"x": ((x - m["origin"][0]) / m["resolution"] + 0.5) * scale,
-            "y": (m["ny"] - 0.5 - (y - m["origin"][1]) / m["resolution"]) * scale}
+    return {
+        "x": ((x - m["origin"][0]) / m["resolution"] + 0.5) * scale,
+        "y": (m["ny"] - 0.5 - (y - m["origin"][1]) / m["resolution"]) * scale,
+    }
 
 
 def main() -> None:
@@ -95,17 +108,33 @@ def main() -> None:
     costs = HERE / "costs"
     save_weights(CostWeights(tuple(1.0 for _ in FOOTSTEP_FEATURES)), costs / "uniform.json")
     save_weights(CostWeights(), costs / "hand-set.json")
-    proc = subprocess.Popen([sys.executable, "-m", "roughdog.cli", "teach", TRAIN.terrain,
-                             "--height-cm", str(TRAIN.height_cm), "-o", str(DEMOS),
-                             "--costs", str(costs / "uniform.json"), "--no-browser"],
-                            stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "roughdog.cli",
+            "teach",
+            TRAIN.terrain,
+            "--height-cm",
+            str(TRAIN.height_cm),
+            "-o",
+            str(DEMOS),
+            "--costs",
+            str(costs / "uniform.json"),
+            "--no-browser",
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     url = re.search(r"http://\S+/", proc.stdout.readline()).group(0)
     try:
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=shutil.which("chromium"), args=ARGS)
             page = browser.new_page(viewport={"width": 1000, "height": 700})
             page.goto(url)
-            page.wait_for_function("document.getElementById('counts').textContent.includes('planned')")
+            page.wait_for_function(
+                "document.getElementById('counts').textContent.includes('planned')"
+            )
             state = lambda: page.evaluate("fetch('/api/state').then(r => r.json())")  # noqa
             canvas = page.locator("#map")
             s = state()
@@ -113,13 +142,16 @@ def main() -> None:
             for x, y in expert_route(course)[1:]:
                 canvas.click(position=to_px(s, x, y))
             page.click("#finish")
-            page.wait_for_function("document.getElementById('status').textContent.includes('saved')")
+            page.wait_for_function(
+                "document.getElementById('status').textContent.includes('saved')"
+            )
             page.screenshot(path=str(HERE / "demos" / "teach-route.png"))
             done, skip = 0, set()
             while done < N_CORRECTIONS:
                 s = state()
-                todo = [st for st in s["steps"] if 0.55 < st["xy"][0] < 1.7
-                        and st["index"] not in skip]
+                todo = [
+                    st for st in s["steps"] if 0.55 < st["xy"][0] < 1.7 and st["index"] not in skip
+                ]
                 if not todo:
                     break
                 step = todo[0]
@@ -128,29 +160,55 @@ def main() -> None:
                 if spot is None:
                     continue
                 canvas.click(position=to_px(s, *step["xy"]))
-                page.wait_for_function("document.getElementById('status').textContent.includes('better spot')")
+                page.wait_for_function(
+                    "document.getElementById('status').textContent.includes('better spot')"
+                )
                 canvas.click(position=to_px(s, *spot))
-                page.wait_for_function("/advice saved|outside/.test(document.getElementById('status').textContent)")
+                page.wait_for_function(
+                    "/advice saved|outside/.test(document.getElementById('status').textContent)"
+                )
                 if "saved" in page.text_content("#status"):
                     done += 1
                 if done and done % 10 == 0 and "saved" in page.text_content("#status"):
                     page.click("#retrain")
-                    page.wait_for_function("document.getElementById('status').textContent.includes('retrained')", timeout=300_000)
+                    page.wait_for_function(
+                        "document.getElementById('status').textContent.includes('retrained')",
+                        timeout=300_000,
+                    )
                     skip = set()  # a new plan: new step numbers
             page.click("#retrain")
-            page.wait_for_function("document.getElementById('status').textContent.includes('retrained')", timeout=300_000)
+            page.wait_for_function(
+                "document.getElementById('status').textContent.includes('retrained')",
+                timeout=300_000,
+            )
             page.screenshot(path=str(HERE / "demos" / "teach-retrained.png"))
             browser.close()
     finally:
         proc.terminate()
         proc.wait(timeout=10)
     doc = json.loads(DEMOS.read_text())
-    print(f"{len(doc['route_advice'])} route and {len(doc['footstep_advice'])} footstep advice "
-          f"in {DEMOS.relative_to(HERE.parent)}")
-    for name, only in (("hal", []), ("footstep-only", ["--only", "footstep"]),
-                       ("route-only", ["--only", "route"])):
-        subprocess.run([sys.executable, "-m", "roughdog.cli", "learn-costs", str(DEMOS), "-o",
-                        str(costs / f"{name}.json"), *only], check=True)
+    print(
+        f"{len(doc['route_advice'])} route and {len(doc['footstep_advice'])} footstep advice "
+        f"in {DEMOS.relative_to(HERE.parent)}"
+    )
+    for name, only in (
+        ("hal", []),
+        ("footstep-only", ["--only", "footstep"]),
+        ("route-only", ["--only", "route"]),
+    ):
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "roughdog.cli",
+                "learn-costs",
+                str(DEMOS),
+                "-o",
+                str(costs / f"{name}.json"),
+                *only,
+            ],
+            check=True,
+        )
 
 
 if __name__ == "__main__":

@@ -21,8 +21,10 @@ import numpy as np
 from dev_walks import HERE, write_report
 
 # Row label -> (spec, configuration in it).
-CONFIGS = {"all elements": ("table4", "cso"),
-           "without the load hand-over": ("table2", "no_load_handover")}
+CONFIGS = {
+    "all elements": ("table4", "cso"),
+    "without the load hand-over": ("table2", "no_load_handover"),
+}
 
 
 def one_run(job) -> tuple[bool, float, dict[str, float]]:
@@ -40,19 +42,25 @@ def main() -> None:
     from roughdog.experiments.campaign import load_spec
 
     table4 = load_spec(HERE / "table4.toml")
-    configs = {label: next(c for c in load_spec(HERE / f"{spec}.toml").configs
-                           if c.name == name) for label, (spec, name) in CONFIGS.items()}
+    configs = {
+        label: next(c for c in load_spec(HERE / f"{spec}.toml").configs if c.name == name)
+        for label, (spec, name) in CONFIGS.items()
+    }
     courses, seeds = table4.courses, table4.seeds
     jobs = [(course, c, s) for course in courses for c in configs for s in seeds]
     with cf.ProcessPoolExecutor(2) as pool:
         runs = dict(zip(jobs, pool.map(one_run, [(k, s, configs[c]) for k, c, s in jobs])))
-    lines = ["# Where the walk's time goes", "",
-             "The spline walk, `hw`, on Table 4's courses (family B board 0), "
-             f"{len(seeds)} seeds each. Seconds a run in each phase, and their share of the "
-             "run, averaged over the runs that crossed. Regenerate with "
-             "`python experiments/time_budget.py`.", "",
-             "| course | walk | crossed | speed cm/s | "
-             + " | ".join(PHASES) + " |", "|---|---|---|---|" + "---|" * len(PHASES)]
+    lines = [
+        "# Where the walk's time goes",
+        "",
+        "The spline walk, `hw`, on Table 4's courses (family B board 0), "
+        f"{len(seeds)} seeds each. Seconds a run in each phase, and their share of the "
+        "run, averaged over the runs that crossed. Regenerate with "
+        "`python experiments/time_budget.py`.",
+        "",
+        "| course | walk | crossed | speed cm/s | " + " | ".join(PHASES) + " |",
+        "|---|---|---|---|" + "---|" * len(PHASES),
+    ]
     for course in courses:
         for c in configs:
             row = f"| {course.height_cm:g} cm | {c} |"
@@ -64,8 +72,9 @@ def main() -> None:
             share = 100 * t.sum(axis=0) / t.sum()
             cells = [f"{m:.2f} s ({q:.0f} %)" for m, q in zip(t.mean(axis=0), share)]
             speed = np.mean([r[1] for r in done])
-            lines.append(f"{row} {len(done)} / {len(seeds)} | {speed:.2f} | "
-                         + " | ".join(cells) + " |")
+            lines.append(
+                f"{row} {len(done)} / {len(seeds)} | {speed:.2f} | " + " | ".join(cells) + " |"
+            )
     write_report("time_budget", lines + [""])
 
 

@@ -16,13 +16,29 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 def roughdog(*args, cwd=None):
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    return subprocess.run([sys.executable, "-m", "roughdog.cli", *map(str, args)],
-                          capture_output=True, text=True, cwd=cwd, env=env, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "roughdog.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=300,
+    )
 
 
 def test_help_for_every_command():
-    for args in ([], ["terrain"], ["terrain", "make"], ["terrain", "show"], ["stand"],
-                 ["campaign"], ["demo"], ["cross"], ["teach"], ["learn-costs"]):
+    for args in (
+        [],
+        ["terrain"],
+        ["terrain", "make"],
+        ["terrain", "show"],
+        ["stand"],
+        ["campaign"],
+        ["demo"],
+        ["cross"],
+        ["teach"],
+        ["learn-costs"],
+    ):
         r = roughdog(*args, "--help")
         assert r.returncode == 0 and "usage" in r.stdout
 
@@ -48,16 +64,19 @@ def test_terrain_make_writes_a_loadable_course_and_show_draws_it(tmp_path):
     assert r.returncode == 0 and (tmp_path / "b.png").exists()
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["terrain", "make", "lava", "-o", "x.npz"], "lava"),
-    (["terrain", "make", "rocks", "--height-cm", "-3", "-o", "x.npz"], "height"),
-    (["terrain", "make", "rocks", "-o", "x.txt"], ".npz"),
-    (["terrain", "show", "missing.npz", "-o", "x.png"], "missing.npz"),
-    (["stand", "--profile", "moon"], "moon"),
-    (["stand", "--height-cm", "abc"], "abc"),
-    (["campaign", "nope.toml"], "nope.toml"),
-    (["frobnicate"], "frobnicate"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["terrain", "make", "lava", "-o", "x.npz"], "lava"),
+        (["terrain", "make", "rocks", "--height-cm", "-3", "-o", "x.npz"], "height"),
+        (["terrain", "make", "rocks", "-o", "x.txt"], ".npz"),
+        (["terrain", "show", "missing.npz", "-o", "x.png"], "missing.npz"),
+        (["stand", "--profile", "moon"], "moon"),
+        (["stand", "--height-cm", "abc"], "abc"),
+        (["campaign", "nope.toml"], "nope.toml"),
+        (["frobnicate"], "frobnicate"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line_and_no_traceback(tmp_path, args, needle):
     r = roughdog(*args, cwd=tmp_path)
     assert r.returncode == 2
@@ -68,8 +87,14 @@ def test_bad_input_exits_2_with_one_line_and_no_traceback(tmp_path, args, needle
 
 def test_a_malformed_course_file_is_refused_and_an_existing_output_survives(tmp_path):
     bad = tmp_path / "bad.npz"
-    np.savez(bad, heights=np.full((10, 10), np.nan), resolution=0.005, origin=[0, 0],
-             start=[0.01, 0.01, 0], goal=[0.04, 0.01])
+    np.savez(
+        bad,
+        heights=np.full((10, 10), np.nan),
+        resolution=0.005,
+        origin=[0, 0],
+        start=[0.01, 0.01, 0],
+        goal=[0.04, 0.01],
+    )
     keep = tmp_path / "keep.png"
     keep.write_bytes(b"precious")
     r = roughdog("terrain", "show", bad, "-o", keep)
@@ -89,8 +114,10 @@ def test_stand_runs_and_writes_its_trial_result(tmp_path):
 
 def test_campaign_cli_prints_a_summary_and_writes_a_report(tmp_path):
     spec = tmp_path / "s.toml"
-    spec.write_text('name = "c"\nseeds = 2\n[[courses]]\nterrain = "flat"\n'
-                    '[configs.fast]\nbehaviour = "stand"\nhold_s = 0.2\n')
+    spec.write_text(
+        'name = "c"\nseeds = 2\n[[courses]]\nterrain = "flat"\n'
+        '[configs.fast]\nbehaviour = "stand"\nhold_s = 0.2\n'
+    )
     r = roughdog("campaign", spec, "--workers", 2, "--out", tmp_path / "o", "--quiet")
     assert r.returncode == 0, r.stderr
     assert "success %" in r.stdout and "flat-A0" in r.stdout
@@ -113,7 +140,6 @@ def test_cross_refuses_unknown_elements():
     assert r.returncode == 2 and "wings" in r.stderr and "Traceback" not in r.stderr
 
 
-
 def test_learn_costs_writes_weights_that_cross_loads(tmp_path):
     demos = tmp_path / "demos.json"
     shipped = json.loads((ROOT / "experiments/demos/train-rocks-A0-8cm.json").read_text())
@@ -128,12 +154,21 @@ def test_learn_costs_writes_weights_that_cross_loads(tmp_path):
     assert r.returncode == 1 and r.stdout.splitlines()[-1].startswith("timeout:"), r.stderr
 
 
-@pytest.mark.parametrize("args, message", [
-    (["learn-costs", "{tmp}/missing.json", "-o", "{tmp}/w.json"], "cannot read"),
-    (["learn-costs", "{root}/experiments/costs/hal.json", "-o", "{tmp}/w.json"], "format"),
-    (["teach", "rocks", "-o", "{tmp}/no/such/dir/demos.json", "--no-browser"], "does not exist"),
-    (["cross", "flat", "--costs", "{root}/experiments/demos/train-rocks-A0-8cm.json"], "weights"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["learn-costs", "{tmp}/missing.json", "-o", "{tmp}/w.json"], "cannot read"),
+        (["learn-costs", "{root}/experiments/costs/hal.json", "-o", "{tmp}/w.json"], "format"),
+        (
+            ["teach", "rocks", "-o", "{tmp}/no/such/dir/demos.json", "--no-browser"],
+            "does not exist",
+        ),
+        (
+            ["cross", "flat", "--costs", "{root}/experiments/demos/train-rocks-A0-8cm.json"],
+            "weights",
+        ),
+    ],
+)
 def test_learning_commands_refuse_bad_input(args, message, tmp_path):
     r = roughdog(*(a.format(tmp=tmp_path, root=ROOT) for a in args))
     assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr

@@ -14,13 +14,16 @@ def test_a_writable_path_passes_and_the_check_writes_nothing(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("make, kwargs, message", [
-    (lambda d: d, {}, "is a folder"),
-    (lambda d: d / "f.txt", {"directory": True}, "not a folder"),
-    (lambda d: d / "f.txt" / "x.json", {}, "is not a folder"),
-    (lambda d: d / "f.txt" / "deeper" / "x.json", {}, "is not a folder"),
-    (lambda d: d / "x.txt", {"suffixes": (".png",)}, "must end in .png"),
-])
+@pytest.mark.parametrize(
+    "make, kwargs, message",
+    [
+        (lambda d: d, {}, "is a folder"),
+        (lambda d: d / "f.txt", {"directory": True}, "not a folder"),
+        (lambda d: d / "f.txt" / "x.json", {}, "is not a folder"),
+        (lambda d: d / "f.txt" / "deeper" / "x.json", {}, "is not a folder"),
+        (lambda d: d / "x.txt", {"suffixes": (".png",)}, "must end in .png"),
+    ],
+)
 def test_unwritable_outputs_are_refused(tmp_path, make, kwargs, message):
     (tmp_path / "f.txt").write_text("keep")
     with pytest.raises(RoughdogError, match=message):

@@ -15,7 +15,6 @@ import zlib
 import numpy as np
 import pytest
 
-
 GIB = 1 << 30
 WRAPPER = textwrap.dedent("""
     import os, resource, sys, threading, time
@@ -43,11 +42,16 @@ WRAPPER = textwrap.dedent("""
 """)
 
 
-
 def run(*args, cwd):
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
-    r = subprocess.run([sys.executable, "-c", WRAPPER, *map(str, args)], capture_output=True,
-                       text=True, cwd=cwd, env=env, timeout=300)
+    r = subprocess.run(
+        [sys.executable, "-c", WRAPPER, *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=300,
+    )
     lines = [ln for ln in r.stdout.splitlines() if ln.startswith("maxrss_kib ")]
     rss = int(lines[-1].split()[1]) * 1024 if lines else None
     return r, rss
@@ -73,12 +77,17 @@ def _write_zip(path, members: dict) -> None:
     for name, (data, crc, size) in members.items():
         name = name.encode()
         fields = struct.pack("<HHHHHIII", 20, 0, 8, 0, 0x21, crc, len(data), size)
-        central += struct.pack("<IH", 0x02014B50, 20) + fields + struct.pack(
-            "<HHHHHII", len(name), 0, 0, 0, 0, 0, len(out)) + name
+        central += (
+            struct.pack("<IH", 0x02014B50, 20)
+            + fields
+            + struct.pack("<HHHHHII", len(name), 0, 0, 0, 0, 0, len(out))
+            + name
+        )
         out += struct.pack("<I", 0x04034B50) + fields + struct.pack("<HH", len(name), 0)
         out += name + data
-    end = struct.pack("<IHHHHIIH", 0x06054B50, 0, 0, len(members), len(members), len(central),
-                      len(out), 0)
+    end = struct.pack(
+        "<IHHHHIIH", 0x06054B50, 0, 0, len(members), len(members), len(central), len(out), 0
+    )
     path.write_bytes(bytes(out + central + end))
 
 
@@ -88,9 +97,12 @@ def _deflated(data: bytes):
 
 
 def _small_members(nx: int, ny: int, res: float) -> dict:
-    fields = dict(resolution=np.float64(res), origin=np.zeros(2),
-                  start=np.array([0.25, ny * res / 2, 0.0]), goal=np.array([nx * res / 2,
-                                                                              ny * res / 2]))
+    fields = dict(
+        resolution=np.float64(res),
+        origin=np.zeros(2),
+        start=np.array([0.25, ny * res / 2, 0.0]),
+        goal=np.array([nx * res / 2, ny * res / 2]),
+    )
     members = {}
     for key, value in fields.items():
         buf = io.BytesIO()
@@ -114,8 +126,10 @@ def files(tmp_path_factory):
     for _ in range(ny // 100):
         crc = zlib.crc32(block, crc)
     heights = head + body * (ny // 100) + c.flush(zlib.Z_FINISH)
-    _write_zip(d / "zeros.npz", {"heights.npy": (heights, crc, len(header) + ny * nx * 8),
-                                 **_small_members(nx, ny, 0.005)})
+    _write_zip(
+        d / "zeros.npz",
+        {"heights.npy": (heights, crc, len(header) + ny * nx * 8), **_small_members(nx, ny, 0.005)},
+    )
     # 38 KB whose heights header declares 100000 x 100000 float64 (80 GB).
     with zipfile.ZipFile(d / "liar.npz", "w") as z:
         z.writestr("heights.npy", _npy_header((100_000, 100_000)) + bytes(38_000))
@@ -125,18 +139,27 @@ def files(tmp_path_factory):
     route = "[" + ",".join(["[0.25,0.0]"] * 1_000_000) + "]"
     (d / "demos.json").write_text(
         '{"format": "roughdog-demos/1", "courses": {"c": {"terrain": "flat"}}, '
-        '"route_advice": [{"course": "c", "path_xy_m": ' + route + "}]}")
-    spec = ('name = "worst"\nseeds = {seeds}\n[[courses]]\nterrain = "flat"\n{boards}\n'
-            '[configs.quick]\nbehaviour = "stand"\n')
+        '"route_advice": [{"course": "c", "path_xy_m": ' + route + "}]}"
+    )
+    spec = (
+        'name = "worst"\nseeds = {seeds}\n[[courses]]\nterrain = "flat"\n{boards}\n'
+        '[configs.quick]\nbehaviour = "stand"\n'
+    )
     (d / "seeds.toml").write_text(spec.format(seeds="100000000", boards=""))
-    (d / "boards.toml").write_text(spec.format(
-        seeds="[0]", boards="board_seeds = {first = 0, count = 100000000}"))
+    (d / "boards.toml").write_text(
+        spec.format(seeds="[0]", boards="board_seeds = {first = 0, count = 100000000}")
+    )
     # 700 x 700 cells at 5 mm (within MAX_CELLS) whose goal is too near the far edge to be
     # reached, refused only by the route planner; and 1000 x 1000, refused by its size.
     for name, n, res in (("wide.npz", 700, 0.005), ("huge.npz", 1000, 0.005)):
-        np.savez(d / name, heights=np.zeros((n, n)), resolution=res,
-                 origin=np.array([0.0, -(n - 1) * res / 2]), start=np.array([0.25, 0.0, 0.0]),
-                 goal=np.array([(n - 1) * res - 0.05, 0.0]))
+        np.savez(
+            d / name,
+            heights=np.zeros((n, n)),
+            resolution=res,
+            origin=np.array([0.0, -(n - 1) * res / 2]),
+            start=np.array([0.25, 0.0, 0.0]),
+            goal=np.array([(n - 1) * res - 0.05, 0.0]),
+        )
     return d
 
 
@@ -153,16 +176,20 @@ def test_the_big_files_are_small_on_disk(files):
         assert float(archive["resolution"]) == 0.005
 
 
-@pytest.mark.parametrize("args, needle", [
-    pytest.param(["terrain", "show", "zeros.npz", "-o", "out.png"], "heights", id="zeros-show"),
-    pytest.param(["cross", "zeros.npz", "--time-limit", "0.05"], "heights", id="zeros-cross"),
-    pytest.param(["cross", "liar.npz", "--time-limit", "0.05"], "heights", id="liar-cross"),
-    pytest.param(["stand", "liar.npz"], "heights", id="liar-stand"),
-    pytest.param(["learn-costs", "demos.json", "-o", "out.json"], "path_xy_m",
-                 id="million-point-route"),
-    pytest.param(["campaign", "seeds.toml", "--out", "camp"], "seeds", id="seeds-1e8"),
-    pytest.param(["campaign", "boards.toml", "--out", "camp"], "board_seeds", id="boards-1e8"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        pytest.param(["terrain", "show", "zeros.npz", "-o", "out.png"], "heights", id="zeros-show"),
+        pytest.param(["cross", "zeros.npz", "--time-limit", "0.05"], "heights", id="zeros-cross"),
+        pytest.param(["cross", "liar.npz", "--time-limit", "0.05"], "heights", id="liar-cross"),
+        pytest.param(["stand", "liar.npz"], "heights", id="liar-stand"),
+        pytest.param(
+            ["learn-costs", "demos.json", "-o", "out.json"], "path_xy_m", id="million-point-route"
+        ),
+        pytest.param(["campaign", "seeds.toml", "--out", "camp"], "seeds", id="seeds-1e8"),
+        pytest.param(["campaign", "boards.toml", "--out", "camp"], "board_seeds", id="boards-1e8"),
+    ],
+)
 def test_the_worst_inputs_are_refused_in_under_1_gib(files, args, needle):
     r, rss = run(*args, cwd=files)
     refused_in_1_gib(r, rss, needle)
@@ -177,13 +204,19 @@ def test_a_big_map_whose_goal_cannot_be_reached_is_refused_in_under_1_gib(files)
     refused_in_1_gib(r, rss, "heights")
 
 
-@pytest.mark.parametrize("args", [
-    pytest.param(["campaign", "/dev/zero", "--out", "camp"], id="campaign-spec"),
-    pytest.param(["cross", "flat", "--costs", "/dev/zero", "--time-limit", "0.05"],
-                 id="cross-costs"),
-    pytest.param(["teach", "flat", "--costs", "/dev/zero", "-o", "d.json", "--no-browser"],
-                 id="teach-costs"),
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        pytest.param(["campaign", "/dev/zero", "--out", "camp"], id="campaign-spec"),
+        pytest.param(
+            ["cross", "flat", "--costs", "/dev/zero", "--time-limit", "0.05"], id="cross-costs"
+        ),
+        pytest.param(
+            ["teach", "flat", "--costs", "/dev/zero", "-o", "d.json", "--no-browser"],
+            id="teach-costs",
+        ),
+    ],
+)
 def test_an_endless_input_is_refused_in_under_1_gib(files, args):
     r, rss = run(*args, cwd=files)
     refused_in_1_gib(r, rss, "/dev/zero")

@@ -17,8 +17,11 @@ def show_value(value) -> str:
         return f"an empty {kind}" if not value else f"a {kind} of {len(value)} {items}"
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 64:
         return f"a {value.bit_length()}-bit integer"
-    text = repr(value) if isinstance(value, (str, int, float)) or value is None else \
-        type(value).__name__
+    text = (
+        repr(value)
+        if isinstance(value, (str, int, float)) or value is None
+        else type(value).__name__
+    )
     return text if len(text) <= 40 else text[:37] + "..."
 
 

@@ -28,6 +28,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _number(lo: float, hi: float, *, lo_open: bool = False):
     """An argparse type: a finite number in [lo, hi] ((lo, hi] with lo_open)."""
+
     def parse(text: str) -> float:
         try:
             value = float(text)
@@ -37,11 +38,13 @@ def _number(lo: float, hi: float, *, lo_open: bool = False):
             span = f"{'(' if lo_open else '['}{lo:g}, {hi:g}]"
             raise argparse.ArgumentTypeError(f"{text!r} is outside {span}")
         return value
+
     return parse
 
 
 def _integer(lo: int, hi: int):
     """An argparse type: an integer in [lo, hi]."""
+
     def parse(text: str) -> int:
         try:
             value = int(text)
@@ -50,6 +53,7 @@ def _integer(lo: int, hi: int):
         if not lo <= value <= hi:
             raise argparse.ArgumentTypeError(f"{value} is outside [{lo}, {hi}]")
         return value
+
     return parse
 
 
@@ -57,8 +61,7 @@ def _check_outputs(args, *names: str) -> None:
     """Refuse unwritable output paths before any work (see `files.check_output`)."""
     from roughdog.files import check_output
 
-    kinds = {"json": ((".json",), False), "video": ((".mp4",), False),
-             "plot": ((".png",), False)}
+    kinds = {"json": ((".json",), False), "video": ((".mp4",), False), "plot": ((".png",), False)}
     for name in names:
         value = getattr(args, name, None)
         if value:
@@ -76,14 +79,27 @@ def _write_atomic(path: str | Path, text: str) -> None:
 
 def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
     nargs = "?" if optional else None
-    p.add_argument("terrain", nargs=nargs, default=DEFAULT_COURSE[0] if optional else None,
-                   help="a terrain class (see `roughdog terrain list`) or a .npz course file")
-    p.add_argument("--height-cm", type=_number(0.0, MAX_HEIGHT_CM, lo_open=True),
-                   default=DEFAULT_COURSE[1], help="max obstacle height of a generated course (cm)")
-    p.add_argument("--seed", type=_integer(0, MAX_SEED), default=0,
-                   help="board seed (generated) / trial seed")
-    p.add_argument("--family", default="A", choices=("A", "B"),
-                   help="board family: A for development, B for evaluation")
+    p.add_argument(
+        "terrain",
+        nargs=nargs,
+        default=DEFAULT_COURSE[0] if optional else None,
+        help="a terrain class (see `roughdog terrain list`) or a .npz course file",
+    )
+    p.add_argument(
+        "--height-cm",
+        type=_number(0.0, MAX_HEIGHT_CM, lo_open=True),
+        default=DEFAULT_COURSE[1],
+        help="max obstacle height of a generated course (cm)",
+    )
+    p.add_argument(
+        "--seed", type=_integer(0, MAX_SEED), default=0, help="board seed (generated) / trial seed"
+    )
+    p.add_argument(
+        "--family",
+        default="A",
+        choices=("A", "B"),
+        help="board family: A for development, B for evaluation",
+    )
 
 
 def _course(args):
@@ -104,22 +120,22 @@ def cmd_terrain_list(args) -> int:
 
 
 def cmd_terrain_make(args) -> int:
-    from roughdog.terrain import save_npz
-
     from roughdog.files import check_output
+    from roughdog.terrain import save_npz
 
     check_output(args.output, what="-o", suffixes=(".npz",))
     _, course = _course(args)
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     save_npz(course, args.output)
-    print(f"wrote {args.output}: {course.name}, {course.nx}x{course.ny} cells at "
-          f"{100 * course.resolution:g} cm, max obstacle {100 * course.max_height_m:.1f} cm")
+    print(
+        f"wrote {args.output}: {course.name}, {course.nx}x{course.ny} cells at "
+        f"{100 * course.resolution:g} cm, max obstacle {100 * course.max_height_m:.1f} cm"
+    )
     return 0
 
 
 def cmd_terrain_show(args) -> int:
     from roughdog.experiments.plots import plot_course
-
     from roughdog.files import check_output
 
     check_output(args.output, what="-o", suffixes=(".png",))
@@ -139,9 +155,11 @@ def _finish_trial(args, result, rollout, course) -> int:
         state = "done" if args.cmd == "stand" else "crossed"
     else:
         state = "fell" if result.fell else "timeout"
-    print(f"{state}: {result.time_s:.1f} s, {result.speed_cm_s:.2f} cm/s, "
-          f"{result.recoveries} recoveries, realtime x{result.realtime_factor:.1f}"
-          + (f" ({rollout.fall_reason})" if rollout.fall_reason else ""))
+    print(
+        f"{state}: {result.time_s:.1f} s, {result.speed_cm_s:.2f} cm/s, "
+        f"{result.recoveries} recoveries, realtime x{result.realtime_factor:.1f}"
+        + (f" ({rollout.fall_reason})" if rollout.fall_reason else "")
+    )
     if args.json:
         _write_atomic(args.json, result.to_json() + "\n")
     if args.video:
@@ -160,8 +178,7 @@ def cmd_stand(args) -> int:
     spec, course = _course(args)
     config = TrialConfig(name="stand", behaviour="stand", profile=args.profile)
     config.validate()
-    result, rollout, _ = run_trial(course, seed=args.seed, config=config,
-                                   terrain_label=spec.label)
+    result, rollout, _ = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
     return _finish_trial(args, result, rollout, course)
 
 
@@ -174,12 +191,19 @@ def cmd_cross(args) -> int:
     options = {"motion_planner": args.motion_planner, "route": args.route}
     for name in filter(None, (w.strip() for w in (args.without or "").split(","))):
         if name not in WALK_ELEMENTS:
-            raise RoughdogError(f"--without {name!r}: known elements are {', '.join(WALK_ELEMENTS)}")
+            raise RoughdogError(
+                f"--without {name!r}: known elements are {', '.join(WALK_ELEMENTS)}"
+            )
         options[name] = False
     if args.costs:
         options["costs"] = args.costs
-    config = TrialConfig(name="walk", behaviour="walk", profile=args.profile,
-                         time_limit_s=args.time_limit, options=tuple(sorted(options.items())))
+    config = TrialConfig(
+        name="walk",
+        behaviour="walk",
+        profile=args.profile,
+        time_limit_s=args.time_limit,
+        options=tuple(sorted(options.items())),
+    )
     config.validate()
     run = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
     if args.plot:
@@ -192,11 +216,10 @@ def cmd_cross(args) -> int:
 def cmd_learn_costs(args) -> int:
     import dataclasses
 
+    from roughdog.files import check_output
     from roughdog.learning.demos import load_demonstrations
     from roughdog.learning.hal import learn_costs
     from roughdog.planning.footstep_cost import save_weights
-
-    from roughdog.files import check_output
 
     check_output(args.out, what="-o", suffixes=(".json",))
     demos = load_demonstrations(args.demos)
@@ -211,23 +234,26 @@ def cmd_learn_costs(args) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     save_weights(result.weights, out)
     n_steps, n_routes = len(demos.footstep_advice), len(demos.route_advice)
-    print(f"learned from {n_steps} footstep and {n_routes} route advice: {result.status}, "
-          f"{result.rounds} round(s) of constraint generation"
-          f"{'' if result.converged else ' (not converged)'}")
-    print(f"  constraints: {sum(result.footstep_constraints)} footstep, "
-          f"{sum(result.route_constraints)} route paths; slack > 0 on "
-          f"{int((result.footstep_slack > 1e-6).sum())}/{n_steps} footstep and "
-          f"{int((result.route_slack > 1e-6).sum())}/{n_routes} route advice")
+    print(
+        f"learned from {n_steps} footstep and {n_routes} route advice: {result.status}, "
+        f"{result.rounds} round(s) of constraint generation"
+        f"{'' if result.converged else ' (not converged)'}"
+    )
+    print(
+        f"  constraints: {sum(result.footstep_constraints)} footstep, "
+        f"{sum(result.route_constraints)} route paths; slack > 0 on "
+        f"{int((result.footstep_slack > 1e-6).sum())}/{n_steps} footstep and "
+        f"{int((result.route_slack > 1e-6).sum())}/{n_routes} route advice"
+    )
     print(f"wrote {out}")
     return 0
 
 
 def cmd_teach(args) -> int:
+    from roughdog.files import check_output
     from roughdog.planning.footstep_cost import CostWeights, load_weights
     from roughdog.teach.server import serve
     from roughdog.teach.session import TeachSession
-
-    from roughdog.files import check_output
 
     check_output(args.out, what="-o", suffixes=(".json",))
     spec, _ = _course(args)
@@ -235,8 +261,10 @@ def cmd_teach(args) -> int:
     session = TeachSession(spec, args.out, weights)
     server = serve(session, port=args.port)
     url = f"http://127.0.0.1:{server.server_address[1]}/"
-    print(f"teaching page for {spec.label} at {url} (advice saved to {args.out}; Ctrl-C stops)",
-          flush=True)
+    print(
+        f"teaching page for {spec.label} at {url} (advice saved to {args.out}; Ctrl-C stops)",
+        flush=True,
+    )
     if not args.no_browser:
         import webbrowser
 
@@ -255,12 +283,12 @@ def cmd_campaign(args) -> int:
     from roughdog.experiments.campaign import load_spec, run_campaign, trial_key
     from roughdog.experiments.courses import pool_labels
     from roughdog.experiments.report import campaign_report, summarize, text_table
-
     from roughdog.files import check_output
 
     spec = load_spec(args.spec)
-    out = check_output(args.out or Path("out") / "campaigns" / spec.name, what="--out",
-                       directory=True)
+    out = check_output(
+        args.out or Path("out") / "campaigns" / spec.name, what="--out", directory=True
+    )
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
@@ -271,9 +299,16 @@ def cmd_campaign(args) -> int:
             order.setdefault((pool[c.label], k.name), len(order))
     rows = sorted(summarize(mine, pool), key=lambda row: order[(row.terrain, row.config)])
     print(text_table(rows))
-    _write_atomic(out / "report.md", campaign_report(
-        spec.name, rows, command=f"roughdog campaign {args.spec} --out {out}", results=mine,
-        pool=pool))
+    _write_atomic(
+        out / "report.md",
+        campaign_report(
+            spec.name,
+            rows,
+            command=f"roughdog campaign {args.spec} --out {out}",
+            results=mine,
+            pool=pool,
+        ),
+    )
     print(f"wrote {out / 'report.md'}")
     return 0
 
@@ -284,9 +319,8 @@ def cmd_demo(args) -> int:
     from roughdog.experiments.plots import plot_course, plot_crossing
     from roughdog.experiments.report import markdown_table, summarize
     from roughdog.experiments.trial import TrialConfig, run_trial
-    from roughdog.sim.video import RenderUnavailable, render_rollout
-
     from roughdog.files import check_output
+    from roughdog.sim.video import RenderUnavailable, render_rollout
 
     out = check_output(args.out, what="--out", directory=True)
     spec = CourseSpec(*DEFAULT_COURSE)
@@ -295,15 +329,18 @@ def cmd_demo(args) -> int:
     print(f"wrote {out / 'course.png'}")
     results = []
     for name, behaviour in (("stand", "stand"), ("walk", "walk")):
-        run = run_trial(course, seed=0, config=TrialConfig(name, behaviour, "hw"),
-                        terrain_label=spec.label)
+        run = run_trial(
+            course, seed=0, config=TrialConfig(name, behaviour, "hw"), terrain_label=spec.label
+        )
         r = run.result
         if r.error:
             raise RoughdogError(f"the simulation blew up ({r.error}); that is not a result")
         state = "ok" if r.success else ("fell" if r.fell else "timed out")
-        print(f"{name} on {spec.label} (hw profile): {state} in {r.time_s:.1f} s, "
-              f"{r.speed_cm_s:.2f} cm/s, {r.recoveries} recoveries, "
-              f"realtime x{r.realtime_factor:.1f}")
+        print(
+            f"{name} on {spec.label} (hw profile): {state} in {r.time_s:.1f} s, "
+            f"{r.speed_cm_s:.2f} cm/s, {r.recoveries} recoveries, "
+            f"realtime x{r.realtime_factor:.1f}"
+        )
         _write_atomic(out / f"{name}.json", r.to_json() + "\n")
         results.append(r)
         if behaviour == "walk":
@@ -314,9 +351,13 @@ def cmd_demo(args) -> int:
             print(f"wrote {out / f'{name}.mp4'} ({n} frames)")
         except RenderUnavailable as exc:
             print(f"no video: {exc}", file=sys.stderr)
-    _write_atomic(out / "report.md", "# roughdog demo\n\n`stand` and the static walk on the "
-                  f"default course `{spec.label}`, `hw` profile, seed 0.\n\n"
-                  + markdown_table(summarize(results)) + "\n")
+    _write_atomic(
+        out / "report.md",
+        "# roughdog demo\n\n`stand` and the static walk on the "
+        f"default course `{spec.label}`, `hw` profile, seed 0.\n\n"
+        + markdown_table(summarize(results))
+        + "\n",
+    )
     print(f"wrote {out / 'report.md'}")
     return 0 if all(r.success for r in results) else 1
 
@@ -347,16 +388,30 @@ def build_parser() -> argparse.ArgumentParser:
     cross = sub.add_parser("cross", help="walk across a course with the static walk")
     _course_args(cross, optional=True)
     cross.add_argument("--profile", default="ideal", help="disturbance profile: ideal or hw")
-    cross.add_argument("--motion-planner", default="cso", choices=("cso", "box"),
-                       help="cubic spline optimisation (cso) or the older box steps")
-    cross.add_argument("--route", default="value", choices=("value", "straight"),
-                       help="the value-iteration route over the body cost map, or the straight "
-                            "line to the goal")
-    cross.add_argument("--without", default="",
-                       help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS))
+    cross.add_argument(
+        "--motion-planner",
+        default="cso",
+        choices=("cso", "box"),
+        help="cubic spline optimisation (cso) or the older box steps",
+    )
+    cross.add_argument(
+        "--route",
+        default="value",
+        choices=("value", "straight"),
+        help="the value-iteration route over the body cost map, or the straight line to the goal",
+    )
+    cross.add_argument(
+        "--without",
+        default="",
+        help="comma-separated elements to switch off: " + ",".join(WALK_ELEMENTS),
+    )
     cross.add_argument("--costs", help="footstep cost weights (JSON) instead of the defaults")
-    cross.add_argument("--time-limit", type=_number(0.01, MAX_TIME_LIMIT_S),
-                       default=120.0, help="seconds of simulated time")
+    cross.add_argument(
+        "--time-limit",
+        type=_number(0.01, MAX_TIME_LIMIT_S),
+        default=120.0,
+        help="seconds of simulated time",
+    )
     cross.add_argument("--video", help="write an MP4 of the run")
     cross.add_argument("--json", help="write the TrialResult as JSON")
     cross.add_argument("--plot", help="write a PNG: height map, footsteps, body path")
@@ -365,24 +420,36 @@ def build_parser() -> argparse.ArgumentParser:
     learn = sub.add_parser("learn-costs", help="learn footstep and route cost weights (HAL)")
     learn.add_argument("demos", help="DEMOS.json: route and footstep advice")
     learn.add_argument("-o", "--out", required=True, help="weights file to write (JSON)")
-    learn.add_argument("--only", choices=("footstep", "route"),
-                       help="use one kind of advice only (the Table 6 ablations)")
+    learn.add_argument(
+        "--only",
+        choices=("footstep", "route"),
+        help="use one kind of advice only (the Table 6 ablations)",
+    )
     learn.set_defaults(func=cmd_learn_costs)
 
     teach = sub.add_parser("teach", help="a local web page to demonstrate routes and footsteps")
     _course_args(teach, optional=True)
-    teach.add_argument("-o", "--out", required=True,
-                       help="DEMOS.json to write (advice is added to it if it exists)")
+    teach.add_argument(
+        "-o",
+        "--out",
+        required=True,
+        help="DEMOS.json to write (advice is added to it if it exists)",
+    )
     teach.add_argument("--costs", help="start from these weights (JSON) instead of the defaults")
-    teach.add_argument("--port", type=_integer(0, 65535), default=0,
-                       help="local port (default: a free one)")
+    teach.add_argument(
+        "--port", type=_integer(0, 65535), default=0, help="local port (default: a free one)"
+    )
     teach.add_argument("--no-browser", action="store_true", help="do not open a browser")
     teach.set_defaults(func=cmd_teach)
 
     camp = sub.add_parser("campaign", help="run a TOML campaign of trials, resumably")
     camp.add_argument("spec", help="SPEC.toml")
-    camp.add_argument("--workers", type=_integer(1, 256), default=max(1, (os.cpu_count() or 2)),
-                      help="parallel worker processes")
+    camp.add_argument(
+        "--workers",
+        type=_integer(1, 256),
+        default=max(1, (os.cpu_count() or 2)),
+        help="parallel worker processes",
+    )
     camp.add_argument("--out", help="output folder (default out/campaigns/NAME)")
     camp.add_argument("--quiet", action="store_true", help="no progress bar")
     camp.set_defaults(func=cmd_campaign)

@@ -67,8 +67,9 @@ def write_text_atomic(path: str | Path, text: str) -> Path:
     return p
 
 
-def check_output(path: str | Path, *, what: str, directory: bool = False,
-                 suffixes: tuple[str, ...] = ()) -> Path:
+def check_output(
+    path: str | Path, *, what: str, directory: bool = False, suffixes: tuple[str, ...] = ()
+) -> Path:
     """Refuse, before any work, an output that could not be written: a file path that is a
     folder (or a folder path that is a file), a wrong suffix, or a place that takes no files
     (under a regular file, /proc, a read-only folder). The nearest existing folder is probed
@@ -90,8 +91,9 @@ def check_output(path: str | Path, *, what: str, directory: bool = False,
         os.close(fd)
         os.unlink(tmp)
     except OSError as exc:
-        raise RoughdogError(f"{what} {p}: cannot write in {folder} "
-                            f"({exc.strerror or exc})") from None
+        raise RoughdogError(
+            f"{what} {p}: cannot write in {folder} ({exc.strerror or exc})"
+        ) from None
     return p
 
 

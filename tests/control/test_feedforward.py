@@ -14,8 +14,9 @@ def _moments(f, cog):
     return (f[:, None] * (FEET - cog)).sum(axis=0)
 
 
-@pytest.mark.parametrize("weights", [np.ones(4), np.array([1.0, 0.5, 1.0, 0.2]),
-                                     np.array([1.0, 1.0, 1.0, 0.0])])
+@pytest.mark.parametrize(
+    "weights", [np.ones(4), np.array([1.0, 0.5, 1.0, 0.2]), np.array([1.0, 1.0, 1.0, 0.0])]
+)
 def test_shares_balance_the_weight_at_the_cog(weights):
     cog = np.array([0.015, 0.01])
     f = vertical_force_shares(FEET, weights, cog, W_N)
@@ -26,8 +27,10 @@ def test_shares_balance_the_weight_at_the_cog(weights):
 
 def test_a_lighter_weight_takes_a_smaller_share():
     cog = np.array([0.02, 0.015])  # inside the triangle without BR
-    shares = [vertical_force_shares(FEET, np.array([1.0, 1.0, 1.0, w]), cog, W_N)[3]
-              for w in (1.0, 0.5, 0.2, 0.05)]
+    shares = [
+        vertical_force_shares(FEET, np.array([1.0, 1.0, 1.0, w]), cog, W_N)[3]
+        for w in (1.0, 0.5, 0.2, 0.05)
+    ]
     assert all(a > b for a, b in zip(shares, shares[1:]))
     mask = vertical_force_shares(FEET, np.array([True, True, True, True]), cog, W_N)
     np.testing.assert_allclose(mask, vertical_force_shares(FEET, np.ones(4), cog, W_N))

@@ -9,8 +9,10 @@ from roughdog.conventions import WALK_CYCLE
 from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain import make_course
 
-COURSES = {"flat": make_course("flat", height_m=0.05, seed=0),
-           "rocks": make_course("rocks", height_m=0.064, seed=0)}
+COURSES = {
+    "flat": make_course("flat", height_m=0.05, seed=0),
+    "rocks": make_course("rocks", height_m=0.064, seed=0),
+}
 
 
 def _run(course, profile, seed=0):

@@ -3,12 +3,19 @@
 import numpy as np
 import pytest
 
-from roughdog.control.support import (convex_polygon, incenter, min_jerk, polygon_margin_m,
-                                      project_into_polygon, triangle_margin_m)
+from roughdog.control.support import (
+    convex_polygon,
+    incenter,
+    min_jerk,
+    polygon_margin_m,
+    project_into_polygon,
+    triangle_margin_m,
+)
 
 
 def _inside(p, poly):
     from matplotlib.path import Path
+
     return Path(poly).contains_point(p)
 
 

@@ -6,6 +6,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from roughdog import RoughdogError
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
@@ -15,7 +16,6 @@ from roughdog.robot.params import LITTLEDOG
 from roughdog.robot.transforms import Rx
 from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain import make_course
-from roughdog import RoughdogError
 
 FLAT = make_course("flat", height_m=0.05, seed=0)
 ROCKS = make_course("rocks", height_m=0.04, seed=0)
@@ -48,16 +48,20 @@ def test_footholds_lie_on_the_terrain_and_the_cog_stays_supported(flat_crossing)
     ground = FLAT.height(planned[:, 0], planned[:, 1]) + LITTLEDOG.foot_radius_m
     np.testing.assert_allclose(planned[:, 2], ground, atol=1e-9)
     done = np.array(ctrl.touchdowns_W)
-    assert np.abs(done[:, 2] - (FLAT.height(done[:, 0], done[:, 1])
-                                + LITTLEDOG.foot_radius_m)).max() < 0.005
+    assert (
+        np.abs(done[:, 2] - (FLAT.height(done[:, 0], done[:, 1]) + LITTLEDOG.foot_radius_m)).max()
+        < 0.005
+    )
     # Whenever exactly three feet stand (the same three for at least 50 ms: not a foot
     # bouncing at touchdown or lift-off), the true COG is over their triangle.
     c = r.contact
     run = np.cumsum(np.r_[True, (c[1:] != c[:-1]).any(axis=1)])  # contact-set run ids
     three = (c.sum(axis=1) == 3) & (np.bincount(run)[run] >= 5)
     assert three.sum() > 500
-    margins = [polygon_margin_m(p[:2], f[m][:, :2])
-               for p, f, m in zip(r.cog_W[three], r.p_W_feet[three], c[three])]
+    margins = [
+        polygon_margin_m(p[:2], f[m][:, :2])
+        for p, f, m in zip(r.cog_W[three], r.p_W_feet[three], c[three])
+    ]
     assert min(margins) > 0.0
 
 
@@ -92,8 +96,11 @@ def _in_swing(config: WalkConfig, phase: tuple[float, float] = (0.2, 1.0)):
         t_before = ctrl.t_plan
         est = sim.cycle(ctrl(est))
         k, tau = ctrl.plan.swing_at(ctrl.t_plan)
-        if (k is not None and ctrl.t_plan > t_before
-                and phase[0] < tau / ctrl.plan.swings[k].duration < phase[1]):
+        if (
+            k is not None
+            and ctrl.t_plan > t_before
+            and phase[0] < tau / ctrl.plan.swings[k].duration < phase[1]
+        ):
             return ctrl, est
     pytest.fail("no running swing in the first 3 s")
 
@@ -126,9 +133,12 @@ def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
 def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
     pushed = lambda est: dataclasses.replace(est, p_WB=est.p_WB + np.array([0.0, 0.01, 0.0]))  # noqa
     cmds = {}
-    for name, cfg in {"all": WalkConfig(), "no_stab": WalkConfig(stabilization=False),
-                      "no_clf": WalkConfig(foot_feedback=False),
-                      "none": WalkConfig(stabilization=False, foot_feedback=False)}.items():
+    for name, cfg in {
+        "all": WalkConfig(),
+        "no_stab": WalkConfig(stabilization=False),
+        "no_clf": WalkConfig(foot_feedback=False),
+        "none": WalkConfig(stabilization=False, foot_feedback=False),
+    }.items():
         ctrl, est = _started(cfg, 0.9)
         ctrl._pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
         base = ctrl._tick(ctrl._filtered(est), check_stability=False).q_des
@@ -146,9 +156,11 @@ def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
 def test_same_seed_same_walk():
     """Whatever ran before in the process (solvers stay warm between runs) and however the
     background search is timed."""
+
     def run(course, seed, t_s=8.0):
         sim = Simulator(course, profile="hw", seed=seed)
         return sim.run(WalkController(WalkConfig(), course), time_limit_s=t_s).qpos
+
     first = run(ROCKS, 2)
     run(FLAT, 5, 6.0)
     np.testing.assert_array_equal(run(ROCKS, 2), first)
@@ -185,8 +197,11 @@ def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
 def test_a_foot_lifts_once_its_load_is_handed_over():
     cfg = WalkConfig()
     handed = np.array(_lift_off_loads(cfg))
-    abrupt = np.array(_lift_off_loads(dataclasses.replace(
-        cfg, unload_s=0.0, liftoff_max_n=0.0, load_gain_m_s_per_n=0.0)))
+    abrupt = np.array(
+        _lift_off_loads(
+            dataclasses.replace(cfg, unload_s=0.0, liftoff_max_n=0.0, load_gain_m_s_per_n=0.0)
+        )
+    )
     assert len(handed) >= 8 and len(abrupt) >= 8
     # Each foot lifts carrying less than the limit, unless the wait for it ran out.
     assert np.mean(handed <= cfg.liftoff_max_n + 0.5) > 0.8
@@ -256,8 +271,13 @@ def _swing_end_heights(config: WalkConfig, t_s: float) -> tuple[np.ndarray, Walk
     heights, last = [], None
     for _ in range(int(t_s / 0.01)):
         plan, (k, tau) = ctrl.plan, ctrl.plan.swing_at(ctrl.t_plan)
-        if (k is not None and plan.kind == "walk" and plan.legs[k] not in ctrl._touched
-                and tau + 0.01 >= plan.swings[k].duration and last != (id(plan), k)):
+        if (
+            k is not None
+            and plan.kind == "walk"
+            and plan.legs[k] not in ctrl._touched
+            and tau + 0.01 >= plan.swings[k].duration
+            and last != (id(plan), k)
+        ):
             last = (id(plan), k)
             heights.append(sim.physics.foot_positions_W()[plan.legs[k], 2] - plan.targets_W[k][2])
         est = sim.cycle(ctrl(est))
@@ -318,5 +338,3 @@ def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
     home_x = home_offsets_B()[2, 0]  # BL's place relative to the feet's centre (yaw ~ 0)
     assert abs(target[0] - (centre_x + home_x)) < 0.045  # within the search box, not a
     # stride (8 cm) ahead
-
-

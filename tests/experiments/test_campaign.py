@@ -13,8 +13,13 @@ import numpy as np
 import pytest
 
 from roughdog import RoughdogError
-from roughdog.experiments.campaign import (TRIALS_FILE, load_spec, parse_spec, read_results,
-                                           run_campaign)
+from roughdog.experiments.campaign import (
+    TRIALS_FILE,
+    load_spec,
+    parse_spec,
+    read_results,
+    run_campaign,
+)
 from roughdog.experiments.courses import pool_labels
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
@@ -35,9 +40,26 @@ hold_s = 0.2
 shift_s = 0.6
 """
 
-KEYS = ["terrain", "terrain_id", "max_height_cm", "seed", "config", "success", "fell",
-        "timeout", "time_s", "distance_m", "speed_cm_s", "recoveries", "foot_tracking_error_cm",
-        "steps", "wall_s", "realtime_factor", "error", "identity"]
+KEYS = [
+    "terrain",
+    "terrain_id",
+    "max_height_cm",
+    "seed",
+    "config",
+    "success",
+    "fell",
+    "timeout",
+    "time_s",
+    "distance_m",
+    "speed_cm_s",
+    "recoveries",
+    "foot_tracking_error_cm",
+    "steps",
+    "wall_s",
+    "realtime_factor",
+    "error",
+    "identity",
+]
 
 
 def test_trial_json_has_exactly_the_documented_keys(tmp_path):
@@ -73,10 +95,21 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
     spec_path = tmp_path / "spec.toml"
     spec_path.write_text(SPEC.replace("seeds = [0, 1]", "seeds = 6"))
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "roughdog.cli", "campaign", str(spec_path), "--out", str(out),
-           "--workers", "1", "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    cmd = [
+        sys.executable,
+        "-m",
+        "roughdog.cli",
+        "campaign",
+        str(spec_path),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--quiet",
+    ]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     path = out / TRIALS_FILE
     deadline = time.time() + 60
     while time.time() < deadline and (not path.exists() or path.read_text().count("\n") < 2):
@@ -91,112 +124,180 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
     assert (out / "report.md").exists()
 
 
-@pytest.mark.parametrize("bad, message", [
-    ("seeds = [0]\n[configs.a]\nbehaviour='stand'", "missing 'courses'"),
-    ("seeds = 'x'\n[[courses]]\nterrain='flat'\n[configs.a]", "'seeds' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='lava'\n[configs.a]", "unknown 'lava'"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='fly'", "unknown behaviour"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile='moon'", "unknown profile"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nwobble=1", "unknown option"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nhold_s='long'", "must be a number"),
-    # Types and ranges are checked when the spec is read, never coerced (issue 22's list).
-    ("seeds = 1\ncourses = 5\n[configs.a]",
-     "'courses' must be a non-empty list"),
-    ("seeds = 1\ncourses = [1]\n[configs.a]",
-     "expected a table"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs]\na = 5",
-     "configs.a must be a table"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour = []",
-     "'behaviour' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm='abc'\n[configs.a]",
-     "'height_cm' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=true\n[configs.a]",
-     "'height_cm' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=nan\n[configs.a]",
-     "'height_cm' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=1e6\n[configs.a]",
-     "'height_cm' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed='x'\n[configs.a]",
-     "'board_seed' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=1.7\n[configs.a]",
-     "'board_seed' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=-1\n[configs.a]",
-     "'board_seed' must be"),
-    ("seeds = 1\n[[courses]]\nterrain=5\n[configs.a]",
-     "'terrain' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nfamily='C'\n[configs.a]",
-     "'family' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s='x'",
-     "'time_limit_s' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=-5.0",
-     "'time_limit_s' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=nan",
-     "'time_limit_s' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=inf",
-     "'time_limit_s' must be"),
-    ("seeds = [-1]\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "'seeds' must be"),
-    ("seeds = [0, 0]\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "listed twice"),
-    ("seeds = 100000000\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "at most 10000"),
-    ("seeds = {first = 0, count = 100000000}\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "at most 10000"),
-    ("seeds = [1.5]\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "'seeds' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\n[[courses]]\nterrain='rocks'\n[configs.a]",
-     "listed twice"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=[3, 3]\n[configs.a]",
-     "listed twice"),
-    ("seeds = 10000\n[[courses]]\nterrain='flat'\nboard_seeds=20\n[configs.a]",
-     "trials, at most"),
-    ("name = '../../../x'\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "'name' must be"),
-    ("name = 5\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "'name' must be"),
-    ("nmae = 'x'\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]",
-     "unknown key"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nd_body_m=-5.0",
-     "d_body_m"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nhorizon=2.0",
-     "must be an integer"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nalpha=nan",
-     "alpha"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nrecovery=1",
-     "true or false"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\ncolour='red'\n[configs.a]", "unknown key"),
-    ("seeds = [0\n", "not valid TOML"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=1\nboard_seeds=2\n[configs.a]",
-     "not both"),
-    ("seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=0\n[configs.a]",
-     "'board_seeds' must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='hw', lag=1}",
-     "unknown key 'lag'"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='mars'}",
-     "unknown profile"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
-     "profile={base='hw', friction_range=[0.9]}", "friction_range must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
-     "profile={base='hw', latency_cycles=0.5}", "latency_cycles must be"),
-    ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
-     "profile={base='hw', shin_collisions=0}", "shin_collisions must be true or false"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        ("seeds = [0]\n[configs.a]\nbehaviour='stand'", "missing 'courses'"),
+        ("seeds = 'x'\n[[courses]]\nterrain='flat'\n[configs.a]", "'seeds' must be"),
+        ("seeds = 1\n[[courses]]\nterrain='lava'\n[configs.a]", "unknown 'lava'"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='fly'",
+            "unknown behaviour",
+        ),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile='moon'", "unknown profile"),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nwobble=1", "unknown option"),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nhold_s='long'", "must be a number"),
+        # Types and ranges are checked when the spec is read, never coerced (issue 22's list).
+        ("seeds = 1\ncourses = 5\n[configs.a]", "'courses' must be a non-empty list"),
+        ("seeds = 1\ncourses = [1]\n[configs.a]", "expected a table"),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs]\na = 5", "configs.a must be a table"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour = []",
+            "'behaviour' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm='abc'\n[configs.a]",
+            "'height_cm' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=true\n[configs.a]",
+            "'height_cm' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=nan\n[configs.a]",
+            "'height_cm' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nheight_cm=1e6\n[configs.a]",
+            "'height_cm' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed='x'\n[configs.a]",
+            "'board_seed' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=1.7\n[configs.a]",
+            "'board_seed' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=-1\n[configs.a]",
+            "'board_seed' must be",
+        ),
+        ("seeds = 1\n[[courses]]\nterrain=5\n[configs.a]", "'terrain' must be"),
+        ("seeds = 1\n[[courses]]\nterrain='rocks'\nfamily='C'\n[configs.a]", "'family' must be"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s='x'",
+            "'time_limit_s' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=-5.0",
+            "'time_limit_s' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=nan",
+            "'time_limit_s' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ntime_limit_s=inf",
+            "'time_limit_s' must be",
+        ),
+        ("seeds = [-1]\n[[courses]]\nterrain='flat'\n[configs.a]", "'seeds' must be"),
+        ("seeds = [0, 0]\n[[courses]]\nterrain='flat'\n[configs.a]", "listed twice"),
+        ("seeds = 100000000\n[[courses]]\nterrain='flat'\n[configs.a]", "at most 10000"),
+        (
+            "seeds = {first = 0, count = 100000000}\n[[courses]]\nterrain='flat'\n[configs.a]",
+            "at most 10000",
+        ),
+        ("seeds = [1.5]\n[[courses]]\nterrain='flat'\n[configs.a]", "'seeds' must be"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\n[[courses]]\nterrain='rocks'\n[configs.a]",
+            "listed twice",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=[3, 3]\n[configs.a]",
+            "listed twice",
+        ),
+        (
+            "seeds = 10000\n[[courses]]\nterrain='flat'\nboard_seeds=20\n[configs.a]",
+            "trials, at most",
+        ),
+        (
+            "name = '../../../x'\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]",
+            "'name' must be",
+        ),
+        ("name = 5\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]", "'name' must be"),
+        ("nmae = 'x'\nseeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]", "unknown key"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nd_body_m=-5.0",
+            "d_body_m",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nhorizon=2.0",
+            "must be an integer",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nalpha=nan",
+            "alpha",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nbehaviour='walk'\nrecovery=1",
+            "true or false",
+        ),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\ncolour='red'\n[configs.a]", "unknown key"),
+        ("seeds = [0\n", "not valid TOML"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seed=1\nboard_seeds=2\n[configs.a]",
+            "not both",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='rocks'\nboard_seeds=0\n[configs.a]",
+            "'board_seeds' must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='hw', lag=1}",
+            "unknown key 'lag'",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\nprofile={base='mars'}",
+            "unknown profile",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+            "profile={base='hw', friction_range=[0.9]}",
+            "friction_range must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+            "profile={base='hw', latency_cycles=0.5}",
+            "latency_cycles must be",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\n"
+            "profile={base='hw', shin_collisions=0}",
+            "shin_collisions must be true or false",
+        ),
+    ],
+)
 def test_bad_specs_are_refused_with_a_reason(bad, message):
     with pytest.raises(RoughdogError, match=message):
         parse_spec(bad)
 
 
 def test_summary_reports_success_and_speed_with_a_t_interval():
-    base = dict(terrain="x", terrain_id="rocks", max_height_cm=6.4, config="c", fell=False,
-                timeout=False, time_s=10.0, distance_m=0.7, recoveries=0,
-                foot_tracking_error_cm=None, steps=10, wall_s=1.0, realtime_factor=10.0)
-    rs = [TrialResult(seed=i, success=i < 3, speed_cm_s=s, **base)
-          for i, s in enumerate([6.0, 7.0, 8.0, 1.0])]
+    base = dict(
+        terrain="x",
+        terrain_id="rocks",
+        max_height_cm=6.4,
+        config="c",
+        fell=False,
+        timeout=False,
+        time_s=10.0,
+        distance_m=0.7,
+        recoveries=0,
+        foot_tracking_error_cm=None,
+        steps=10,
+        wall_s=1.0,
+        realtime_factor=10.0,
+    )
+    rs = [
+        TrialResult(seed=i, success=i < 3, speed_cm_s=s, **base)
+        for i, s in enumerate([6.0, 7.0, 8.0, 1.0])
+    ]
     (row,) = summarize(rs)
     assert row.n == 4 and row.success_pct == 75.0
     mean, half = row.speed_cm_s
     assert mean == pytest.approx(7.0)
-    assert half == pytest.approx(4.302653 * 1.0 / 3 ** 0.5, rel=1e-5)  # t(0.975, 2) s/sqrt(n)
+    assert half == pytest.approx(4.302653 * 1.0 / 3**0.5, rel=1e-5)  # t(0.975, 2) s/sqrt(n)
     assert "75" in text_table([row])
     assert mean_ci95([]) != mean_ci95([])  # NaN for no data
 
@@ -204,20 +305,44 @@ def test_summary_reports_success_and_speed_with_a_t_interval():
 def test_paper_tables_are_set_beside_ours():
     from roughdog.experiments.report import campaign_report
 
-    base = dict(terrain_id="rocks", fell=False, timeout=False, time_s=30.0, distance_m=1.7,
-                recoveries=1, foot_tracking_error_cm=1.5, steps=40, wall_s=5.0,
-                realtime_factor=6.0, speed_cm_s=5.0, success=True)
-    rs = [TrialResult(terrain="rocks-B0-10.5cm", max_height_cm=10.5, seed=s, config="all",
-                      **base) for s in range(2)]
+    base = dict(
+        terrain_id="rocks",
+        fell=False,
+        timeout=False,
+        time_s=30.0,
+        distance_m=1.7,
+        recoveries=1,
+        foot_tracking_error_cm=1.5,
+        steps=40,
+        wall_s=5.0,
+        realtime_factor=6.0,
+        speed_cm_s=5.0,
+        success=True,
+    )
+    rs = [
+        TrialResult(terrain="rocks-B0-10.5cm", max_height_cm=10.5, seed=s, config="all", **base)
+        for s in range(2)
+    ]
     text = campaign_report("table2", summarize(rs), command="x", results=rs)
     assert "| 10.5 | all | 100 | 95 |" in text  # ours 100 %, the paper's 95 %
-    rs4 = [dataclasses.replace(r, terrain="rocks-B0-6.4cm", max_height_cm=6.4, config="box")
-           for r in rs]
+    rs4 = [
+        dataclasses.replace(r, terrain="rocks-B0-6.4cm", max_height_cm=6.4, config="box")
+        for r in rs
+    ]
     text4 = campaign_report("table4", summarize(rs4), command="x", results=rs4)
     assert "5.99 ± 0.07" in text4 and "| 6.4 | box | 100 / 100 |" in text4
-    rs6 = [dataclasses.replace(r, terrain="rocks-B0-11.7cm", max_height_cm=11.7, config=c,
-                               success=(c == "hal"), fell=(c != "hal"))
-           for r in rs for c in ("hal", "uniform", "hand-set")]
+    rs6 = [
+        dataclasses.replace(
+            r,
+            terrain="rocks-B0-11.7cm",
+            max_height_cm=11.7,
+            config=c,
+            success=(c == "hal"),
+            fell=(c != "hal"),
+        )
+        for r in rs
+        for c in ("hal", "uniform", "hand-set")
+    ]
     text6 = campaign_report("table6", summarize(rs6), command="x", results=rs6)
     assert "| rocks-B0-11.7cm | hal | 100 | 30.00 ± 0.00 | 33.46 |" in text6
     assert "| rocks-B0-11.7cm | uniform | 0 | fell | fell |" in text6
@@ -225,8 +350,9 @@ def test_paper_tables_are_set_beside_ours():
 
 
 def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():
-    spec = parse_spec(SPEC.replace('[configs.quick]', '[configs.other]\nbehaviour = "stand"\n'
-                                   '[configs.quick]'))
+    spec = parse_spec(
+        SPEC.replace("[configs.quick]", '[configs.other]\nbehaviour = "stand"\n[configs.quick]')
+    )
     order = spec.trials()
     cells = len(spec.courses) * len(spec.configs)
     assert cells == 2
@@ -235,25 +361,48 @@ def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():
 
 
 def test_board_seeds_give_one_course_per_board():
-    spec = parse_spec("seeds = [0]\n[[courses]]\nterrain = 'rocks'\nheight_cm = 8.0\n"
-                      "board_seeds = 3\n[[courses]]\nterrain = 'rocks'\nfamily = 'B'\n"
-                      "board_seeds = [5, 9]\n[configs.a]\nbehaviour = 'stand'\n")
+    spec = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'rocks'\nheight_cm = 8.0\n"
+        "board_seeds = 3\n[[courses]]\nterrain = 'rocks'\nfamily = 'B'\n"
+        "board_seeds = [5, 9]\n[configs.a]\nbehaviour = 'stand'\n"
+    )
     assert [(c.board_seed, c.family, c.height_cm) for c in spec.courses] == [
-        (0, "A", 8.0), (1, "A", 8.0), (2, "A", 8.0), (5, "B", 6.4), (9, "B", 6.4)]
+        (0, "A", 8.0),
+        (1, "A", 8.0),
+        (2, "A", 8.0),
+        (5, "B", 6.4),
+        (9, "B", 6.4),
+    ]
     assert len({c.label for c in spec.courses}) == 5  # each board its own row of the report
 
 
 def test_boards_of_one_kind_pool_into_one_row():
-    spec = parse_spec("seeds = [0]\n[[courses]]\nterrain = 'rocks'\nboard_seeds = 3\n"
-                      "[[courses]]\nterrain = 'rocks'\nboard_seed = 7\nheight_cm = 8.0\n"
-                      "[configs.a]\nbehaviour = 'stand'\n")
+    spec = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'rocks'\nboard_seeds = 3\n"
+        "[[courses]]\nterrain = 'rocks'\nboard_seed = 7\nheight_cm = 8.0\n"
+        "[configs.a]\nbehaviour = 'stand'\n"
+    )
     assert [c.pool_label(3) for c in spec.courses[:3]] == ["rocks-Ax3-6.4cm"] * 3
     assert spec.courses[3].pool_label(1) == spec.courses[3].label == "rocks-A7-8cm"
-    base = dict(terrain_id="rocks", max_height_cm=6.4, config="a", fell=False, timeout=False,
-                time_s=10.0, distance_m=0.7, speed_cm_s=7.0, recoveries=0,
-                foot_tracking_error_cm=None, steps=10, wall_s=1.0, realtime_factor=10.0)
-    rs = [TrialResult(terrain=c.label, seed=0, success=k != 1, **base)
-          for k, c in enumerate(spec.courses[:3])]
+    base = dict(
+        terrain_id="rocks",
+        max_height_cm=6.4,
+        config="a",
+        fell=False,
+        timeout=False,
+        time_s=10.0,
+        distance_m=0.7,
+        speed_cm_s=7.0,
+        recoveries=0,
+        foot_tracking_error_cm=None,
+        steps=10,
+        wall_s=1.0,
+        realtime_factor=10.0,
+    )
+    rs = [
+        TrialResult(terrain=c.label, seed=0, success=k != 1, **base)
+        for k, c in enumerate(spec.courses[:3])
+    ]
     pool = pool_labels(spec.courses)
     assert pool[spec.courses[3].label] == "rocks-A7-8cm"
     (row,) = summarize(rs, pool)
@@ -262,13 +411,16 @@ def test_boards_of_one_kind_pool_into_one_row():
 
 
 def test_a_profile_variant_changes_only_what_it_names():
-    spec = parse_spec("seeds = 1\n[[courses]]\nterrain = 'flat'\n[configs.a]\n"
-                      "profile = {base = 'hw', latency_cycles = 0, friction_range = [], "
-                      "shin_collisions = false}\n")
+    spec = parse_spec(
+        "seeds = 1\n[[courses]]\nterrain = 'flat'\n[configs.a]\n"
+        "profile = {base = 'hw', latency_cycles = 0, friction_range = [], "
+        "shin_collisions = false}\n"
+    )
     (cfg,) = spec.configs
     hw = PROFILES["hw"]
-    assert cfg.profile == dataclasses.replace(hw, name=cfg.profile.name, latency_cycles=0,
-                                              friction_range=None, shin_collisions=False)
+    assert cfg.profile == dataclasses.replace(
+        hw, name=cfg.profile.name, latency_cycles=0, friction_range=None, shin_collisions=False
+    )
     assert cfg.profile.name.startswith("hw,")
 
 
@@ -277,14 +429,29 @@ def test_a_board_range_names_the_same_courses_as_its_list():
     ranged = parse_spec(head + "board_seeds = {first = 128, count = 3}\n")
     listed = parse_spec(head + "board_seeds = [128, 129, 130]\n")
     assert ranged.courses == listed.courses and len(ranged.courses) == 3
-    for bad in ("{first = 128}", "{first = -1, count = 2}", "{first = 0, count = 0}",
-                "{first = 0, count = 2, step = 2}"):
+    for bad in (
+        "{first = 128}",
+        "{first = -1, count = 2}",
+        "{first = 0, count = 0}",
+        "{first = 0, count = 2, step = 2}",
+    ):
         with pytest.raises(RoughdogError, match="'board_seeds' must be"):
             parse_spec(head + f"board_seeds = {bad}\n")
 
 
-@pytest.mark.parametrize("name", ["stand", "table2", "table4", "table6", "dev_rocks",
-                                  "disturbances", "precursors", "precursors_eval"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "stand",
+        "table2",
+        "table4",
+        "table6",
+        "dev_rocks",
+        "disturbances",
+        "precursors",
+        "precursors_eval",
+    ],
+)
 def test_shipped_specs_parse(name):
     root = Path(__file__).resolve().parents[2]
     spec = load_spec(root / "experiments" / f"{name}.toml")
@@ -296,15 +463,29 @@ def test_each_configuration_is_paired_run_for_run_with_the_first():
 
     from roughdog.experiments.report import campaign_report, paired_rows
 
-    base = dict(terrain_id="rocks", max_height_cm=10.5, fell=False, timeout=False, time_s=30.0,
-                distance_m=1.7, speed_cm_s=5.7, recoveries=0, foot_tracking_error_cm=None,
-                steps=40, wall_s=5.0, realtime_factor=6.0)
+    base = dict(
+        terrain_id="rocks",
+        max_height_cm=10.5,
+        fell=False,
+        timeout=False,
+        time_s=30.0,
+        distance_m=1.7,
+        speed_cm_s=5.7,
+        recoveries=0,
+        foot_tracking_error_cm=None,
+        steps=40,
+        wall_s=5.0,
+        realtime_factor=6.0,
+    )
     boards = [f"rocks-A{b}-10.5cm" for b in range(10)]
     pool = {t: "rocks-Ax10-10.5cm" for t in boards}
     ok_a = {b for b in range(5)}  # the baseline crosses boards 0-4
     ok_b = {b for b in range(2, 10)}  # the other 2-9: gains 5-9, loses 0 and 1
-    rs = [TrialResult(terrain=t, seed=0, config=c, success=b in ok, **base)
-          for c, ok in (("a", ok_a), ("b", ok_b)) for b, t in enumerate(boards)]
+    rs = [
+        TrialResult(terrain=t, seed=0, config=c, success=b in ok, **base)
+        for c, ok in (("a", ok_a), ("b", ok_b))
+        for b, t in enumerate(boards)
+    ]
     rs.append(TrialResult(terrain="rocks-A99-10.5cm", seed=0, config="b", success=True, **base))
     pool["rocks-A99-10.5cm"] = "rocks-Ax10-10.5cm"
     rows = summarize(rs, pool)
@@ -312,12 +493,13 @@ def test_each_configuration_is_paired_run_for_run_with_the_first():
     assert (p.config, p.baseline, p.pairs) == ("b", "a", 10)  # A99 has no partner: left out
     assert (p.successes, p.baseline_successes, p.gained, p.lost) == (8, 5, 5, 2)
     # Exact McNemar: two-sided binomial tail of 2 or fewer of 7 changed pairs going one way.
-    assert p.p_value == pytest.approx(2 * sum(comb(7, k) for k in range(3)) / 2 ** 7)
+    assert p.p_value == pytest.approx(2 * sum(comb(7, k) for k in range(3)) / 2**7)
     text = campaign_report("t", rows, command="x", results=rs, pool=pool)
     assert "| rocks-Ax10-10.5cm | b | a | 10 | 8 | 5 | +5 | -2 | 0.45 |" in text
     alone = [r for r in rs if r.config == "a"]  # one configuration: nothing to pair
-    assert "Paired" not in campaign_report("t", summarize(alone, pool), command="x",
-                                           results=alone, pool=pool)
+    assert "Paired" not in campaign_report(
+        "t", summarize(alone, pool), command="x", results=alone, pool=pool
+    )
 
 
 def test_stances_are_cut_from_contacts_and_their_sink_measured():
@@ -337,7 +519,10 @@ def test_stances_are_cut_from_contacts_and_their_sink_measured():
     # A longer gap ends the stance: two stances, the second one still.
     contact[60:80, 0] = False
     assert [(leg, round(sink, 6)) for leg, _, sink in stance_sinks(t, contact, feet)] == [
-        (0, 0.0), (0, 0.0), (1, 0.0)]
+        (0, 0.0),
+        (0, 0.0),
+        (1, 0.0),
+    ]
     assert len(stance_sinks(t, contact, feet, end_s=1.9)) == 2  # the third starts at 2.0 s
 
 
@@ -366,9 +551,11 @@ def test_a_fall_begins_where_the_tilt_last_rose_past_the_threshold():
     assert fall_onset_index(tilt_deg(rpy), threshold_deg=30) == 6
     # roll and pitch together: the angle between the trunk's z axis and the world's
     from roughdog.robot.transforms import Rx, Ry, Rz
+
     roll, pitch, yaw = np.radians([30.0, 40.0, 70.0])
     z_B_W = (Rz(yaw) @ Ry(pitch) @ Rx(roll))[:, 2]
     assert tilt_deg(np.array([[roll, pitch, yaw]]))[0] == pytest.approx(
-        np.degrees(np.arccos(z_B_W[2])))
+        np.degrees(np.arccos(z_B_W[2]))
+    )
     assert fall_onset_index(np.array([1.0, 2.0, 3.0])) is None  # upright at the end
     assert fall_onset_index(np.array([20.0, 30.0])) is None  # never under: no onset seen

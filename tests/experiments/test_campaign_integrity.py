@@ -9,8 +9,14 @@ import os
 import pytest
 
 from roughdog import RoughdogError
-from roughdog.experiments.campaign import (IDENTITIES_FILE, LOCK_FILE, TRIALS_FILE, parse_spec,
-                                           read_results, run_campaign)
+from roughdog.experiments.campaign import (
+    IDENTITIES_FILE,
+    LOCK_FILE,
+    TRIALS_FILE,
+    parse_spec,
+    read_results,
+    run_campaign,
+)
 from roughdog.experiments.report import markdown_table, summarize
 from roughdog.experiments.trial import TrialConfig, TrialResult, run_trial
 from roughdog.sim.profiles import Profile
@@ -62,9 +68,16 @@ def test_a_second_campaign_into_a_folder_in_use_is_refused(tmp_path):
     assert not (tmp_path / TRIALS_FILE).exists()
 
 
-@pytest.mark.parametrize("line", [
-    b'{"seed": "zero"}', b"\xff\xfe not utf-8", b"[1, 2]", b"[" * 100_000, b"null",
-])
+@pytest.mark.parametrize(
+    "line",
+    [
+        b'{"seed": "zero"}',
+        b"\xff\xfe not utf-8",
+        b"[1, 2]",
+        b"[" * 100_000,
+        b"null",
+    ],
+)
 def test_a_bad_trials_line_is_refused_by_number(tmp_path, line):
     path = tmp_path / TRIALS_FILE
     path.write_bytes(b"\n" + line + b"\n")
@@ -73,8 +86,9 @@ def test_a_bad_trials_line_is_refused_by_number(tmp_path, line):
 
 
 def test_a_wrongly_typed_field_is_not_a_trial_result(tmp_path):
-    good = TrialResult("flat", "flat", 0.0, 0, "a", True, False, False, 1.0, 1.0, 1.0, 0, None,
-                       0, 1.0, 1.0)
+    good = TrialResult(
+        "flat", "flat", 0.0, 0, "a", True, False, False, 1.0, 1.0, 1.0, 0, None, 0, 1.0, 1.0
+    )
     path = tmp_path / TRIALS_FILE
     path.write_text(good.to_json() + "\n")
     assert read_results(path) == [good]
@@ -111,8 +125,9 @@ def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
     from roughdog.control.registry import get_behaviour
 
     cls = get_behaviour(behaviour).config_cls
-    numbers = {f.name for f in dataclasses.fields(cls)
-               if type(getattr(cls(), f.name)) in (int, float)}
+    numbers = {
+        f.name for f in dataclasses.fields(cls) if type(getattr(cls(), f.name)) in (int, float)
+    }
     assert numbers == set(cls.RANGES)
     for name, (lo, hi) in cls.RANGES.items():
         assert lo <= getattr(cls(), name) <= hi, name

@@ -23,32 +23,96 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "roughdog"
 
 def fuzz_settings(max_examples: int) -> settings:
     """Deterministic (derandomized, no example database) and small enough for CI."""
-    return settings(derandomize=True, database=None, deadline=None, max_examples=max_examples,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
-                                           HealthCheck.data_too_large])
+    return settings(
+        derandomize=True,
+        database=None,
+        deadline=None,
+        max_examples=max_examples,
+        suppress_health_check=[
+            HealthCheck.too_slow,
+            HealthCheck.filter_too_much,
+            HealthCheck.data_too_large,
+        ],
+    )
 
 
 # ----------------------------------------------------------------------------- values
-HUGE_INTS = st.sampled_from([2**31, 2**32 - 1, 2**32, 2**53 + 1, 2**63 - 1, 2**63, 2**64,
-                             -2**63, -2**64, 10**20, 10**309, -10**309])
+HUGE_INTS = st.sampled_from(
+    [
+        2**31,
+        2**32 - 1,
+        2**32,
+        2**53 + 1,
+        2**63 - 1,
+        2**63,
+        2**64,
+        -(2**63),
+        -(2**64),
+        10**20,
+        10**309,
+        -(10**309),
+    ]
+)
 SMALL_INTS = st.integers(min_value=-3, max_value=12)
 INTS = st.one_of(SMALL_INTS, HUGE_INTS, st.sampled_from([10_001, 100_000_000]))
-FLOATS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
-                   st.sampled_from([math.nan, math.inf, -math.inf, -0.0, 1e-300, 5e-324,
-                                    1e308, 0.005, 0.2, 0.2000001, 30.0, 30.0000001]))
-TEXT = st.one_of(st.text(max_size=12),
-                 st.sampled_from(["", " ", "flat", "rocks", "stand", "walk", "hw", "ideal",
-                                  "A", "B", "FL", "x.npz", "../x.npz", "/proc/x.npz", "\n",
-                                  "nan", "inf", "1e309", "roughdog-demos/1"]))
+FLOATS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from(
+        [
+            math.nan,
+            math.inf,
+            -math.inf,
+            -0.0,
+            1e-300,
+            5e-324,
+            1e308,
+            0.005,
+            0.2,
+            0.2000001,
+            30.0,
+            30.0000001,
+        ]
+    ),
+)
+TEXT = st.one_of(
+    st.text(max_size=12),
+    st.sampled_from(
+        [
+            "",
+            " ",
+            "flat",
+            "rocks",
+            "stand",
+            "walk",
+            "hw",
+            "ideal",
+            "A",
+            "B",
+            "FL",
+            "x.npz",
+            "../x.npz",
+            "/proc/x.npz",
+            "\n",
+            "nan",
+            "inf",
+            "1e309",
+            "roughdog-demos/1",
+        ]
+    ),
+)
 
 
 def json_values(max_leaves: int = 10):
     """Any JSON document Python's json reads: None, booleans, ints (huge ones too), floats
     (NaN and infinities too, which Python writes and reads), strings, lists, objects."""
     leaf = st.one_of(st.none(), st.booleans(), INTS, FLOATS, TEXT)
-    return st.recursive(leaf, lambda inner: st.one_of(
-        st.lists(inner, max_size=4), st.dictionaries(TEXT, inner, max_size=4)),
-        max_leaves=max_leaves)
+    return st.recursive(
+        leaf,
+        lambda inner: st.one_of(
+            st.lists(inner, max_size=4), st.dictionaries(TEXT, inner, max_size=4)
+        ),
+        max_leaves=max_leaves,
+    )
 
 
 # ----------------------------------------------------------------------------- the check
@@ -70,8 +134,12 @@ def known_bug(exc: BaseException) -> str | None:
     """The KNOWN_BUGS entry this exception is, or None."""
     where = _deepest_roughdog_frame(exc)
     for name, (kind, file, function, text) in KNOWN_BUGS.items():
-        if type(exc).__name__ == kind and file in (where[0], "*") \
-                and function in (where[1], "*") and text in str(exc):
+        if (
+            type(exc).__name__ == kind
+            and file in (where[0], "*")
+            and function in (where[1], "*")
+            and text in str(exc)
+        ):
             return name
     return None
 

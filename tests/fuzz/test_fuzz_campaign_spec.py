@@ -30,14 +30,26 @@ save_npz(make_course("flat", height_m=0.05, seed=0, family="A"), COURSE_FILE)
 VALID = {
     "name": "fuzz",
     "seeds": [0, 1],
-    "courses": [{"terrain": "flat", "height_cm": 5}, {"terrain": "steps", "height_cm": 4.0,
-                                                      "board_seeds": {"first": 2, "count": 2}},
-                {"terrain": str(COURSE_FILE)}],
+    "courses": [
+        {"terrain": "flat", "height_cm": 5},
+        {"terrain": "steps", "height_cm": 4.0, "board_seeds": {"first": 2, "count": 2}},
+        {"terrain": str(COURSE_FILE)},
+    ],
     "configs": {
-        "quick": {"behaviour": "stand", "profile": "ideal", "time_limit_s": 8.0, "hold_s": 0.2,
-                  "shift_s": 0.6},
-        "walk": {"behaviour": "walk", "profile": {"base": "hw", "latency_cycles": 0},
-                 "route": "straight", "motion_planner": "box", "recovery": False},
+        "quick": {
+            "behaviour": "stand",
+            "profile": "ideal",
+            "time_limit_s": 8.0,
+            "hold_s": 0.2,
+            "shift_s": 0.6,
+        },
+        "walk": {
+            "behaviour": "walk",
+            "profile": {"base": "hw", "latency_cycles": 0},
+            "route": "straight",
+            "motion_planner": "box",
+            "recovery": False,
+        },
     },
 }
 
@@ -83,8 +95,9 @@ def toml_value(v) -> str:
         # of any size: bigger positive ones are written in hex.
         return hex(v) if v > 10**300 else str(v)
     if isinstance(v, float):
-        return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) \
-            else repr(v)
+        return (
+            "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) else repr(v)
+        )
     if isinstance(v, str):
         return toml_string(v)
     if isinstance(v, list):
@@ -98,16 +111,25 @@ def toml_text(spec: dict) -> str:
     """The spec as a TOML file written as people write them ([[courses]], [configs.NAME])."""
     lines, tables = [], []
     for key, value in spec.items():
-        if key == "courses" and isinstance(value, list) and value and \
-                all(isinstance(c, dict) for c in value):
+        if (
+            key == "courses"
+            and isinstance(value, list)
+            and value
+            and all(isinstance(c, dict) for c in value)
+        ):
             for course in value:
-                tables += ["", "[[courses]]"] + [f"{toml_key(k)} = {toml_value(v)}"
-                                                 for k, v in course.items()]
-        elif key == "configs" and isinstance(value, dict) and \
-                all(isinstance(c, dict) for c in value.values()):
+                tables += ["", "[[courses]]"] + [
+                    f"{toml_key(k)} = {toml_value(v)}" for k, v in course.items()
+                ]
+        elif (
+            key == "configs"
+            and isinstance(value, dict)
+            and all(isinstance(c, dict) for c in value.values())
+        ):
             for name, table in value.items():
                 tables += ["", f"[configs.{toml_key(name)}]"] + [
-                    f"{toml_key(k)} = {toml_value(v)}" for k, v in table.items()]
+                    f"{toml_key(k)} = {toml_value(v)}" for k, v in table.items()
+                ]
         else:
             lines.append(f"{toml_key(key)} = {toml_value(value)}")
     return "\n".join(lines + tables) + "\n"
@@ -119,19 +141,48 @@ def test_the_valid_spec_parses():
 
 
 # ----------------------------------------------------------------------------- mutations
-KEYS = st.one_of(TEXT, st.sampled_from(["name", "seeds", "courses", "configs", "terrain",
-                                        "height_cm", "board_seed", "board_seeds", "family",
-                                        "behaviour", "profile", "time_limit_s", "base",
-                                        "latency_cycles", "friction_range", "first", "count",
-                                        "costs", "hold_s", "alpha", "horizon"]))
-JSON_LEAVES = st.one_of(SMALL_INTS, HUGE_INTS, st.integers(-10**6, 10**6), FLOATS,
-                        st.booleans(), TEXT)
+KEYS = st.one_of(
+    TEXT,
+    st.sampled_from(
+        [
+            "name",
+            "seeds",
+            "courses",
+            "configs",
+            "terrain",
+            "height_cm",
+            "board_seed",
+            "board_seeds",
+            "family",
+            "behaviour",
+            "profile",
+            "time_limit_s",
+            "base",
+            "latency_cycles",
+            "friction_range",
+            "first",
+            "count",
+            "costs",
+            "hold_s",
+            "alpha",
+            "horizon",
+        ]
+    ),
+)
+JSON_LEAVES = st.one_of(
+    SMALL_INTS, HUGE_INTS, st.integers(-(10**6), 10**6), FLOATS, st.booleans(), TEXT
+)
 TOML_LEAVES = st.one_of(JSON_LEAVES, st.just(Hex(4000)))
 
 
 def toml_values(leaves=TOML_LEAVES):
-    return st.recursive(leaves, lambda inner: st.one_of(
-        st.lists(inner, max_size=4), st.dictionaries(KEYS, inner, max_size=3)), max_leaves=8)
+    return st.recursive(
+        leaves,
+        lambda inner: st.one_of(
+            st.lists(inner, max_size=4), st.dictionaries(KEYS, inner, max_size=3)
+        ),
+        max_leaves=8,
+    )
 
 
 def places(doc, at=()):
@@ -150,6 +201,7 @@ PLACES = [p for p in places(VALID) if p]
 def too_many_boards(spec) -> bool:
     """Would the spec generate more boards than a fast test should? (Past MAX_SEEDS it is
     refused before any board is made, so only the middle counts are slow.)"""
+
     def count(b):
         if isinstance(b, bool):
             return 1
@@ -158,6 +210,7 @@ def too_many_boards(spec) -> bool:
         if isinstance(b, dict):
             return b.get("count") if isinstance(b.get("count"), int) else 1
         return len(b) if isinstance(b, list) else 1
+
     courses = spec.get("courses")
     if not isinstance(courses, list):
         return False
@@ -212,29 +265,62 @@ def test_damaged_spec_text_parses_or_is_refused(data):
     text = list(toml_text(VALID))
     for _ in range(data.draw(st.integers(1, 4), label="n")):
         i = data.draw(st.integers(0, len(text) - 1), label="at")
-        text[i:i] = data.draw(st.sampled_from(['"', "[", "]", "=", "\n", "#", "{", "}",
-                                               "\x00", "\\", "nan", "1" * 400, "\n[[courses]]\n",
-                                               "\n[configs.x]\n", ".5", "inf"]), label="s")
+        text[i:i] = data.draw(
+            st.sampled_from(
+                [
+                    '"',
+                    "[",
+                    "]",
+                    "=",
+                    "\n",
+                    "#",
+                    "{",
+                    "}",
+                    "\x00",
+                    "\\",
+                    "nan",
+                    "1" * 400,
+                    "\n[[courses]]\n",
+                    "\n[configs.x]\n",
+                    ".5",
+                    "inf",
+                ]
+            ),
+            label="s",
+        )
     parse("".join(text))
 
 
 # ----------------------------------------------------------------------------- found bugs
 BIG = "1" + "0" * 400  # past the largest float
-SPEC = 'name = "t"\nseeds = [0]\n[[courses]]\nterrain = "flat"\n{course}\n' \
-       '[configs.a]\nbehaviour = "stand"\n{config}\n'
+SPEC = (
+    'name = "t"\nseeds = [0]\n[[courses]]\nterrain = "flat"\n{course}\n'
+    '[configs.a]\nbehaviour = "stand"\n{config}\n'
+)
 
 
 def overflow(course, config, where, id):
     return pytest.param(course, config, id=id)
 
 
-@pytest.mark.parametrize("course, config", [
-    overflow(f"height_cm = {BIG}", "", "experiments/campaign.py:105, _height_cm", "height_cm"),
-    overflow("", f"time_limit_s = {BIG}", "experiments/trial.py:51, TrialConfig.from_dict",
-             "time_limit_s"),
-    overflow("", f"hold_s = {BIG}", "control/registry.py:66, make_behaviour_config",
-             "behaviour-option"),
-])
+@pytest.mark.parametrize(
+    "course, config",
+    [
+        overflow(f"height_cm = {BIG}", "", "experiments/campaign.py:105, _height_cm", "height_cm"),
+        overflow(
+            "",
+            f"time_limit_s = {BIG}",
+            "experiments/trial.py:51, TrialConfig.from_dict",
+            "time_limit_s",
+        ),
+        overflow(
+            "",
+            f"hold_s = {BIG}",
+            "control/registry.py:66, make_behaviour_config",
+            "behaviour-option",
+        ),
+    ],
+)
 def test_an_integer_past_the_largest_float_is_refused(course, config):
     with pytest.raises(RoughdogError):
         parse_spec(SPEC.format(course=course, config=config))
@@ -247,25 +333,34 @@ def too_long(spec, where):
     return pytest.param(spec, id=where)
 
 
-@pytest.mark.parametrize("text", [
-    too_long('seeds = ' + "1" * 5000, "campaign.py:150 (tomllib.loads, decimal literal)"),
-    too_long(SPEC.format(course="", config="").replace("[0]", HEX),
-             "campaign.py:97 (seeds message)"),
-    too_long(SPEC.format(course=f"height_cm = [{HEX}]", config=""),
-             "campaign.py:106 (height_cm message)"),
-    too_long(SPEC.format(course="", config=f"hold_s = [{HEX}]"),
-             "registry.py:63 (option message)"),
-    too_long(SPEC.format(course="", config=f"profile = {HEX}"),
-             "trial.py:48 (profile message)"),
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        too_long("seeds = " + "1" * 5000, "campaign.py:150 (tomllib.loads, decimal literal)"),
+        too_long(
+            SPEC.format(course="", config="").replace("[0]", HEX), "campaign.py:97 (seeds message)"
+        ),
+        too_long(
+            SPEC.format(course=f"height_cm = [{HEX}]", config=""),
+            "campaign.py:106 (height_cm message)",
+        ),
+        too_long(
+            SPEC.format(course="", config=f"hold_s = [{HEX}]"), "registry.py:63 (option message)"
+        ),
+        too_long(
+            SPEC.format(course="", config=f"profile = {HEX}"), "trial.py:48 (profile message)"
+        ),
+    ],
+)
 def test_an_integer_too_long_to_print_is_refused(text):
     with pytest.raises(RoughdogError):
         parse_spec(text)
 
 
 # ----------------------------------------------------------------------------- trials.jsonl
-GOOD_LINE = TrialResult("flat-A0", "flat", 0.0, 0, "quick", True, False, False, 1.5, 0.0, 0.0,
-                        0, None, 0, 0.1, 15.0).to_json()
+GOOD_LINE = TrialResult(
+    "flat-A0", "flat", 0.0, 0, "quick", True, False, False, 1.5, 0.0, 0.0, 0, None, 0, 0.1, 15.0
+).to_json()
 GOOD = json.loads(GOOD_LINE)
 
 
@@ -288,8 +383,11 @@ def trial_lines(draw):
 
 
 @fuzz_settings(150)
-@given(st.lists(trial_lines(), max_size=6), st.sampled_from([b"\n", b"", b"\n\n", b"\r\n"]),
-       st.binary(max_size=16))
+@given(
+    st.lists(trial_lines(), max_size=6),
+    st.sampled_from([b"\n", b"", b"\n\n", b"\r\n"]),
+    st.binary(max_size=16),
+)
 def test_trial_files_read_or_are_refused(lines, end, tail):
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "trials.jsonl"

@@ -34,11 +34,18 @@ FIXTURES = Path(tempfile.mkdtemp(prefix="roughdog-cli-fuzz-"))
 atexit.register(shutil.rmtree, FIXTURES, True)
 save_npz(make_course("flat", height_m=0.05, seed=0, family="A"), FIXTURES / "course.npz")
 COURSE_BYTES = (FIXTURES / "course.npz").read_bytes()
-SPEC = b'name = "fuzz"\nseeds = [0]\n[[courses]]\nterrain = "flat"\n[configs.quick]\n' \
-       b'behaviour = "stand"\ntime_limit_s = 1.0\n'
+SPEC = (
+    b'name = "fuzz"\nseeds = [0]\n[[courses]]\nterrain = "flat"\n[configs.quick]\n'
+    b'behaviour = "stand"\ntime_limit_s = 1.0\n'
+)
 REAL_MAP = campaign_module._map  # before `cut_off_long_work` replaces it
-GOOD_LINE = TrialResult("flat-A0", "flat", 0.0, 0, "other", True, False, False, 1.5, 0.0, 0.0,
-                        0, None, 0, 0.1, 15.0).to_json().encode()
+GOOD_LINE = (
+    TrialResult(
+        "flat-A0", "flat", 0.0, 0, "other", True, False, False, 1.5, 0.0, 0.0, 0, None, 0, 0.1, 15.0
+    )
+    .to_json()
+    .encode()
+)
 TRIALS = {
     "empty": b"",
     "another config": GOOD_LINE + b"\n",
@@ -63,31 +70,125 @@ def make_inputs(tmp: Path) -> None:
 
 
 # ----------------------------------------------------------------------------- the grammar
-NUMBERS = st.sampled_from([
-    "nan", "inf", "-inf", "-1", "0", "-0", "1e309", "1e-300", "99999999999999999999999",
-    "4294967295", "4294967296", "0x10", "", " ", "1_000", "\u0661", "1e3", "6.4", "20", "30",
-    "30.0001", "0.05", "0.02", "3600", "65535", "65536", "256", "257", "1" * 5000, "--", "1,5",
-    "2", "0.5"])
-TERRAINS = st.sampled_from([
-    "flat", "rocks", "steps", "gap", "nonsense", "", "Flat", "course.npz", "broken.npz",
-    "single.npz", "missing.npz", "dir", "plain.txt", "/proc/self/status", "/dev/null",
-    "plain.txt/x.npz", "dir/", "COURSE.NPZ", "/"])
-INPUTS = st.sampled_from([
-    "demos.json", "costs.json", "badcosts.json", "spec.toml", "bad.toml", "missing.json",
-    "missing.toml", "dir", "plain.txt", "/proc/self/status", "/dev/null", "course.npz",
-    "plain.txt/x.json", ""])
+NUMBERS = st.sampled_from(
+    [
+        "nan",
+        "inf",
+        "-inf",
+        "-1",
+        "0",
+        "-0",
+        "1e309",
+        "1e-300",
+        "99999999999999999999999",
+        "4294967295",
+        "4294967296",
+        "0x10",
+        "",
+        " ",
+        "1_000",
+        "\u0661",
+        "1e3",
+        "6.4",
+        "20",
+        "30",
+        "30.0001",
+        "0.05",
+        "0.02",
+        "3600",
+        "65535",
+        "65536",
+        "256",
+        "257",
+        "1" * 5000,
+        "--",
+        "1,5",
+        "2",
+        "0.5",
+    ]
+)
+TERRAINS = st.sampled_from(
+    [
+        "flat",
+        "rocks",
+        "steps",
+        "gap",
+        "nonsense",
+        "",
+        "Flat",
+        "course.npz",
+        "broken.npz",
+        "single.npz",
+        "missing.npz",
+        "dir",
+        "plain.txt",
+        "/proc/self/status",
+        "/dev/null",
+        "plain.txt/x.npz",
+        "dir/",
+        "COURSE.NPZ",
+        "/",
+    ]
+)
+INPUTS = st.sampled_from(
+    [
+        "demos.json",
+        "costs.json",
+        "badcosts.json",
+        "spec.toml",
+        "bad.toml",
+        "missing.json",
+        "missing.toml",
+        "dir",
+        "plain.txt",
+        "/proc/self/status",
+        "/dev/null",
+        "course.npz",
+        "plain.txt/x.json",
+        "",
+    ]
+)
 
 
 def outputs(suffix: str):
-    return st.sampled_from([
-        f"out{suffix}", f"new{suffix}", f"OUT{suffix.upper()}", "out.txt", "out", "dir",
-        "plain.txt", f"plain.txt/x{suffix}", f"/proc/x{suffix}", "/proc", f"a/b/c{suffix}",
-        f"dir/in{suffix}", "", "/", f"dir/../out{suffix}", "course.npz", "demos.json",
-        f"line\nbreak{suffix}"])
+    return st.sampled_from(
+        [
+            f"out{suffix}",
+            f"new{suffix}",
+            f"OUT{suffix.upper()}",
+            "out.txt",
+            "out",
+            "dir",
+            "plain.txt",
+            f"plain.txt/x{suffix}",
+            f"/proc/x{suffix}",
+            "/proc",
+            f"a/b/c{suffix}",
+            f"dir/in{suffix}",
+            "",
+            "/",
+            f"dir/../out{suffix}",
+            "course.npz",
+            "demos.json",
+            f"line\nbreak{suffix}",
+        ]
+    )
 
 
-FOLDERS = st.sampled_from(["camp", "camp2", "dir", "plain.txt", "/proc", "/proc/camp",
-                           "plain.txt/camp", "a/b/camp", "", "/"])
+FOLDERS = st.sampled_from(
+    [
+        "camp",
+        "camp2",
+        "dir",
+        "plain.txt",
+        "/proc",
+        "/proc/camp",
+        "plain.txt/camp",
+        "a/b/camp",
+        "",
+        "/",
+    ]
+)
 
 OUTPUT_FLAGS = {"--json": ".json", "--video": ".mp4", "--plot": ".png"}
 
@@ -103,59 +204,146 @@ def flags(draw, table: dict) -> list[str]:
     return argv
 
 
-COURSE_FLAGS = {"--height-cm": NUMBERS, "--seed": NUMBERS,
-                "--family": st.sampled_from(["A", "B", "C", "", "a"])}
+COURSE_FLAGS = {
+    "--height-cm": NUMBERS,
+    "--seed": NUMBERS,
+    "--family": st.sampled_from(["A", "B", "C", "", "a"]),
+}
 PROFILES = st.sampled_from(["ideal", "hw", "", "HW", "nonsense", "ideal,hw"])
 
 
 @st.composite
 def command_lines(draw) -> list[str]:
-    cmd = draw(st.sampled_from(["terrain list", "terrain make", "terrain show", "stand",
-                                "cross", "cross", "cross", "learn-costs", "teach", "campaign",
-                                "demo", "garbage"]))
+    cmd = draw(
+        st.sampled_from(
+            [
+                "terrain list",
+                "terrain make",
+                "terrain show",
+                "stand",
+                "cross",
+                "cross",
+                "cross",
+                "learn-costs",
+                "teach",
+                "campaign",
+                "demo",
+                "garbage",
+            ]
+        )
+    )
     if cmd == "terrain list":
-        return ["terrain", "list"] + draw(st.lists(st.sampled_from(["-o", "x", "--seed"]),
-                                                   max_size=1))
+        return ["terrain", "list"] + draw(
+            st.lists(st.sampled_from(["-o", "x", "--seed"]), max_size=1)
+        )
     if cmd in ("terrain make", "terrain show"):
         suffix = ".npz" if cmd == "terrain make" else ".png"
         argv = cmd.split() + [draw(TERRAINS)] + draw(flags(COURSE_FLAGS))
         return argv + (["-o", draw(outputs(suffix))] if draw(st.integers(0, 9)) else [])
     if cmd == "stand":
-        return ["stand"] + draw(st.lists(TERRAINS, max_size=1)) + draw(flags(
-            {**COURSE_FLAGS, "--profile": PROFILES, "--video": outputs(".mp4"),
-             "--json": outputs(".json")}))
+        return (
+            ["stand"]
+            + draw(st.lists(TERRAINS, max_size=1))
+            + draw(
+                flags(
+                    {
+                        **COURSE_FLAGS,
+                        "--profile": PROFILES,
+                        "--video": outputs(".mp4"),
+                        "--json": outputs(".json"),
+                    }
+                )
+            )
+        )
     if cmd == "cross":
-        argv = ["cross"] + draw(st.lists(TERRAINS, max_size=1)) + draw(flags(
-            {**COURSE_FLAGS, "--profile": PROFILES,
-             "--motion-planner": st.sampled_from(["cso", "box", "CSO", ""]),
-             "--route": st.sampled_from(["value", "straight", "curvy"]),
-             "--without": st.sampled_from(["", "recovery", "recovery,stabilization", "wings",
-                                           ",,", "foot_feedback, recovery",
-                                           "recovery,recovery"]),
-             "--costs": INPUTS, "--video": outputs(".mp4"), "--json": outputs(".json"),
-             "--plot": outputs(".png")}))
-        limit = draw(st.one_of(st.sampled_from(["0.05", "0.02", "1e-3"]),
-                               NUMBERS.filter(lambda s: not _short_enough(s))))
+        argv = (
+            ["cross"]
+            + draw(st.lists(TERRAINS, max_size=1))
+            + draw(
+                flags(
+                    {
+                        **COURSE_FLAGS,
+                        "--profile": PROFILES,
+                        "--motion-planner": st.sampled_from(["cso", "box", "CSO", ""]),
+                        "--route": st.sampled_from(["value", "straight", "curvy"]),
+                        "--without": st.sampled_from(
+                            [
+                                "",
+                                "recovery",
+                                "recovery,stabilization",
+                                "wings",
+                                ",,",
+                                "foot_feedback, recovery",
+                                "recovery,recovery",
+                            ]
+                        ),
+                        "--costs": INPUTS,
+                        "--video": outputs(".mp4"),
+                        "--json": outputs(".json"),
+                        "--plot": outputs(".png"),
+                    }
+                )
+            )
+        )
+        limit = draw(
+            st.one_of(
+                st.sampled_from(["0.05", "0.02", "1e-3"]),
+                NUMBERS.filter(lambda s: not _short_enough(s)),
+            )
+        )
         return argv + ["--time-limit", limit]
     if cmd == "learn-costs":
-        return ["learn-costs"] + draw(st.lists(INPUTS, min_size=0, max_size=1)) \
-            + ["-o", draw(outputs(".json"))] + draw(flags(
-                {"--only": st.sampled_from(["footstep", "route", "both"])}))
+        return (
+            ["learn-costs"]
+            + draw(st.lists(INPUTS, min_size=0, max_size=1))
+            + ["-o", draw(outputs(".json"))]
+            + draw(flags({"--only": st.sampled_from(["footstep", "route", "both"])}))
+        )
     if cmd == "teach":
         terrain = draw(st.lists(st.one_of(st.just("flat"), TERRAINS), max_size=1))
-        return ["teach"] + terrain + draw(flags(
-            {**COURSE_FLAGS, "--costs": INPUTS, "--port": NUMBERS})) \
+        return (
+            ["teach"]
+            + terrain
+            + draw(flags({**COURSE_FLAGS, "--costs": INPUTS, "--port": NUMBERS}))
             + ["-o", draw(outputs(".json")), "--no-browser"]
+        )
     if cmd == "campaign":
         spec = draw(st.lists(st.one_of(st.just("spec.toml"), INPUTS), max_size=1))
-        return ["campaign"] + spec + draw(flags(
-            {"--workers": NUMBERS, "--out": st.one_of(st.just("camp"), FOLDERS),
-             "--quiet": None}))
+        return (
+            ["campaign"]
+            + spec
+            + draw(
+                flags(
+                    {
+                        "--workers": NUMBERS,
+                        "--out": st.one_of(st.just("camp"), FOLDERS),
+                        "--quiet": None,
+                    }
+                )
+            )
+        )
     if cmd == "demo":
         return ["demo"] + draw(flags({"--out": FOLDERS}))
-    return draw(st.lists(st.sampled_from(["--help", "-h", "stand.", "terrain", "x", "--seed",
-                                          "-o", "", "--", "campaign", "--version"]),
-                         max_size=3))
+    return draw(
+        st.lists(
+            st.sampled_from(
+                [
+                    "--help",
+                    "-h",
+                    "stand.",
+                    "terrain",
+                    "x",
+                    "--seed",
+                    "-o",
+                    "",
+                    "--",
+                    "campaign",
+                    "--version",
+                ]
+            ),
+            max_size=3,
+        )
+    )
 
 
 def _short_enough(text: str) -> bool:
@@ -264,8 +452,13 @@ def run_cli(argv: list[str]) -> tuple[int | str, str, str]:
 def known_change(argv: list[str], path: Path, before: bytes, after: bytes | None) -> bool:
     """A refused campaign cut a torn last line off an earlier trials.jsonl (reported: read
     before refusing, campaign.py read_results)."""
-    return (argv[:1] == ["campaign"] and path.name == "trials.jsonl" and after is not None
-            and not before.endswith(b"\n") and after == before[:before.rfind(b"\n") + 1])
+    return (
+        argv[:1] == ["campaign"]
+        and path.name == "trials.jsonl"
+        and after is not None
+        and not before.endswith(b"\n")
+        and after == before[: before.rfind(b"\n") + 1]
+    )
 
 
 def check(tmp: Path, argv: list[str]) -> None:
@@ -318,8 +511,11 @@ DEMOS = {
     "empty": b"",
     "a list": b"[]",
     "shipped": (ROOT / "experiments" / "demos" / "train-rocks-A0-8cm.json").read_bytes(),
-    "full of courses": ("{\"format\": \"roughdog-demos/1\", \"courses\": {" + ", ".join(
-        f'"c{i}": {{"terrain": "steps", "board_seed": {i}}}' for i in range(8)) + "}}").encode(),
+    "full of courses": (
+        '{"format": "roughdog-demos/1", "courses": {'
+        + ", ".join(f'"c{i}": {{"terrain": "steps", "board_seed": {i}}}' for i in range(8))
+        + "}}"
+    ).encode(),
     "another format": b'{"format": "roughdog-demos/2"}',
 }
 
@@ -329,22 +525,42 @@ def reading_writers(draw):
     """(argv, files to make beforehand: name -> bytes)."""
     cmd = draw(st.sampled_from(["campaign", "teach", "learn-costs"]))
     if cmd == "campaign":
-        files = {"spec.toml": SPECS[draw(st.sampled_from(sorted(SPECS)))],
-                 "camp/trials.jsonl": TRIALS[draw(st.sampled_from(sorted(TRIALS)))],
-                 "camp/identities.json": b'{"configs": {}, "courses": {}}\n',
-                 "camp/report.md": b"# an earlier report\n"}
-        argv = ["campaign", "spec.toml", "--out", "camp", "--quiet"] + draw(st.sampled_from(
-            [[], ["--workers", "1"], ["--workers", "0"], ["--workers", "nan"]]))
+        files = {
+            "spec.toml": SPECS[draw(st.sampled_from(sorted(SPECS)))],
+            "camp/trials.jsonl": TRIALS[draw(st.sampled_from(sorted(TRIALS)))],
+            "camp/identities.json": b'{"configs": {}, "courses": {}}\n',
+            "camp/report.md": b"# an earlier report\n",
+        }
+        argv = ["campaign", "spec.toml", "--out", "camp", "--quiet"] + draw(
+            st.sampled_from([[], ["--workers", "1"], ["--workers", "0"], ["--workers", "nan"]])
+        )
         return argv, files
     files = {"out.json": DEMOS[draw(st.sampled_from(sorted(DEMOS)))]}
     if cmd == "teach":
-        argv = ["teach", draw(st.sampled_from(["flat", "steps", "course.npz", "missing.npz"])),
-                "-o", "out.json", "--no-browser"] + draw(st.sampled_from(
-                    [[], ["--costs", "costs.json"], ["--costs", "badcosts.json"],
-                     ["--port", "-1"], ["--height-cm", "nan"]]))
+        argv = [
+            "teach",
+            draw(st.sampled_from(["flat", "steps", "course.npz", "missing.npz"])),
+            "-o",
+            "out.json",
+            "--no-browser",
+        ] + draw(
+            st.sampled_from(
+                [
+                    [],
+                    ["--costs", "costs.json"],
+                    ["--costs", "badcosts.json"],
+                    ["--port", "-1"],
+                    ["--height-cm", "nan"],
+                ]
+            )
+        )
         return argv, files
-    argv = ["learn-costs", draw(st.sampled_from(["demos.json", "out.json", "missing.json"])),
-            "-o", "out.json"] + draw(st.sampled_from([[], ["--only", "route"], ["--only", "x"]]))
+    argv = [
+        "learn-costs",
+        draw(st.sampled_from(["demos.json", "out.json", "missing.json"])),
+        "-o",
+        "out.json",
+    ] + draw(st.sampled_from([[], ["--only", "route"], ["--only", "x"]]))
     return argv, files
 
 
@@ -380,15 +596,18 @@ def test_a_refused_campaign_leaves_a_torn_trials_file_alone():
 
 def test_a_campaign_refused_for_a_missing_costs_file_leaves_its_folder_alone(monkeypatch):
     monkeypatch.setattr(campaign_module, "_map", REAL_MAP)
-    spec = SPEC.replace(b'behaviour = "stand"\ntime_limit_s = 1.0',
-                        b'behaviour = "walk"\ncosts = "missing.json"\ntime_limit_s = 0.05')
+    spec = SPEC.replace(
+        b'behaviour = "stand"\ntime_limit_s = 1.0',
+        b'behaviour = "walk"\ncosts = "missing.json"\ntime_limit_s = 0.05',
+    )
     identities = b'{"configs": {}, "courses": {}}\n'
     with workspace() as tmp:
         make_inputs(tmp)
         (tmp / "spec.toml").write_bytes(spec)
         (tmp / "camp").mkdir()
         (tmp / "camp" / "identities.json").write_bytes(identities)
-        code, _, stderr = run_cli(["campaign", "spec.toml", "--out", "camp", "--workers", "1",
-                                   "--quiet"])
+        code, _, stderr = run_cli(
+            ["campaign", "spec.toml", "--out", "camp", "--workers", "1", "--quiet"]
+        )
         assert code == 2 and "missing.json" in stderr, (code, stderr)
         assert (tmp / "camp" / "identities.json").read_bytes() == identities

@@ -103,9 +103,23 @@ def load_bytes(data: bytes):
 
 
 @fuzz_settings(100)
-@given(st.one_of(st.binary(max_size=256), st.text(max_size=64).map(str.encode),
-                 st.sampled_from([b"", b"\xff\xfe", b"[" * 100_000, b'{"a": 1, "a": 2}',
-                                  b"NaN", b"1" * 5000, b'{"format": "roughdog-demos/1"}'])))
+@given(
+    st.one_of(
+        st.binary(max_size=256),
+        st.text(max_size=64).map(str.encode),
+        st.sampled_from(
+            [
+                b"",
+                b"\xff\xfe",
+                b"[" * 100_000,
+                b'{"a": 1, "a": 2}',
+                b"NaN",
+                b"1" * 5000,
+                b'{"format": "roughdog-demos/1"}',
+            ]
+        ),
+    )
+)
 def test_random_bytes_load_or_are_refused(data):
     load_bytes(data)
 
@@ -122,8 +136,12 @@ def test_damaged_files_load_or_are_refused(data):
         elif how == "flip":
             raw[i] = data.draw(st.integers(0, 255), label="byte")
         else:
-            raw[i:i] = data.draw(st.sampled_from([b"NaN", b"1e999", b"-", b"[", b"}", b'"',
-                                                  b"\\u0000", b"\xc3", b"9" * 400]), label="s")
+            raw[i:i] = data.draw(
+                st.sampled_from(
+                    [b"NaN", b"1e999", b"-", b"[", b"}", b'"', b"\\u0000", b"\xc3", b"9" * 400]
+                ),
+                label="s",
+            )
         if not raw:
             break
     load_bytes(bytes(raw))

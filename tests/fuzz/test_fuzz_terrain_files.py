@@ -25,13 +25,33 @@ KEYS = ("heights", "resolution", "origin", "start", "goal", "terrain_id", "name"
 
 def valid_fields() -> dict:
     rng = np.random.default_rng(0)
-    return dict(heights=rng.uniform(0.0, 0.05, (20, 30)), resolution=np.float64(0.05),
-                origin=np.array([0.0, 0.0]), start=np.array([0.3, 0.5, 0.0]),
-                goal=np.array([1.2, 0.5]), terrain_id=np.str_("rocks"), name=np.str_("fuzz"))
+    return dict(
+        heights=rng.uniform(0.0, 0.05, (20, 30)),
+        resolution=np.float64(0.05),
+        origin=np.array([0.0, 0.0]),
+        start=np.array([0.3, 0.5, 0.0]),
+        goal=np.array([1.2, 0.5]),
+        terrain_id=np.str_("rocks"),
+        name=np.str_("fuzz"),
+    )
 
 
-DTYPES = st.sampled_from([np.float64, np.float32, np.float16, np.int8, np.int64, np.uint64,
-                          np.bool_, np.complex128, "U3", "S3", "M8[s]", "m8[s]"])
+DTYPES = st.sampled_from(
+    [
+        np.float64,
+        np.float32,
+        np.float16,
+        np.int8,
+        np.int64,
+        np.uint64,
+        np.bool_,
+        np.complex128,
+        "U3",
+        "S3",
+        "M8[s]",
+        "m8[s]",
+    ]
+)
 SHAPES = hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=4)
 
 
@@ -40,14 +60,30 @@ def odd_arrays():
     return st.one_of(
         hnp.arrays(DTYPES, SHAPES),
         hnp.arrays(np.float64, SHAPES, elements=FLOATS),
-        FLOATS.map(np.float64), FLOATS.map(lambda x: np.array([x])),
-        st.sampled_from([np.array([None, 1.0], dtype=object), np.array("0.005"),
-                         np.zeros(3, dtype=[("x", "f8"), ("y", "i4")]), np.array(b"\xff\xfe"),
-                         np.array([1e9, 1e9]), np.array([-1e9, 0.0, 0.0]),
-                         np.array([0.3, 0.5, 100.0]), np.array([0.3, 0.5, np.nan]),
-                         np.array(-0.05), np.array(1e300), np.array(0.0), np.array([0.05]),
-                         np.zeros((2, 2)), np.zeros((1, 100)), np.full((20, 30), np.inf),
-                         np.full((20, 30), 1e6), np.zeros((20, 30, 1))]))
+        FLOATS.map(np.float64),
+        FLOATS.map(lambda x: np.array([x])),
+        st.sampled_from(
+            [
+                np.array([None, 1.0], dtype=object),
+                np.array("0.005"),
+                np.zeros(3, dtype=[("x", "f8"), ("y", "i4")]),
+                np.array(b"\xff\xfe"),
+                np.array([1e9, 1e9]),
+                np.array([-1e9, 0.0, 0.0]),
+                np.array([0.3, 0.5, 100.0]),
+                np.array([0.3, 0.5, np.nan]),
+                np.array(-0.05),
+                np.array(1e300),
+                np.array(0.0),
+                np.array([0.05]),
+                np.zeros((2, 2)),
+                np.zeros((1, 100)),
+                np.full((20, 30), np.inf),
+                np.full((20, 30), 1e6),
+                np.zeros((20, 30, 1)),
+            ]
+        ),
+    )
 
 
 @st.composite
@@ -92,7 +128,7 @@ def test_damaged_archives_are_refused_not_crashes(compressed, data):
     raw = bytearray(archive_bytes(valid_fields(), compressed))
     how = data.draw(st.sampled_from(["truncate", "flip", "splice", "zeros"]), label="damage")
     if how == "truncate":
-        raw = raw[:data.draw(st.integers(0, len(raw) - 1), label="keep")]
+        raw = raw[: data.draw(st.integers(0, len(raw) - 1), label="keep")]
     elif how == "flip":
         for _ in range(data.draw(st.integers(1, 8), label="n")):
             i = data.draw(st.integers(0, len(raw) - 1), label="at")
@@ -102,13 +138,15 @@ def test_damaged_archives_are_refused_not_crashes(compressed, data):
         raw[i:i] = data.draw(st.binary(min_size=1, max_size=64), label="bytes")
     else:
         i = data.draw(st.integers(0, len(raw) - 1), label="at")
-        raw[i:i + 64] = bytes(min(64, len(raw) - i))
+        raw[i : i + 64] = bytes(min(64, len(raw) - i))
     load(bytes(raw))
 
 
 @fuzz_settings(60)
-@given(st.binary(max_size=512), st.sampled_from([b"", b"PK\x03\x04", b"\x93NUMPY",
-                                                 b"PK\x05\x06" + bytes(18)]))
+@given(
+    st.binary(max_size=512),
+    st.sampled_from([b"", b"PK\x03\x04", b"\x93NUMPY", b"PK\x05\x06" + bytes(18)]),
+)
 def test_random_bytes_are_refused(noise, prefix):
     assert isinstance(load(prefix + noise), RoughdogError)
 
@@ -131,8 +169,13 @@ def test_members_that_are_not_npy_arrays_are_refused(tmp_path):
 
 
 # ----------------------------------------------------------------------------- HeightMap
-PYTHON_VALUES = st.one_of(json_values(6), st.just([[0.0, 0.0], [0.0]]), st.just({1, 2}),
-                          st.just(b"\x00"), st.just(object()))
+PYTHON_VALUES = st.one_of(
+    json_values(6),
+    st.just([[0.0, 0.0], [0.0]]),
+    st.just({1, 2}),
+    st.just(b"\x00"),
+    st.just(object()),
+)
 
 
 @fuzz_settings(200)
@@ -169,14 +212,19 @@ def patch_heights_member(path, *, local_at, central_at, value):
     raw = bytearray(path.read_bytes())
     with zipfile.ZipFile(path) as z:
         info = z.getinfo("heights.npy")
-    struct.pack_into("<H", raw, info.header_offset + local_at,
-                     value(struct.unpack_from("<H", raw, info.header_offset + local_at)[0]))
+    struct.pack_into(
+        "<H",
+        raw,
+        info.header_offset + local_at,
+        value(struct.unpack_from("<H", raw, info.header_offset + local_at)[0]),
+    )
     at = raw.find(b"PK\x01\x02")
     while at != -1:
         n = struct.unpack_from("<H", raw, at + 28)[0]
-        if raw[at + 46:at + 46 + n] == b"heights.npy":
-            struct.pack_into("<H", raw, at + central_at,
-                             value(struct.unpack_from("<H", raw, at + central_at)[0]))
+        if raw[at + 46 : at + 46 + n] == b"heights.npy":
+            struct.pack_into(
+                "<H", raw, at + central_at, value(struct.unpack_from("<H", raw, at + central_at)[0])
+            )
         at = raw.find(b"PK\x01\x02", at + 4)
     path.write_bytes(bytes(raw))
 
@@ -220,13 +268,16 @@ def bug(damage, escapes, where):
     return pytest.param(damage, id=damage.__name__)
 
 
-@pytest.mark.parametrize("damage", [
-    bug(corrupt_deflate, zlib.error, "terrain/io.py:90, _declared_size"),
-    bug(unbalanced_header, tokenize.TokenError, "from numpy's header parser, io.py:93"),
-    bug(newer_zip_version, NotImplementedError, "from zipfile, terrain/io.py:72, np.load"),
-    bug(encrypted_member, RuntimeError, "from zipfile, terrain/io.py:89, zip.open"),
-    bug(unknown_compression, NotImplementedError, "from zipfile, terrain/io.py:89, zip.open"),
-])
+@pytest.mark.parametrize(
+    "damage",
+    [
+        bug(corrupt_deflate, zlib.error, "terrain/io.py:90, _declared_size"),
+        bug(unbalanced_header, tokenize.TokenError, "from numpy's header parser, io.py:93"),
+        bug(newer_zip_version, NotImplementedError, "from zipfile, terrain/io.py:72, np.load"),
+        bug(encrypted_member, RuntimeError, "from zipfile, terrain/io.py:89, zip.open"),
+        bug(unknown_compression, NotImplementedError, "from zipfile, terrain/io.py:89, zip.open"),
+    ],
+)
 def test_damaged_zip_members_are_refused(tmp_path, damage):
     path = tmp_path / "course.npz"
     damage(path)

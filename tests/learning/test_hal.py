@@ -19,8 +19,14 @@ from roughdog.planning.route_planner import RoutePlanner
 from roughdog.planning.stance import home_feet_W
 
 SPEC = CourseSpec("rocks", 8.0, 3, "A")
-TRUE_W = CostWeights.only(std_7_m=150.0, dist_nominal_m=30.0, max_rel_7_m=20.0,
-                          min_rel_11_m=-20.0, slope_out_x_11=-1.0, const=1.0)
+TRUE_W = CostWeights.only(
+    std_7_m=150.0,
+    dist_nominal_m=30.0,
+    max_rel_7_m=20.0,
+    min_rel_11_m=-20.0,
+    slope_out_x_11=-1.0,
+    const=1.0,
+)
 
 
 def synthetic_demos(n_steps=20):
@@ -37,8 +43,9 @@ def synthetic_demos(n_steps=20):
             centre, yaw = fp.box_frame(feet)
             cand = fp.evaluate(feet, leg, frame=(centre, yaw))
             best = np.flatnonzero(cand.feasible)[np.argmin(cand.cost[cand.feasible])]
-            advice.append(FootstepAdvice(SPEC.label, leg, feet.copy(), centre, yaw,
-                                         cand.p_W[best, :2]))
+            advice.append(
+                FootstepAdvice(SPEC.label, leg, feet.copy(), centre, yaw, cand.p_W[best, :2])
+            )
         feet[int(leg)] = fp.plan(feet, leg, horizon=1).p_W_target
     path = RoutePlanner(course, TRUE_W).cells_from(course.start[:2])
     return Demonstrations({SPEC.label: SPEC}, (RouteAdvice(SPEC.label, path),), tuple(advice))
@@ -87,8 +94,9 @@ def test_uniform_weights_disagree_with_the_advice():
     for a in demos.footstep_advice:
         cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
         ok = np.flatnonzero(cand.feasible)
-        misses += np.linalg.norm(cand.p_W[ok[np.argmin(cand.phi[ok] @ w)], :2]
-                                 - a.foothold_xy_m) > 1e-9
+        misses += (
+            np.linalg.norm(cand.p_W[ok[np.argmin(cand.phi[ok] @ w)], :2] - a.foothold_xy_m) > 1e-9
+        )
     assert misses >= 2
 
 
@@ -114,8 +122,9 @@ def test_bad_advice_is_refused_by_name():
     refused(r"footstep_advice\[1\]: .*outside that step's search box", (a, far))
     short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
     refused(r"route_advice\[0\]: .*does not reach the goal", routes=(short,))
-    cut = expert_path(RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])),
-                      advised_course(SPEC))
+    cut = expert_path(
+        RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC)
+    )
     assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
 
 
@@ -128,13 +137,23 @@ def test_advice_off_the_map_is_refused_not_ignored():
     path = r.path_xy_m.copy()
     path[3] = [1.0, 0.6]
     for steps, routes, where in [
-            ((a, dataclasses.replace(a, stance_W_m=stance)), (),
-             r"footstep_advice\[1\].stance_W_m\[0\]"),
-            ((dataclasses.replace(a, foothold_xy_m=np.array([-1.0, 0.0])),), (),
-             r"footstep_advice\[0\].foothold_xy_m"),
-            ((), (r, RouteAdvice(r.course, path)), r"route_advice\[1\].path_xy_m\[3\]")]:
-        with pytest.raises(RoughdogError, match=f"^d.json: {where}: .* m is off the map of course "
-                                                f"'{SPEC.label}' \\(x 0.003 to 2.197 m"):
+        (
+            (a, dataclasses.replace(a, stance_W_m=stance)),
+            (),
+            r"footstep_advice\[1\].stance_W_m\[0\]",
+        ),
+        (
+            (dataclasses.replace(a, foothold_xy_m=np.array([-1.0, 0.0])),),
+            (),
+            r"footstep_advice\[0\].foothold_xy_m",
+        ),
+        ((), (r, RouteAdvice(r.course, path)), r"route_advice\[1\].path_xy_m\[3\]"),
+    ]:
+        with pytest.raises(
+            RoughdogError,
+            match=f"^d.json: {where}: .* m is off the map of course "
+            f"'{SPEC.label}' \\(x 0.003 to 2.197 m",
+        ):
             learn_costs(dataclasses.replace(demos, route_advice=routes, footstep_advice=steps))
 
 
@@ -144,8 +163,11 @@ def test_advice_with_nothing_to_beat_is_refused():
     demos = synthetic_demos(n_steps=1)
     a = demos.footstep_advice[0]
     floating = dataclasses.replace(a, stance_W_m=a.stance_W_m + [0.0, 0.0, 1.0])
-    with pytest.raises(RoughdogError, match=r"footstep_advice\[0\]: .*no other foothold of that "
-                                            r"step's search box is reachable"):
+    with pytest.raises(
+        RoughdogError,
+        match=r"footstep_advice\[0\]: .*no other foothold of that "
+        r"step's search box is reachable",
+    ):
         learn_costs(dataclasses.replace(demos, route_advice=(), footstep_advice=(floating,)))
 
 

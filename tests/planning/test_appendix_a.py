@@ -69,6 +69,7 @@ def trot_fixed_point(d, x_h):
 
 # ----------------------------------------------------------------------------- (a) matrices
 
+
 @pytest.mark.parametrize("d, x_h", [(1.0, 0.0), (0.05, 0.0667), (0.08, 0.1)])
 def test_walk_fixed_point_and_singular_value(d, x_h):
     A, b = walk_cycle_map(d, x_h)
@@ -170,8 +171,10 @@ def test_planner_trot_pairs_converge_with_contraction_0_25():
     v1 = np.linalg.svd(A)[2][0]
     x_star = trot_fixed_point(d, X_H)
     rng = np.random.default_rng(1)
-    for x0, cycles in ((x_star + 0.02 * v1, 1),
-                       (np.array([X_H, X_H, -X_H, -X_H]) + rng.uniform(-0.01, 0.01, 4), 4)):
+    for x0, cycles in (
+        (x_star + 0.02 * v1, 1),
+        (np.array([X_H, X_H, -X_H, -X_H]) + rng.uniform(-0.01, 0.01, 4), 4),
+    ):
         feet = start_feet(x0 - x0.mean(), rng)
         xs = [rel_x(feet)]
         for _ in range(cycles):

@@ -49,10 +49,20 @@ def test_constraints_hold(seed):
     assert plan.status is PlanStatus.SOLVED and plan.n_moves == 2
     d, s = plan.data, plan.spline
     T = pb.shift_s, *pb.swing_s
-    np.testing.assert_allclose(plan.knots, [0, T[0] / 2, T[0], T[0] + T[1] / 3,
-                                            T[0] + 2 * T[1] / 3, T[0] + T[1],
-                                            T[0] + T[1] + T[2] / 3, T[0] + T[1] + 2 * T[2] / 3,
-                                            sum(T)])
+    np.testing.assert_allclose(
+        plan.knots,
+        [
+            0,
+            T[0] / 2,
+            T[0],
+            T[0] + T[1] / 3,
+            T[0] + 2 * T[1] / 3,
+            T[0] + T[1],
+            T[0] + T[1] + T[2] / 3,
+            T[0] + T[1] + 2 * T[2] / 3,
+            sum(T),
+        ],
+    )
     np.testing.assert_allclose(plan.cog_xy(0.0), pb.p_W_cog_xy, atol=TOL)
     np.testing.assert_allclose(s.velocity(0.0), pb.v_W_cog_xy, atol=TOL)
     np.testing.assert_allclose(s.x[2], d.entry_xy, atol=TOL)
@@ -65,8 +75,10 @@ def test_constraints_hold(seed):
         for tri in _triangles(pb):
             assert triangle_margin_m(cog, tri) >= margin - TOL
     for k in (2, 8):  # the fixed entry and end points too
-        assert min(triangle_margin_m(plan.cog_xy(s.knots[k]), t) for t in _triangles(pb)) \
+        assert (
+            min(triangle_margin_m(plan.cog_xy(s.knots[k]), t) for t in _triangles(pb))
             >= margin - TOL
+        )
     p_WB, R_WB = plan.pose(0.0)
     assert p_WB[2] == pytest.approx(d.z_body[0]) and np.allclose(R_WB, d.R_WB[0])
 
@@ -89,8 +101,13 @@ def _cvxpy_cog(d):
     x, v, w = cp.Variable((K, 2)), cp.Variable((K, 2)), cp.Variable((4 * (K - 1), 3))
     H1, H2 = c2_matrices(d.knots)
     Vx, Vv = spline_weights(d.knots, 0.5 * (d.knots[1:] + d.knots[:-1]), 1)
-    cons = [H1 @ v == H2 @ x, x[0] == d.body0_xy, v[0] == d.v0_xy, x[2] == d.entry_xy,
-            x[K - 1] == d.end_xy]
+    cons = [
+        H1 @ v == H2 @ x,
+        x[0] == d.body0_xy,
+        v[0] == d.v0_xy,
+        x[2] == d.entry_xy,
+        x[K - 1] == d.end_xy,
+    ]
     for k in range(2, K - 1):
         act = np.isfinite(d.tri_beta[k])
         cons.append(d.tri_n[k, act] @ (x[k] + d.off_xy[k]) >= d.tri_beta[k, act])
@@ -111,8 +128,9 @@ def _cvxpy_cog(d):
 def _objective(plan):
     s, d = plan.spline, plan.data
     mid = 0.5 * (s.knots[1:] + s.knots[:-1])
-    return float(np.sum(s.v**2) + np.sum(s.velocity(mid) ** 2)
-                 + d.lambda_feas * plan.feas_sq_m2.sum())
+    return float(
+        np.sum(s.v**2) + np.sum(s.velocity(mid) ** 2) + d.lambda_feas * plan.feas_sq_m2.sum()
+    )
 
 
 @pytest.mark.parametrize("step_m", [0.04, 0.08, 0.16])
@@ -141,13 +159,17 @@ def test_feas_is_the_workspace_distance():
 
 def test_swing_splines_are_used_for_the_moving_foot():
     from roughdog.planning.splines import CubicSpline
+
     pb = _problem(0.06)
-    high = [CubicSpline(np.array([0.0, s]), np.array([a, b]) + [0, 0, 0.05], np.zeros((2, 3)))
-            for s, a, b in zip(pb.swing_s, pb.p_W_feet[list(pb.legs)], pb.p_W_targets)]
+    high = [
+        CubicSpline(np.array([0.0, s]), np.array([a, b]) + [0, 0, 0.05], np.zeros((2, 3)))
+        for s, a, b in zip(pb.swing_s, pb.p_W_feet[list(pb.legs)], pb.p_W_targets)
+    ]
     plan = plan_cog(dataclasses.replace(pb, swings=tuple(high)))
     k = 4  # mid swing 1: the first mover is 5 cm above its line
-    np.testing.assert_allclose(plan.data.p_feet[k, int(pb.legs[0])][2],
-                               high[0].position(plan.knots[k] - pb.shift_s)[2])
+    np.testing.assert_allclose(
+        plan.data.p_feet[k, int(pb.legs[0])][2], high[0].position(plan.knots[k] - pb.shift_s)[2]
+    )
 
 
 def test_empty_double_triangle_falls_back_to_a_single_step():
@@ -207,5 +229,3 @@ def test_a_given_start_attitude_and_height_begin_the_plan():
     np.testing.assert_allclose(R1, R_end, atol=1e-9)
     assert p1[2] == pytest.approx(p_end[2])
     assert not np.allclose(nominal.pose(0.0)[1], R0, atol=0.05)
-
-

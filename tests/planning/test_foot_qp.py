@@ -8,8 +8,12 @@ import numpy as np
 import pytest
 
 from roughdog.planning.motion import foot
-from roughdog.planning.motion.foot import (SwingConfig, plan_swing, plan_swing_with_fallback,
-                                           terrain_max_near)
+from roughdog.planning.motion.foot import (
+    SwingConfig,
+    plan_swing,
+    plan_swing_with_fallback,
+    terrain_max_near,
+)
 from roughdog.planning.motion.qp import PlanStatus, QpSettings, StructuredQp
 from roughdog.planning.splines import c2_matrices, knot_acceleration_weights, spline_weights
 from roughdog.terrain import HeightMap, make_course
@@ -49,8 +53,8 @@ def _check_constraints(plan, course, config=SwingConfig()):
     along = acc[:, :2] @ pr.along_xy
     assert np.all(along[[0, 1]] >= -TOL)
     assert np.all(along[[K - 2, K - 1]] <= TOL)
-    assert np.all(np.diff(along[2:K - 3]) <= TOL)
-    assert np.all(acc[2:K - 2, 2] <= TOL)
+    assert np.all(np.diff(along[2 : K - 3]) <= TOL)
+    assert np.all(acc[2 : K - 2, 2] <= TOL)
     xy = s.x[:, :2]
     assert np.linalg.norm(xy[2] - xy[0]) <= config.ramp_cone_m + TOL
     assert np.linalg.norm(xy[K - 3] - xy[K - 1]) <= config.ramp_cone_m + TOL
@@ -74,8 +78,10 @@ def test_constraints_hold_on_courses(name):
         _check_constraints(plan, course)
 
 
-@pytest.mark.parametrize("name, x0, x1", [("barrier", 1.22, 1.34), ("steps", 0.58, 0.68),
-                                          ("steps", 1.40, 1.30), ("rocks", 0.74, 0.84)])
+@pytest.mark.parametrize(
+    "name, x0, x1",
+    [("barrier", 1.22, 1.34), ("steps", 0.58, 0.68), ("steps", 1.40, 1.30), ("rocks", 0.74, 0.84)],
+)
 def test_clears_obstacles(name, x0, x1):
     course = make_course(name, height_m=0.08, seed=0)
     plan = plan_swing(_foothold(course, x0, 0.05), _foothold(course, x1, 0.05), course)
@@ -98,14 +104,24 @@ def _cvxpy_swing(pr, config=SwingConfig()):
     Vx, Vv = spline_weights(knots, pr.t_ramp_mid, 1)
     s_chk = pr.xy_check_W @ pr.along_xy
     n0 = pr.p_start_W[:2] @ perp
-    cons = [H1 @ v == H2 @ x, x[0] == pr.p_start_W, x[K - 1] == pr.p_target_W, v[0] == 0,
-            v[K - 1] == 0, along[0:2] >= 0, along[K - 2:K] <= 0,
-            along[3:K - 3] <= along[2:K - 4], acc[2:K - 2, 2] <= 0,
-            cp.norm(x[2, :2] - x[0, :2]) <= config.ramp_cone_m,
-            cp.norm(x[K - 3, :2] - x[K - 1, :2]) <= config.ramp_cone_m,
-            pc[:, 2] >= pr.z_check_min, pc[:, 2] <= pr.z_cap,
-            cp.abs(pc[:, :2] @ pr.along_xy - s_chk) <= config.xy_slack_m,
-            cp.abs(pc[:, :2] @ perp - n0) <= config.perp_slack_m, x[:, 2] <= pr.z_cap]
+    cons = [
+        H1 @ v == H2 @ x,
+        x[0] == pr.p_start_W,
+        x[K - 1] == pr.p_target_W,
+        v[0] == 0,
+        v[K - 1] == 0,
+        along[0:2] >= 0,
+        along[K - 2 : K] <= 0,
+        along[3 : K - 3] <= along[2 : K - 4],
+        acc[2 : K - 2, 2] <= 0,
+        cp.norm(x[2, :2] - x[0, :2]) <= config.ramp_cone_m,
+        cp.norm(x[K - 3, :2] - x[K - 1, :2]) <= config.ramp_cone_m,
+        pc[:, 2] >= pr.z_check_min,
+        pc[:, 2] <= pr.z_cap,
+        cp.abs(pc[:, :2] @ pr.along_xy - s_chk) <= config.xy_slack_m,
+        cp.abs(pc[:, :2] @ perp - n0) <= config.perp_slack_m,
+        x[:, 2] <= pr.z_cap,
+    ]
     obj = cp.sum_squares(v) + cp.sum_squares(Vx @ x + Vv @ v)
     prob = cp.Problem(cp.Minimize(obj), cons)
     prob.solve(solver=cp.CLARABEL)
@@ -129,8 +145,9 @@ def test_matches_cvxpy_with_true_cones():
 def _wall_course(height_m):
     h = np.zeros((40, 80))
     h[:, 38:42] = height_m  # a 2 cm thick wall across x = 0.19..0.21 m
-    return HeightMap(h, 0.005, np.array([0.0, -0.1]), np.array([0.05, 0.0, 0.0]),
-                     np.array([0.35, 0.0]))
+    return HeightMap(
+        h, 0.005, np.array([0.0, -0.1]), np.array([0.05, 0.0, 0.0]), np.array([0.35, 0.0])
+    )
 
 
 def test_impossible_wall_is_infeasible_not_an_exception():
@@ -147,14 +164,17 @@ def test_impossible_wall_is_infeasible_not_an_exception():
 
 def test_osqp_infeasibility_is_a_status():
     """A QP that only OSQP can find infeasible (x0 + x1 >= 1, x0 <= 0, x1 <= 0)."""
-    qp = StructuredQp(np.eye(2, dtype=bool), np.array([[1, 1], [1, 0], [0, 1]], dtype=bool),
-                      QpSettings())
+    qp = StructuredQp(
+        np.eye(2, dtype=bool), np.array([[1, 1], [1, 0], [0, 1]], dtype=bool), QpSettings()
+    )
     A = np.array([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0]])
-    res = qp.solve(np.eye(2), np.zeros(2), A, np.array([1.0, -np.inf, -np.inf]),
-                   np.array([np.inf, 0.0, 0.0]))
+    res = qp.solve(
+        np.eye(2), np.zeros(2), A, np.array([1.0, -np.inf, -np.inf]), np.array([np.inf, 0.0, 0.0])
+    )
     assert res.status is PlanStatus.INFEASIBLE and res.x is None
-    res = qp.solve(np.eye(2), np.zeros(2), A, np.array([1.0, -np.inf, -np.inf]),
-                   np.array([np.inf, 1.0, 1.0]))
+    res = qp.solve(
+        np.eye(2), np.zeros(2), A, np.array([1.0, -np.inf, -np.inf]), np.array([np.inf, 1.0, 1.0])
+    )
     assert res.status is PlanStatus.SOLVED
     np.testing.assert_allclose(res.x, [0.5, 0.5], atol=1e-4)
 

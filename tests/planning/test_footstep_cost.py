@@ -7,9 +7,16 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.conventions import Leg
-from roughdog.planning.footstep_cost import (DEFAULT_WEIGHTS, FOOTSTEP_FEATURES, CostWeights,
-                                             footstep_features, load_weights, save_weights,
-                                             terrain_features, triangle_area_inradius)
+from roughdog.planning.footstep_cost import (
+    DEFAULT_WEIGHTS,
+    FOOTSTEP_FEATURES,
+    CostWeights,
+    footstep_features,
+    load_weights,
+    save_weights,
+    terrain_features,
+    triangle_area_inradius,
+)
 from roughdog.terrain.features import compute_feature_maps
 
 
@@ -20,8 +27,13 @@ def plane_maps(gx, gy):
 
 def test_names():
     assert len(FOOTSTEP_FEATURES) == 25 == len(set(FOOTSTEP_FEATURES))
-    assert FOOTSTEP_FEATURES[-5:] == ("collision", "dist_nominal_m", "support_area_m2",
-                                      "support_inradius_m", "const")
+    assert FOOTSTEP_FEATURES[-5:] == (
+        "collision",
+        "dist_nominal_m",
+        "support_area_m2",
+        "support_inradius_m",
+        "const",
+    )
     assert "slope_out_x_5" in FOOTSTEP_FEATURES and "slope_out_y_21" in FOOTSTEP_FEATURES
     assert set(DEFAULT_WEIGHTS) <= set(FOOTSTEP_FEATURES)
 
@@ -52,8 +64,9 @@ def test_footstep_features_and_cost():
     fm = plane_maps(0.0, 0.0)
     cand = np.array([[0.1, 0.1, 0.01], [0.13, 0.14, 0.01]])
     support = np.tile(np.array([[0.0, 0.0], [0.3, 0.0], [0.0, 0.4]]), (2, 1, 1))
-    phi = footstep_features(fm, Leg.FL, cand, np.array([0.1, 0.1, 0.01]), 0.0, support,
-                            np.array([False, True]))
+    phi = footstep_features(
+        fm, Leg.FL, cand, np.array([0.1, 0.1, 0.01]), 0.0, support, np.array([False, True])
+    )
     assert phi.shape == (2, 25)
     np.testing.assert_allclose(phi[:, :20], 0.0, atol=1e-12)
     np.testing.assert_allclose(phi[:, 20:], [[0, 0.0, 0.06, 0.1, 1], [1, 0.05, 0.06, 0.1, 1]])
@@ -84,16 +97,19 @@ def test_weights_json_roundtrip(tmp_path):
     assert load_weights(tmp_path / "w.json") == w
 
 
-@pytest.mark.parametrize("text, match", [
-    ("{not json", "not valid JSON"),
-    ("[1, 2]", "'weights' object"),
-    ('{"w": {}}', "'weights' object"),
-    ('{"weights": {"const": 1.0}}', "missing feature"),
-    ('{"weights": {"bogus": 1.0}}', "unknown feature.*bogus"),
-    ('{"weights": {"const": "a"}}', "const must be a finite number"),
-    ('{"weights": {"const": NaN}}', "const must be a finite number"),
-    ('{"weights": {"const": true}}', "const must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("{not json", "not valid JSON"),
+        ("[1, 2]", "'weights' object"),
+        ('{"w": {}}', "'weights' object"),
+        ('{"weights": {"const": 1.0}}', "missing feature"),
+        ('{"weights": {"bogus": 1.0}}', "unknown feature.*bogus"),
+        ('{"weights": {"const": "a"}}', "const must be a finite number"),
+        ('{"weights": {"const": NaN}}', "const must be a finite number"),
+        ('{"weights": {"const": true}}', "const must be a finite number"),
+    ],
+)
 def test_load_weights_refuses_malformed(tmp_path, text, match):
     path = tmp_path / "bad.json"
     if "missing" not in match and "const" in text:  # all other names present

@@ -9,18 +9,23 @@ import pytest
 
 from roughdog.conventions import LEGS, TROT_PAIRS, WALK_CYCLE, Leg
 from roughdog.planning.feasibility import CollisionSpec, knees_B, stance_checker
-from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import CostWeights
-from roughdog.planning.footsteps import (FootstepConfig, FootstepPlanner, FootstepStatus,
-                                         box_offsets, next_leg, separated_best)
-from roughdog.terrain.features import foothold_slope
+from roughdog.planning.footsteps import (
+    FootstepConfig,
+    FootstepPlanner,
+    FootstepStatus,
+    box_offsets,
+    next_leg,
+    separated_best,
+)
 from roughdog.planning.route import Route
-from roughdog.planning.stance import body_pose_over, home_feet_W
+from roughdog.planning.stance import body_pose_over, body_poses_over, home_feet_W
 from roughdog.robot.kinematics import feet_positions_B
 from roughdog.robot.params import LITTLEDOG
 from roughdog.robot.transforms import Rx, Ry
 from roughdog.robot.workspace import leg_workspaces
 from roughdog.terrain import make_course
+from roughdog.terrain.features import foothold_slope
 
 FLAT = make_course("flat", height_m=0.05, seed=0)
 R_FOOT = LITTLEDOG.foot_radius_m
@@ -41,6 +46,7 @@ def post_on_flat(xy_W, top_m):
 
 # ----------------------------------------------------------------------------- feasibility
 
+
 def test_body_poses_match_stance_module():
     rng = np.random.default_rng(0)
     feet = home_feet_W(np.array([1.0, 0.2]), 0.0, 0.4) + rng.normal(0.0, 0.03, (20, 4, 3))
@@ -56,9 +62,17 @@ def test_knees_match_forward_kinematics():
     rng = np.random.default_rng(1)
     q = LITTLEDOG.q_home_all + rng.uniform(-0.3, 0.3, (10, 4, 3))
     feet = np.stack([feet_positions_B(qi) for qi in q])
-    ref = np.array([[LITTLEDOG.p_B_hip(leg) + Rx(qi[i, 0]) @ (
-        LITTLEDOG.hip_ry_offset(leg) + Ry(qi[i, 1]) @ LITTLEDOG.knee_offset())
-        for i, leg in enumerate(LEGS)] for qi in q])
+    ref = np.array(
+        [
+            [
+                LITTLEDOG.p_B_hip(leg)
+                + Rx(qi[i, 0])
+                @ (LITTLEDOG.hip_ry_offset(leg) + Ry(qi[i, 1]) @ LITTLEDOG.knee_offset())
+                for i, leg in enumerate(LEGS)
+            ]
+            for qi in q
+        ]
+    )
     np.testing.assert_allclose(knees_B(feet), ref, atol=1e-9)
 
 
@@ -87,8 +101,10 @@ def test_collision_of_default_pose():
     shin_B = knee_B + 0.6 * (p_B[1] - knee_B)
     trunk_z = p[0, 2] - LITTLEDOG.body_box_half_m[2]
     r = LITTLEDOG.shin_capsule_radius_m
-    for xy_B, top_m in [((0.0, 0.0), trunk_z - 0.005),
-                        (shin_B[:2], p[0, 2] + shin_B[2] - r - 0.005)]:
+    for xy_B, top_m in [
+        ((0.0, 0.0), trunk_z - 0.005),
+        (shin_B[:2], p[0, 2] + shin_B[2] - r - 0.005),
+    ]:
         x, y = p[0, :2] + np.asarray(xy_B)
         post = (np.abs(X - x) < 0.004) & (np.abs(Y - y) < 0.004)
         assert chk.collides(FLAT.with_heights(np.where(post, top_m + 0.002, 0.0)), p, R, feet)[0]
@@ -117,6 +133,7 @@ def test_a_clearance_radius_makes_the_trunk_check_see_posts_between_its_points()
 
 # ----------------------------------------------------------------------------- planning
 
+
 def test_box_and_helpers():
     box = box_offsets(0.04, 0.03, 0.005)
     assert box.shape == (221, 2) and np.any(np.all(box == 0.0, axis=1))
@@ -131,8 +148,11 @@ def test_flat_ground_steps_to_nominal(leg):
     feet = stance_on(FLAT)
     res = pl.plan(feet, leg, horizon=1)
     assert res.status is FootstepStatus.OK and res.ok
-    expected = feet[:, :2].mean(axis=0) + np.array([pl.config.d_body_m, 0.0]) + (
-        feet[int(leg), :2] - feet[:, :2].mean(axis=0))
+    expected = (
+        feet[:, :2].mean(axis=0)
+        + np.array([pl.config.d_body_m, 0.0])
+        + (feet[int(leg), :2] - feet[:, :2].mean(axis=0))
+    )
     np.testing.assert_allclose(res.p_W_nominal[:2], expected, atol=1e-12)
     assert np.linalg.norm(res.p_W_target[:2] - expected) <= 0.0075  # nominal or a neighbour
     assert res.p_W_target[2] == pytest.approx(R_FOOT)
@@ -177,8 +197,9 @@ def test_reach_from_start_is_stricter():
     # No fallbacks (to colliding or to the gentlest spots): they pick within what is left.
     exact = dataclasses.replace(FootstepConfig(), relax_collision=False, max_slope_deg=None)
     loose = FootstepPlanner(c, Route.straight(c), config=exact)
-    strict = FootstepPlanner(c, Route.straight(c),
-                             config=dataclasses.replace(exact, reach_from_start=True))
+    strict = FootstepPlanner(
+        c, Route.straight(c), config=dataclasses.replace(exact, reach_from_start=True)
+    )
     feet = stance_on(c, (1.2, 0.0))
     for leg in LEGS:
         a, b = loose.evaluate(feet, leg).feasible, strict.evaluate(feet, leg).feasible
@@ -202,8 +223,9 @@ def test_trot_pair_on_flat_ground(pair):
     res = pl.plan_trot_pair(feet, pair)
     assert res.ok and res.legs == pair and res.p_W_targets.shape == (2, 3)
     for k, leg in enumerate(pair):
-        np.testing.assert_allclose(res.p_W_targets[k], pl.nominal_foot(feet, leg, trot=True),
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            res.p_W_targets[k], pl.nominal_foot(feet, leg, trot=True), atol=1e-12
+        )
 
 
 @pytest.mark.parametrize("terrain, height_m", [("rocks", 0.08), ("steps", 0.08), ("logs", 0.08)])
@@ -240,8 +262,7 @@ def test_plan_times():
 
 def _steepness(c, p_W):
     """Each spot's steepness (rad), from first principles: the steepest grid step near it."""
-    slope = foothold_slope(c, FootstepConfig().slope_radius_m)[c.nearest_cell(p_W[:, 0],
-                                                                            p_W[:, 1])]
+    slope = foothold_slope(c, FootstepConfig().slope_radius_m)[c.nearest_cell(p_W[:, 0], p_W[:, 1])]
     return np.arctan(slope)
 
 
@@ -249,8 +270,9 @@ def test_no_foothold_on_ground_steeper_than_the_limit():
     c = make_course("rocks", height_m=0.105, seed=2)
     feet = stance_on(c, (1.0, 0.0))
     cfg = FootstepConfig()
-    free = FootstepPlanner(c, Route.straight(c),
-                           config=dataclasses.replace(cfg, max_slope_deg=None))
+    free = FootstepPlanner(
+        c, Route.straight(c), config=dataclasses.replace(cfg, max_slope_deg=None)
+    )
     limited = FootstepPlanner(c, Route.straight(c), config=cfg)
     limit = np.radians(30.0)
     for leg in LEGS:
@@ -262,15 +284,13 @@ def test_no_foothold_on_ground_steeper_than_the_limit():
             assert (s[kept.feasible] <= limit).all()
             assert (kept.feasible == (every.feasible & (s <= limit))).all()
         res = limited.plan(feet, leg, horizon=1)
-        assert (_steepness(c, res.p_W_target[None])[0]
-                <= max(limit, s[every.feasible].min()))
+        assert _steepness(c, res.p_W_target[None])[0] <= max(limit, s[every.feasible].min())
     # Nothing is that gentle: the gentlest reachable spots are left, not none.
-    strict = FootstepPlanner(c, Route.straight(c),
-                             config=dataclasses.replace(cfg, max_slope_deg=0.01))
+    strict = FootstepPlanner(
+        c, Route.straight(c), config=dataclasses.replace(cfg, max_slope_deg=0.01)
+    )
     every = free.evaluate(feet, Leg.FL)
     kept = strict.evaluate(feet, Leg.FL)
     s = _steepness(c, kept.p_W)
     assert kept.feasible.any()
     np.testing.assert_allclose(s[kept.feasible], s[every.feasible].min())
-
-

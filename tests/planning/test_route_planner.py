@@ -32,8 +32,9 @@ def oracle_values(cost, goal, cell_m):
                     jj, ii = j + dj, i + di
                     if (dj or di) and 0 <= jj < ny and 0 <= ii < nx:
                         if np.isfinite(cost[j, i]) and np.isfinite(cost[jj, ii]):
-                            g[j * nx + i, jj * nx + ii] = (math.hypot(dj, di) * cell_m
-                                                           * (cost[j, i] + cost[jj, ii]) / 2)
+                            g[j * nx + i, jj * nx + ii] = (
+                                math.hypot(dj, di) * cell_m * (cost[j, i] + cost[jj, ii]) / 2
+                            )
     sources = np.flatnonzero(goal & np.isfinite(cost))  # a blocked goal cell is no goal
     d = shortest_path(g.tocsr(), method="BF", directed=True, indices=sources)
     return d.min(axis=0).reshape(ny, nx)
@@ -121,8 +122,15 @@ def lane_course(lane_y_m=0.15):
     h[:, :100] = 0.0
     h[:, 380:] = 0.0
     h[np.abs(y - lane_y_m) < 0.13, :] = 0.0  # wider than the stance and its feature windows
-    return HeightMap(h, res, np.array([0.0025, -0.3975]), np.array([0.25, 0.0, 0.0]),
-                     np.array([1.95, 0.0]), terrain_id="lane", name="lane")
+    return HeightMap(
+        h,
+        res,
+        np.array([0.0025, -0.3975]),
+        np.array([0.25, 0.0, 0.0]),
+        np.array([1.95, 0.0]),
+        terrain_id="lane",
+        name="lane",
+    )
 
 
 def test_route_takes_the_smooth_lane_and_reaches_the_goal():

@@ -6,8 +6,13 @@ import numpy as np
 import pytest
 import scipy.interpolate
 
-from roughdog.planning.splines import (CubicSpline, c2_matrices, clamped_velocities,
-                                       knot_acceleration_weights, spline_weights)
+from roughdog.planning.splines import (
+    CubicSpline,
+    c2_matrices,
+    clamped_velocities,
+    knot_acceleration_weights,
+    spline_weights,
+)
 
 
 def _random_spline(rng, K=7, n=3, c2=True):

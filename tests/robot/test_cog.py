@@ -24,7 +24,9 @@ def test_cog_is_mass_weighted_mean_of_link_coms():
     m = np.array([P.hip_link.mass_kg, P.upper_link.mass_kg, P.lower_link.mass_kg])
     for q in rng.uniform(P.q_min_all, P.q_max_all, size=(20, 4, 3)):
         coms = link_coms_B(q)
-        expected = (np.einsum("l,klx->x", m, coms) + P.body.mass_kg * np.array(P.body.com_m)) / P.total_mass_kg
+        expected = (
+            np.einsum("l,klx->x", m, coms) + P.body.mass_kg * np.array(P.body.com_m)
+        ) / P.total_mass_kg
         np.testing.assert_allclose(cog_B(q), expected, atol=1e-15)
 
 

@@ -29,8 +29,10 @@ def _vec(v) -> str:
 
 
 def _inertial(link, leg: Leg) -> str:
-    return (f'<inertial pos="{_vec(link.com_for(leg))}" mass="{link.mass_kg!r}" '
-            f'diaginertia="{_vec(link.inertia_kg_m2)}"/>')
+    return (
+        f'<inertial pos="{_vec(link.com_for(leg))}" mass="{link.mass_kg!r}" '
+        f'diaginertia="{_vec(link.inertia_kg_m2)}"/>'
+    )
 
 
 def build_test_model() -> mujoco.MjModel:
@@ -57,7 +59,7 @@ def build_test_model() -> mujoco.MjModel:
     <body name="base">
       <freejoint/>
       <inertial pos="{_vec(body.com_m)}" mass="{body.mass_kg!r}" diaginertia="{_vec(body.inertia_kg_m2)}"/>
-      {''.join(legs)}
+      {"".join(legs)}
     </body>
   </worldbody>
 </mujoco>"""
@@ -190,7 +192,9 @@ def test_jacobian_matches_central_differences():
             for j in range(3):
                 dq = np.zeros(3)
                 dq[j] = h
-                J_fd[:, j] = (foot_position_B(q[i] + dq, leg) - foot_position_B(q[i] - dq, leg)) / (2 * h)
+                J_fd[:, j] = (foot_position_B(q[i] + dq, leg) - foot_position_B(q[i] - dq, leg)) / (
+                    2 * h
+                )
             np.testing.assert_allclose(J[i], J_fd, atol=1e-9)
             np.testing.assert_allclose(foot_jacobian_B(q[i], leg), J[i], atol=1e-15)
 

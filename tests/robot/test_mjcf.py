@@ -41,8 +41,7 @@ def test_pd_servo_torque_is_clamped_to_the_motor_limit():
     ph.set_setpoints(LITTLEDOG.q_home_all + 1.0, tau_ff=np.full((4, 3), 1.0))  # far off
     ph.step(1)
     tau = ph.joint_torques()
-    np.testing.assert_allclose(np.abs(tau), np.tile(LITTLEDOG.torque_limit_nm, (4, 1)),
-                               rtol=1e-6)
+    np.testing.assert_allclose(np.abs(tau), np.tile(LITTLEDOG.torque_limit_nm, (4, 1)), rtol=1e-6)
 
 
 def test_pd_gains_are_the_hardware_example_gains():

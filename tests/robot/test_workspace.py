@@ -25,8 +25,11 @@ def _interior(ws, rng, n):
 def _reachable(p, leg, atol=1e-9):
     res = leg_ik_B(p, leg)
     lo, hi = P.q_limits(leg)
-    return (res.ok and ((res.q >= lo) & (res.q <= hi)).all()
-            and np.allclose(feet_positions_B(np.tile(res.q, (4, 1)))[int(leg)], p, atol=atol))
+    return (
+        res.ok
+        and ((res.q >= lo) & (res.q <= hi)).all()
+        and np.allclose(feet_positions_B(np.tile(res.q, (4, 1)))[int(leg)], p, atol=atol)
+    )
 
 
 def test_halfspaces_are_unit_normals_and_built_once():
@@ -36,7 +39,7 @@ def test_halfspaces_are_unit_normals_and_built_once():
         assert ws.A.shape == (ws.b.size, 3) and ws.contains(ws.vertices_B, tol=1e-9).all()
 
 
-@pytest.mark.parametrize("leg", LEGS, ids=lambda l: l.name)
+@pytest.mark.parametrize("leg", LEGS, ids=lambda leg: leg.name)
 def test_vertices_and_interior_are_reachable(leg):
     ws = WS[int(leg)]
     rng = np.random.default_rng(int(leg))
@@ -52,8 +55,16 @@ def test_home_inside_with_margin_and_walking_extent():
         np.testing.assert_allclose(ws.p_B_home, home[int(leg)])
         assert ws.margin(ws.p_B_home) > 0.02  # 2 cm from every face
         # Gait excursions about home: +-6 cm fore-aft, +-3 cm sideways, 5 cm up, 2 cm down.
-        for d in [(0.06, 0, 0), (-0.06, 0, 0), (0, 0.03, 0), (0, -0.03, 0), (0, 0, 0.05),
-                  (0, 0, -0.02), (0.05, 0, 0.03), (-0.05, 0, 0.03)]:
+        for d in [
+            (0.06, 0, 0),
+            (-0.06, 0, 0),
+            (0, 0.03, 0),
+            (0, -0.03, 0),
+            (0, 0, 0.05),
+            (0, 0, -0.02),
+            (0.05, 0, 0.03),
+            (-0.05, 0, 0.03),
+        ]:
             assert ws.contains(ws.p_B_home + np.array(d)), (leg.name, d)
         ext = ws.vertices_B.max(axis=0) - ws.vertices_B.min(axis=0)
         assert ext[0] > 0.12 and ext[1] > 0.08 and ext[2] > 0.07
@@ -100,7 +111,9 @@ def test_sq_distance_zero_inside_exact_outside():
         # Gradient 2 (p - proj p) against central differences.
         _, g = ws.sq_distance_and_grad(p)
         h = 1e-7
-        g_fd = [(ws.sq_distance(p + h * e) - ws.sq_distance(p - h * e)) / (2 * h) for e in np.eye(3)]
+        g_fd = [
+            (ws.sq_distance(p + h * e) - ws.sq_distance(p - h * e)) / (2 * h) for e in np.eye(3)
+        ]
         np.testing.assert_allclose(g, g_fd, atol=1e-7)
     assert n_out >= 15
 
@@ -115,7 +128,10 @@ def test_feet_sq_distance_and_world_halfspaces():
     R_WB = tf.rpy_to_R(0.2, -0.1, 1.3)
     for ws in WS:
         A_W, b_W = ws.halfspaces_W(p_WB, R_WB)
-        pts_B = np.vstack([_interior(ws, rng, 20), ws.p_B_home + rng.normal(scale=0.08, size=(20, 3))])
+        pts_B = np.vstack(
+            [_interior(ws, rng, 20), ws.p_B_home + rng.normal(scale=0.08, size=(20, 3))]
+        )
         pts_W = tf.transform_points(p_WB, R_WB, pts_B)
-        np.testing.assert_array_equal((pts_W @ A_W.T <= b_W + 1e-12).all(axis=1),
-                                      ws.contains(pts_B, tol=1e-12))
+        np.testing.assert_array_equal(
+            (pts_W @ A_W.T <= b_W + 1e-12).all(axis=1), ws.contains(pts_B, tol=1e-12)
+        )

@@ -134,8 +134,11 @@ def test_when_every_patch_is_slippery_every_foot_has_friction_0_3(base):
 
 def test_slippery_patches_are_the_stated_share_and_leave_the_other_patches_as_hw_drew_them():
     hw = Simulator(ROCKS, profile="hw", seed=5)._friction_grid
-    slip = Simulator(ROCKS, profile=profile_variant(
-        {"base": "hw", "slip_fraction": 0.25, "slip_friction": 0.2}), seed=5)._friction_grid
+    slip = Simulator(
+        ROCKS,
+        profile=profile_variant({"base": "hw", "slip_fraction": 0.25, "slip_friction": 0.2}),
+        seed=5,
+    )._friction_grid
     slippery = slip != hw
     assert slippery.sum() == round(0.25 * hw.size)
     assert np.all(slip[slippery] == 0.2)
@@ -159,18 +162,20 @@ def test_hw_friction_is_the_trials_first_draw_and_ideal_keeps_the_robots_own():
 def test_the_faults_leave_the_trials_other_draws_as_they_were():
     """hw with pushes runs exactly as hw until the first push; with slippery patches, the
     state-estimate noise is drawn exactly as under hw."""
+
     def estimates(profile, n):
         sim = Simulator(ROCKS, profile=profile, seed=3)
         out = [sim.estimate()] + [sim.cycle(HOME) for _ in range(n)]
         return sim, np.array([np.concatenate([e.p_WB, e.q.ravel()]) for e in out])
 
     _, hw = estimates("hw", 100)
-    pushed, with_pushes = estimates(profile_variant(
-        {"base": "hw", "push_force_n": 8, "push_interval_s": 0.5}), 100)
+    pushed, with_pushes = estimates(
+        profile_variant({"base": "hw", "push_force_n": 8, "push_interval_s": 0.5}), 100
+    )
     first = pushed._random_pushes.pushes[0][0]
     k = int(np.ceil(first / 0.01))  # estimates before the first pushed cycle's end
     assert 1 < k < 100
-    np.testing.assert_array_equal(with_pushes[:k + 1], hw[:k + 1])
+    np.testing.assert_array_equal(with_pushes[: k + 1], hw[: k + 1])
     assert not np.array_equal(with_pushes, hw)
     zero = profile_variant({"base": "hw", "push_force_n": 0, "slip_fraction": 0})
     np.testing.assert_array_equal(estimates(zero, 100)[1], hw)
@@ -184,51 +189,113 @@ def test_the_faults_leave_the_trials_other_draws_as_they_were():
 
 # ----- validation of campaign variants -----
 def test_a_variant_takes_every_option_and_names_itself_after_them():
-    p = profile_variant({"base": "hw", "push_force_n": 6, "push_duration_s": 0.2,
-                         "push_interval_s": 3, "slip_fraction": 0.1, "slip_friction": 0.25})
+    p = profile_variant(
+        {
+            "base": "hw",
+            "push_force_n": 6,
+            "push_duration_s": 0.2,
+            "push_interval_s": 3,
+            "slip_fraction": 0.1,
+            "slip_friction": 0.25,
+        }
+    )
     assert dataclasses.replace(p, name="hw") == dataclasses.replace(
-        PROFILES["hw"], push_force_n=6.0, push_duration_s=0.2, push_interval_s=3.0,
-        slip_fraction=0.1, slip_friction=0.25)
+        PROFILES["hw"],
+        push_force_n=6.0,
+        push_duration_s=0.2,
+        push_interval_s=3.0,
+        slip_fraction=0.1,
+        slip_friction=0.25,
+    )
     assert isinstance(p.push_force_n, float)
-    assert p.name == ("hw,push_duration_s=0.2,push_force_n=6,push_interval_s=3,"
-                      "slip_fraction=0.1,slip_friction=0.25")
+    assert p.name == (
+        "hw,push_duration_s=0.2,push_force_n=6,push_interval_s=3,"
+        "slip_fraction=0.1,slip_friction=0.25"
+    )
 
 
-@pytest.mark.parametrize("key, value", [
-    ("friction_patch_m", 0.01), ("friction_patch_m", 10), ("friction_range", [5, 5]),
-    ("friction_range", [0.01, 0.02]), ("friction_range", []), ("noise_position_m", 0.05),
-    ("noise_attitude_rad", 0.2), ("noise_joint_rad", 0), ("latency_cycles", 50),
-    ("push_force_n", 100), ("push_force_n", 0), ("push_duration_s", 2),
-    ("push_interval_s", 1000), ("slip_fraction", 0), ("slip_fraction", 1.0),
-    ("slip_friction", 5), ("shin_collisions", False),
-])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("friction_patch_m", 0.01),
+        ("friction_patch_m", 10),
+        ("friction_range", [5, 5]),
+        ("friction_range", [0.01, 0.02]),
+        ("friction_range", []),
+        ("noise_position_m", 0.05),
+        ("noise_attitude_rad", 0.2),
+        ("noise_joint_rad", 0),
+        ("latency_cycles", 50),
+        ("push_force_n", 100),
+        ("push_force_n", 0),
+        ("push_duration_s", 2),
+        ("push_interval_s", 1000),
+        ("slip_fraction", 0),
+        ("slip_fraction", 1.0),
+        ("slip_friction", 5),
+        ("shin_collisions", False),
+    ],
+)
 def test_values_at_the_ends_of_their_ranges_are_taken(key, value):
     profile_variant({"base": "hw", key: value})
 
 
-@pytest.mark.parametrize("key, value", [
-    ("friction_patch_m", 1e-9), ("friction_patch_m", 0), ("friction_patch_m", -0.1),
-    ("friction_patch_m", 10.5), ("friction_patch_m", math.nan), ("friction_patch_m", math.inf),
-    ("friction_patch_m", True), ("friction_patch_m", "0.1"),
-    ("friction_range", [1e300, 1e300]), ("friction_range", [0, 1]),
-    ("friction_range", [0.9, 0.5]), ("friction_range", [0.5, math.inf]),
-    ("friction_range", [math.nan, 1]), ("friction_range", [True, 1]),
-    ("friction_range", [0.9]), ("friction_range", 0.9), ("friction_range", [0.5, 5.5]),
-    ("noise_position_m", 0.06), ("noise_position_m", -0.001), ("noise_position_m", math.nan),
-    ("noise_attitude_rad", 0.3), ("noise_attitude_rad", math.inf), ("noise_joint_rad", 0.21),
-    ("noise_joint_rad", False),
-    ("latency_cycles", 51), ("latency_cycles", -1), ("latency_cycles", 0.5),
-    ("latency_cycles", True), ("latency_cycles", 10**9),
-    ("push_force_n", 101), ("push_force_n", -1), ("push_force_n", math.nan),
-    ("push_force_n", math.inf), ("push_force_n", True), ("push_force_n", [6]),
-    ("push_duration_s", 0), ("push_duration_s", -0.1), ("push_duration_s", 3),
-    ("push_duration_s", math.nan),
-    ("push_interval_s", 0), ("push_interval_s", 1e4), ("push_interval_s", math.inf),
-    ("slip_fraction", 1.1), ("slip_fraction", -0.1), ("slip_fraction", math.nan),
-    ("slip_fraction", True),
-    ("slip_friction", 0), ("slip_friction", 6), ("slip_friction", math.nan),
-    ("shin_collisions", 0), ("shin_collisions", "yes"),
-])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("friction_patch_m", 1e-9),
+        ("friction_patch_m", 0),
+        ("friction_patch_m", -0.1),
+        ("friction_patch_m", 10.5),
+        ("friction_patch_m", math.nan),
+        ("friction_patch_m", math.inf),
+        ("friction_patch_m", True),
+        ("friction_patch_m", "0.1"),
+        ("friction_range", [1e300, 1e300]),
+        ("friction_range", [0, 1]),
+        ("friction_range", [0.9, 0.5]),
+        ("friction_range", [0.5, math.inf]),
+        ("friction_range", [math.nan, 1]),
+        ("friction_range", [True, 1]),
+        ("friction_range", [0.9]),
+        ("friction_range", 0.9),
+        ("friction_range", [0.5, 5.5]),
+        ("noise_position_m", 0.06),
+        ("noise_position_m", -0.001),
+        ("noise_position_m", math.nan),
+        ("noise_attitude_rad", 0.3),
+        ("noise_attitude_rad", math.inf),
+        ("noise_joint_rad", 0.21),
+        ("noise_joint_rad", False),
+        ("latency_cycles", 51),
+        ("latency_cycles", -1),
+        ("latency_cycles", 0.5),
+        ("latency_cycles", True),
+        ("latency_cycles", 10**9),
+        ("push_force_n", 101),
+        ("push_force_n", -1),
+        ("push_force_n", math.nan),
+        ("push_force_n", math.inf),
+        ("push_force_n", True),
+        ("push_force_n", [6]),
+        ("push_duration_s", 0),
+        ("push_duration_s", -0.1),
+        ("push_duration_s", 3),
+        ("push_duration_s", math.nan),
+        ("push_interval_s", 0),
+        ("push_interval_s", 1e4),
+        ("push_interval_s", math.inf),
+        ("slip_fraction", 1.1),
+        ("slip_fraction", -0.1),
+        ("slip_fraction", math.nan),
+        ("slip_fraction", True),
+        ("slip_friction", 0),
+        ("slip_friction", 6),
+        ("slip_friction", math.nan),
+        ("shin_collisions", 0),
+        ("shin_collisions", "yes"),
+    ],
+)
 def test_out_of_range_wrongly_typed_or_not_finite_values_are_refused_naming_the_key(key, value):
     with pytest.raises(RoughdogError, match=f"profile: {key} must be") as info:
         profile_variant({"base": "hw", key: value})
@@ -236,8 +303,9 @@ def test_out_of_range_wrongly_typed_or_not_finite_values_are_refused_naming_the_
 
 
 def test_unknown_keys_are_listed_with_the_known():
-    with pytest.raises(RoughdogError, match="unknown keys 'lag', 'wind'; known: base, "
-                                            "friction_range") as info:
+    with pytest.raises(
+        RoughdogError, match="unknown keys 'lag', 'wind'; known: base, friction_range"
+    ) as info:
         profile_variant({"base": "hw", "lag": 1, "wind": 2, "latency_cycles": 0})
     assert "slip_fraction" in str(info.value)
     with pytest.raises(RoughdogError, match="unknown profile"):

@@ -5,13 +5,13 @@ import dataclasses
 import numpy as np
 import pytest
 
+from roughdog import RoughdogError
 from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2
 from roughdog.robot.params import LITTLEDOG
 from roughdog.robot.state import JointCommand
 from roughdog.sim.profiles import PROFILES, get_profile
 from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain import make_course
-from roughdog import RoughdogError
 
 FLAT = make_course("flat", height_m=0.05, seed=0)
 HOME = JointCommand(LITTLEDOG.q_home_all)
@@ -100,6 +100,7 @@ def test_same_seed_same_run_and_other_seed_other_run():
     def run(seed):
         sim = Simulator(make_course("rocks", height_m=0.064, seed=0), profile="hw", seed=seed)
         return np.array([sim.cycle(HOME).p_WB for _ in range(50)])
+
     np.testing.assert_array_equal(run(3), run(3))
     assert not np.array_equal(run(3), run(4))
 
@@ -117,6 +118,7 @@ class _Hold:
 
 def test_a_hard_side_push_tips_the_robot_over_and_is_refereed_as_a_fall():
     import dataclasses
+
     shove = dataclasses.replace(PROFILES["ideal"], name="shove", push=((0.3, 0.0, 60.0, 0.25),))
     rollout = Simulator(FLAT, profile=shove).run(_Hold(), time_limit_s=5.0)
     assert rollout.outcome is Outcome.FELL
@@ -127,8 +129,9 @@ def test_a_hard_side_push_tips_the_robot_over_and_is_refereed_as_a_fall():
 def test_trunk_on_the_ground_is_a_fall():
     sim = Simulator(FLAT)
     z_belly = LITTLEDOG.body_box_half_m[2]
-    sim.physics.place(np.array([0.3, 0.0, z_belly - 0.002]), np.array([1.0, 0, 0, 0]),
-                      LITTLEDOG.q_home_all * 0)
+    sim.physics.place(
+        np.array([0.3, 0.0, z_belly - 0.002]), np.array([1.0, 0, 0, 0]), LITTLEDOG.q_home_all * 0
+    )
     assert sim.fall_reason() == "trunk touched the terrain"
 
 
@@ -150,6 +153,7 @@ def test_standing_still_times_out():
 
 def test_push_profile_moves_the_robot():
     import dataclasses
+
     push = dataclasses.replace(PROFILES["ideal"], name="push", push=((0.2, 8.0, 0.0, 0.2),))
     sim = Simulator(FLAT, profile=push)
     x0 = sim.estimate().p_WB[0]
@@ -179,8 +183,7 @@ def test_servo_law_damps_the_velocity_error_when_a_desired_velocity_is_sent():
         ph.set_setpoints(q_des, tau_ff, sent)
         mujoco.mj_forward(ph.model, ph.data)
         applied = ph.data.actuator_force[ph.pd_adr] + ph.data.actuator_force[ph.ff_adr]
-        np.testing.assert_allclose(applied, kp * (q_des - q) + expected_damping + tau_ff,
-                                   atol=1e-9)
+        np.testing.assert_allclose(applied, kp * (q_des - q) + expected_damping + tau_ff, atol=1e-9)
 
 
 def _spike_by_fl_shin(above_bottom_m: float):

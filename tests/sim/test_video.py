@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from roughdog.robot.state import JointCommand
 from roughdog.robot.params import LITTLEDOG
+from roughdog.robot.state import JointCommand
 from roughdog.sim import video
 from roughdog.sim.simulator import Simulator
 from roughdog.terrain import make_course

@@ -14,8 +14,16 @@ from roughdog.terrain import HeightMap, make_course
 def _ray_down(model, data, x, y, z_top=1.0):
     geomid = np.zeros(1, dtype=np.int32)
     terrain_only = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)  # geom group 0
-    dist = mujoco.mj_ray(model, data, np.array([x, y, z_top]), np.array([0.0, 0.0, -1.0]),
-                         terrain_only, 1, -1, geomid)
+    dist = mujoco.mj_ray(
+        model,
+        data,
+        np.array([x, y, z_top]),
+        np.array([0.0, 0.0, -1.0]),
+        terrain_only,
+        1,
+        -1,
+        geomid,
+    )
     return z_top - dist
 
 
@@ -46,26 +54,32 @@ def test_ray_casts_match_the_map(cls):
         assert abs(z - course.height(x, y)) <= 0.25 * twist + 2e-5
 
 
-def _probe_model(course: HeightMap, geom: str, pos, vel_x: float = 0.0, *,
-                 joints: str = "<freejoint/>"):
+def _probe_model(
+    course: HeightMap, geom: str, pos, vel_x: float = 0.0, *, joints: str = "<freejoint/>"
+):
     """The course's terrain with one free body: the foot sphere, a shin capsule or a box."""
-    xml = scene_xml(course).replace("</worldbody>", f"""
+    xml = scene_xml(course).replace(
+        "</worldbody>",
+        f"""
     <body name="probe" pos="{pos[0]} {pos[1]} {pos[2]}">{joints}{geom}</body>
-    </worldbody>""")
+    </worldbody>""",
+    )
     model = mujoco.MjModel.from_xml_string(xml)
     ref = build_model(course)
     model.hfield_data[:] = ref.hfield_data
     data = mujoco.MjData(model)
     adr = model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "root")]
-    data.qpos[adr:adr + 3] = (0, 0, 5.0)  # the robot out of the way, falling from high up
+    data.qpos[adr : adr + 3] = (0, 0, 5.0)  # the robot out of the way, falling from high up
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "probe")
     dof = model.body_dofadr[body]
     data.qvel[dof] = vel_x
     return model, data, body
 
 
-FOOT = (f'<geom type="sphere" size="{LITTLEDOG.foot_radius_m}" mass="0.1" contype="2" '
-        f'conaffinity="1" friction="0.8 0.005 0.0001"/>')
+FOOT = (
+    f'<geom type="sphere" size="{LITTLEDOG.foot_radius_m}" mass="0.1" contype="2" '
+    f'conaffinity="1" friction="0.8 0.005 0.0001"/>'
+)
 
 
 def test_a_foot_sphere_rests_at_map_height_plus_radius_also_next_to_a_step_edge():
@@ -115,8 +129,10 @@ def test_a_loaded_foot_sticks_below_its_friction_limit_and_slides_above_it(load)
     r = LITTLEDOG.foot_radius_m
     x, y = course.goal - (0.05, 0.0)  # away from where the parked robot lands
     z = float(course.height(x, y))
-    foot = (f'<geom type="sphere" size="{r}" mass="{mass}" contype="2" conaffinity="1" '
-            f'friction="{mu} 0.005 0.0001"/>')
+    foot = (
+        f'<geom type="sphere" size="{r}" mass="{mass}" contype="2" conaffinity="1" '
+        f'friction="{mu} 0.005 0.0001"/>'
+    )
     slides = "".join(f'<joint type="slide" axis="{a}"/>' for a in ("1 0 0", "0 1 0", "0 0 1"))
     model, data, body = _probe_model(course, foot, (x, y, z + r), joints=slides)
     for _ in range(250):  # settle on the ground
@@ -141,8 +157,9 @@ def test_vertical_faces_stop_a_foot_moving_into_them(cls):
     x_face = course.x_m[k + 1]  # first cell of the high side
     z_low = row[k]
     r = LITTLEDOG.foot_radius_m
-    model, data, body = _probe_model(course, FOOT, (x_face - 0.05, 0.0, z_low + r + 1e-3),
-                                     vel_x=0.5)
+    model, data, body = _probe_model(
+        course, FOOT, (x_face - 0.05, 0.0, z_low + r + 1e-3), vel_x=0.5
+    )
     x_max = -np.inf
     for _ in range(600):
         mujoco.mj_step(model, data)
@@ -160,15 +177,18 @@ def test_the_trunk_touching_a_barrier_is_detected_before_it_passes_the_face():
     row = course.heights[course.ny // 2]
     x_face = course.x_m[np.flatnonzero(np.diff(row) > 0.02)[0] + 1]
     half = LITTLEDOG.body_box_half_m
-    box = (f'<geom name="box" type="box" size="{half[0]} {half[1]} {half[2]}" mass="1.8" '
-           f'contype="2" conaffinity="1"/>')
-    model, data, body = _probe_model(course, box, (x_face - half[0] - 0.02, 0, half[2] + 0.03),
-                                     vel_x=0.5)
+    box = (
+        f'<geom name="box" type="box" size="{half[0]} {half[1]} {half[2]}" mass="1.8" '
+        f'contype="2" conaffinity="1"/>'
+    )
+    model, data, body = _probe_model(
+        course, box, (x_face - half[0] - 0.02, 0, half[2] + 0.03), vel_x=0.5
+    )
     box_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "box")
     touched_at = None
     for _ in range(200):
         mujoco.mj_step(model, data)
-        hits = [c for c in data.contact[:data.ncon] if box_id in (c.geom1, c.geom2)]
+        hits = [c for c in data.contact[: data.ncon] if box_id in (c.geom1, c.geom2)]
         if hits:
             touched_at = data.xpos[body][0]
             break

@@ -57,8 +57,9 @@ def fetch(served, path, body=None, headers=None):
     data = body if body is None or isinstance(body, bytes) else json.dumps(body).encode()
     sent = {} if data is None else {"Content-Type": "application/json", TOKEN_HEADER: served.token}
     sent.update(headers or {})
-    req = urllib.request.Request(served.url + path, data=data, headers=sent,
-                                 method="GET" if data is None else "POST")
+    req = urllib.request.Request(
+        served.url + path, data=data, headers=sent, method="GET" if data is None else "POST"
+    )
     try:
         with urllib.request.urlopen(req, timeout=60) as r:
             return r.status, r.headers.get("Content-Type"), r.read()
@@ -81,8 +82,10 @@ def raw(served, request: bytes, wait_s: float = 10.0) -> tuple[bytes, float]:
 
 
 def post_head(served, length, kind="application/json", extra=""):
-    head = (f"POST /api/footstep HTTP/1.1\r\nHost: 127.0.0.1:{served.port}\r\n"
-            f"Content-Type: {kind}\r\n{TOKEN_HEADER}: {served.token}\r\n")
+    head = (
+        f"POST /api/footstep HTTP/1.1\r\nHost: 127.0.0.1:{served.port}\r\n"
+        f"Content-Type: {kind}\r\n{TOKEN_HEADER}: {served.token}\r\n"
+    )
     if length is not None:
         head += f"Content-Length: {length}\r\n"
     return (head + extra + "\r\n").encode()
@@ -104,15 +107,18 @@ def test_page_map_and_state(served):
     assert code == 200 and state["map"]["nx"] > 0 and state["steps"]
 
 
-@pytest.mark.parametrize("path, body, code, reason", [
-    ("/api/nothing", None, 404, "no such page"),
-    ("/api/nothing", {}, 404, "no such action"),
-    ("/api/route", b"{not json", 400, "Expecting"),
-    ("/api/route", [1, 2], 400, "JSON object"),
-    ("/api/route", {"path_xy_m": [[0.3, 0]]}, 400, "at least two points"),
-    ("/api/footstep", {"index": "x"}, 400, "expected an integer, got str"),
-    ("/api/footstep", {"index": 5, "foothold_xy_m": [1.0, 0.3]}, 400, "outside"),
-])
+@pytest.mark.parametrize(
+    "path, body, code, reason",
+    [
+        ("/api/nothing", None, 404, "no such page"),
+        ("/api/nothing", {}, 404, "no such action"),
+        ("/api/route", b"{not json", 400, "Expecting"),
+        ("/api/route", [1, 2], 400, "JSON object"),
+        ("/api/route", {"path_xy_m": [[0.3, 0]]}, 400, "at least two points"),
+        ("/api/footstep", {"index": "x"}, 400, "expected an integer, got str"),
+        ("/api/footstep", {"index": 5, "foothold_xy_m": [1.0, 0.3]}, 400, "outside"),
+    ],
+)
 def test_errors_are_json_with_a_reason(served, path, body, code, reason):
     got, kind, payload = fetch(served, path, body)
     assert got == code and kind == "application/json"
@@ -122,9 +128,9 @@ def test_errors_are_json_with_a_reason(served, path, body, code, reason):
 def test_other_origins_and_hosts_are_refused(served, saved, capsys):
     good = {"index": 5, "foothold_xy_m": [0.52, -0.07]}
     for headers, reason in [
-        ({"Origin": "http://evil.example"}, "not allowed"),     # another web page's POST
-        ({"Origin": "null"}, "not allowed"),                    # a sandboxed frame or file
-        ({"Host": f"evil.example:{served.port}"}, "Host"),      # DNS rebinding
+        ({"Origin": "http://evil.example"}, "not allowed"),  # another web page's POST
+        ({"Origin": "null"}, "not allowed"),  # a sandboxed frame or file
+        ({"Host": f"evil.example:{served.port}"}, "Host"),  # DNS rebinding
         ({"Host": "127.0.0.1:1"}, "Host"),
         ({TOKEN_HEADER: ""}, "Token"),
         ({TOKEN_HEADER: "wrong" + served.token}, "Token"),
@@ -142,33 +148,39 @@ def test_other_origins_and_hosts_are_refused(served, saved, capsys):
         assert code == 403 and served.token.encode() not in payload
     reply, _ = raw(served, b"GET / HTTP/1.0\r\n\r\n")  # no Host at all
     assert status_and_error(reply)[0] == 403
-    code, _, _ = fetch(served, "/api/state", headers={"Host": f"localhost:{served.port}",
-                                                      "Origin": f"http://localhost:{served.port}"})
+    code, _, _ = fetch(
+        served,
+        "/api/state",
+        headers={"Host": f"localhost:{served.port}", "Origin": f"http://localhost:{served.port}"},
+    )
     assert code == 200
     assert capsys.readouterr().err == ""
 
 
-@pytest.mark.parametrize("body, reason", [
-    (b'{"index": 5, "foothold_xy_m": [NaN, NaN]}', "NaN is not JSON"),
-    (b'{"index": 5, "foothold_xy_m": [Infinity, 0]}', "Infinity is not JSON"),
-    (b'{"index": 5, "foothold_xy_m": [-Infinity, 0]}', "Infinity is not JSON"),
-    (b'{"index": 5, "foothold_xy_m": [1e999, 0]}', "not a finite number"),
-    (b"[" * 100_000 + b"]" * 100_000, "nested too deep"),
-    (b'{"a": ' * 100_000 + b"1" + b"}" * 100_000, "nested too deep"),
-    (b"\xff\xfe", "bad JSON"),
-    (b"", "bad JSON"),
-    (b'{"index": true, "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got bool"),
-    (b'{"index": 5.0, "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got float"),
-    (b'{"index": [5], "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got list"),
-    (b'{"foothold_xy_m": [0.52, -0.07]}', "expected an integer, got null"),
-    (b'{"index": 5, "foothold_xy_m": [null, null]}', "[x, y] pairs of numbers"),
-    (b'{"index": 5, "foothold_xy_m": [true, false]}', "[x, y] pairs of numbers"),
-    (b'{"index": 5, "foothold_xy_m": "0.5,0"}', "[x, y] pairs of numbers"),
-    (b'{"index": 5, "foothold_xy_m": [0.52, -0.07, 0]}', "[x, y] pairs of numbers"),
-    (b'{"index": 5, "foothold_xy_m": [0.52, 1' + b"0" * 400 + b"]}", "finite coordinates"),
-    (b'{"index": 5, "foothold_xy_m": [0.52, 40.0]}', "leaves the map"),
-    (b'{"index": 5, "foothold_xy_m": [-3.0, -0.07]}', "leaves the map"),
-])
+@pytest.mark.parametrize(
+    "body, reason",
+    [
+        (b'{"index": 5, "foothold_xy_m": [NaN, NaN]}', "NaN is not JSON"),
+        (b'{"index": 5, "foothold_xy_m": [Infinity, 0]}', "Infinity is not JSON"),
+        (b'{"index": 5, "foothold_xy_m": [-Infinity, 0]}', "Infinity is not JSON"),
+        (b'{"index": 5, "foothold_xy_m": [1e999, 0]}', "not a finite number"),
+        (b"[" * 100_000 + b"]" * 100_000, "nested too deep"),
+        (b'{"a": ' * 100_000 + b"1" + b"}" * 100_000, "nested too deep"),
+        (b"\xff\xfe", "bad JSON"),
+        (b"", "bad JSON"),
+        (b'{"index": true, "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got bool"),
+        (b'{"index": 5.0, "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got float"),
+        (b'{"index": [5], "foothold_xy_m": [0.52, -0.07]}', "expected an integer, got list"),
+        (b'{"foothold_xy_m": [0.52, -0.07]}', "expected an integer, got null"),
+        (b'{"index": 5, "foothold_xy_m": [null, null]}', "[x, y] pairs of numbers"),
+        (b'{"index": 5, "foothold_xy_m": [true, false]}', "[x, y] pairs of numbers"),
+        (b'{"index": 5, "foothold_xy_m": "0.5,0"}', "[x, y] pairs of numbers"),
+        (b'{"index": 5, "foothold_xy_m": [0.52, -0.07, 0]}', "[x, y] pairs of numbers"),
+        (b'{"index": 5, "foothold_xy_m": [0.52, 1' + b"0" * 400 + b"]}", "finite coordinates"),
+        (b'{"index": 5, "foothold_xy_m": [0.52, 40.0]}', "leaves the map"),
+        (b'{"index": 5, "foothold_xy_m": [-3.0, -0.07]}', "leaves the map"),
+    ],
+)
 def test_bad_footstep_values_are_refused(served, saved, capsys, body, reason):
     code, kind, payload = fetch(served, "/api/footstep", body)
     assert (code, kind) == (400, "application/json")
@@ -177,28 +189,34 @@ def test_bad_footstep_values_are_refused(served, saved, capsys, body, reason):
     assert capsys.readouterr().err == ""
 
 
-@pytest.mark.parametrize("path_xy_m, reason", [
-    ([[0.25, 0.0], [1.0, 0.0], [2.1, 9.0]], "leaves the map"),     # past the goal, off the map
-    ([[0.25, 0.0], [-1.0, 0.0], [2.1, 0.0]], "leaves the map"),
-    ([[0.25, 0.0], [2.1, "0"]], "[x, y] pairs of numbers"),
-    ([[0.25, 0.0], [2.1, 0.0, 0.0]], "[x, y] pairs of numbers"),
-    ({"x": [0.25, 2.1]}, "got dict"),
-    ([[0.25 + 1e-4 * k, 0.0] for k in range(1001)] + [[2.1, 0.0]], "at most 1000 points"),
-])
+@pytest.mark.parametrize(
+    "path_xy_m, reason",
+    [
+        ([[0.25, 0.0], [1.0, 0.0], [2.1, 9.0]], "leaves the map"),  # past the goal, off the map
+        ([[0.25, 0.0], [-1.0, 0.0], [2.1, 0.0]], "leaves the map"),
+        ([[0.25, 0.0], [2.1, "0"]], "[x, y] pairs of numbers"),
+        ([[0.25, 0.0], [2.1, 0.0, 0.0]], "[x, y] pairs of numbers"),
+        ({"x": [0.25, 2.1]}, "got dict"),
+        ([[0.25 + 1e-4 * k, 0.0] for k in range(1001)] + [[2.1, 0.0]], "at most 1000 points"),
+    ],
+)
 def test_bad_routes_are_refused(served, saved, path_xy_m, reason):
     code, _, payload = fetch(served, "/api/route", {"path_xy_m": path_xy_m})
     assert code == 400 and reason in json.loads(payload)["error"]
     assert served.session.path.read_bytes() == saved
 
 
-@pytest.mark.parametrize("request_, code, reason", [
-    ("huge", 413, "over"),
-    ("oversized", 413, "over"),
-    ("no-length", 411, "Content-Length"),
-    ("bad-length", 400, "Content-Length"),
-    ("negative-length", 400, "Content-Length"),
-    ("short", 408, "shorter"),
-])
+@pytest.mark.parametrize(
+    "request_, code, reason",
+    [
+        ("huge", 413, "over"),
+        ("oversized", 413, "over"),
+        ("no-length", 411, "Content-Length"),
+        ("bad-length", 400, "Content-Length"),
+        ("negative-length", 400, "Content-Length"),
+        ("short", 408, "shorter"),
+    ],
+)
 def test_bad_bodies_are_answered_within_the_timeout(served, saved, capsys, request_, code, reason):
     message = {
         "huge": post_head(served, 1_000_000_000_000),
@@ -219,13 +237,16 @@ def test_bad_bodies_are_answered_within_the_timeout(served, saved, capsys, reque
     assert capsys.readouterr().err == ""
 
 
-@pytest.mark.parametrize("request_, code", [
-    (b"GARBAGE\r\n\r\n", 400),
-    (b"GET / HTTX/1.0\r\n\r\n", 400),
-    (b"GET / HTTP/9.9\r\n\r\n", 505),
-    (b"PUT /api/route HTTP/1.0\r\n\r\n", 501),
-    (b"GET / HTTP/1.1\r\nX: " + b"y" * 70_000 + b"\r\n\r\n", 431),
-])
+@pytest.mark.parametrize(
+    "request_, code",
+    [
+        (b"GARBAGE\r\n\r\n", 400),
+        (b"GET / HTTX/1.0\r\n\r\n", 400),
+        (b"GET / HTTP/9.9\r\n\r\n", 505),
+        (b"PUT /api/route HTTP/1.0\r\n\r\n", 501),
+        (b"GET / HTTP/1.1\r\nX: " + b"y" * 70_000 + b"\r\n\r\n", 431),
+    ],
+)
 def test_malformed_requests_get_a_json_reason(served, request_, code):
     reply, _ = raw(served, request_)
     assert status_and_error(reply)[0] == code
@@ -241,9 +262,22 @@ def test_silent_clients_are_let_go(served):
 
 def test_ctrl_c_stops_the_server_with_a_request_open(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "roughdog.cli", "teach", "flat", "--height-cm", "5",
-         "-o", str(tmp_path / "d.json"), "--no-browser"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        [
+            sys.executable,
+            "-m",
+            "roughdog.cli",
+            "teach",
+            "flat",
+            "--height-cm",
+            "5",
+            "-o",
+            str(tmp_path / "d.json"),
+            "--no-browser",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         port = int(re.search(r"127\.0\.0\.1:(\d+)/", proc.stdout.readline()).group(1))
         urllib.request.urlopen(f"http://127.0.0.1:{port}/api/state", timeout=30).close()

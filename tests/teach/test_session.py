@@ -29,7 +29,9 @@ def test_the_plan_is_drawn_from_start_to_goal(session):
     assert session.course.crossed_goal(np.array(s["route"][-1]))
     for step in s["steps"][:10]:
         box = np.array(step["box"])
-        assert np.all(box.min(axis=0) - 1e-9 <= step["xy"]) and np.all(step["xy"] <= box.max(axis=0) + 1e-9)
+        assert np.all(box.min(axis=0) - 1e-9 <= step["xy"]) and np.all(
+            step["xy"] <= box.max(axis=0) + 1e-9
+        )
 
 
 def test_the_page_previews_the_steps_the_walk_takes(session):
@@ -66,16 +68,19 @@ def test_advice_is_checked_saved_and_learned(session):
     assert session.weights != CostWeights(tuple(1.0 for _ in CostWeights().values))
 
 
-@pytest.mark.parametrize("index, foothold, reason", [
-    (True, [0.5, 0.0], "expected an integer, got bool"),
-    (3.0, [0.5, 0.0], "expected an integer, got float"),
-    ("3", [0.5, 0.0], "expected an integer, got str"),
-    (30, [np.nan, np.nan], "finite coordinates"),
-    (30, np.array([np.inf, 0.0]), "finite coordinates"),
-    (30, [0.5, 10.0], "leaves the map"),
-    (30, [0.5], "[x, y] pairs of numbers"),
-    (30, None, "[x, y] pairs of numbers"),
-])
+@pytest.mark.parametrize(
+    "index, foothold, reason",
+    [
+        (True, [0.5, 0.0], "expected an integer, got bool"),
+        (3.0, [0.5, 0.0], "expected an integer, got float"),
+        ("3", [0.5, 0.0], "expected an integer, got str"),
+        (30, [np.nan, np.nan], "finite coordinates"),
+        (30, np.array([np.inf, 0.0]), "finite coordinates"),
+        (30, [0.5, 10.0], "leaves the map"),
+        (30, [0.5], "[x, y] pairs of numbers"),
+        (30, None, "[x, y] pairs of numbers"),
+    ],
+)
 def test_bad_footsteps_leave_the_file_as_it_was(session, index, foothold, reason):
     before = session.path.read_bytes() if session.path.exists() else None
     with pytest.raises(RoughdogError, match=re.escape(reason)):
@@ -83,12 +88,15 @@ def test_bad_footsteps_leave_the_file_as_it_was(session, index, foothold, reason
     assert (session.path.read_bytes() if session.path.exists() else None) == before
 
 
-@pytest.mark.parametrize("route, reason", [
-    ([[0.25, 0.0], [np.nan, 0.0], [2.0, 0.0]], "finite coordinates"),
-    ([[0.25, 0.0], [1.0, -5.0], [2.0, 0.0]], "leaves the map"),
-    ([[0.25, 0.0], [False, 0.0], [2.0, 0.0]], "[x, y] pairs of numbers"),
-    ("0.25 0 2 0", "[x, y] pairs of numbers"),
-])
+@pytest.mark.parametrize(
+    "route, reason",
+    [
+        ([[0.25, 0.0], [np.nan, 0.0], [2.0, 0.0]], "finite coordinates"),
+        ([[0.25, 0.0], [1.0, -5.0], [2.0, 0.0]], "leaves the map"),
+        ([[0.25, 0.0], [False, 0.0], [2.0, 0.0]], "[x, y] pairs of numbers"),
+        ("0.25 0 2 0", "[x, y] pairs of numbers"),
+    ],
+)
 def test_bad_routes_leave_the_file_as_it_was(session, route, reason):
     before = session.path.read_bytes() if session.path.exists() else None
     with pytest.raises(RoughdogError, match=re.escape(reason)):

@@ -12,20 +12,41 @@ import sys
 import pytest
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed "
-                                "(.ci/run installs it)")
-CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync"]
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None, reason="Debian's chromium is not installed (.ci/run installs it)"
+)
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 
 
 @pytest.fixture()
 def teach_server(tmp_path):
     demos = tmp_path / "demos.json"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "roughdog.cli", "teach", "rocks", "--height-cm", "8",
-         "-o", str(demos), "--no-browser"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        [
+            sys.executable,
+            "-m",
+            "roughdog.cli",
+            "teach",
+            "rocks",
+            "--height-cm",
+            "8",
+            "-o",
+            str(demos),
+            "--no-browser",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     line = proc.stdout.readline()
     m = re.search(r"(http://127\.0\.0\.1:\d+/)", line)
     if not m:
@@ -48,8 +69,10 @@ def page():
 
 def to_px(state, x, y, scale=2):
     m = state["map"]
-    return (((x - m["origin"][0]) / m["resolution"] + 0.5) * scale,
-            (m["ny"] - 0.5 - (y - m["origin"][1]) / m["resolution"]) * scale)
+    return (
+        ((x - m["origin"][0]) / m["resolution"] + 0.5) * scale,
+        (m["ny"] - 0.5 - (y - m["origin"][1]) / m["resolution"]) * scale,
+    )
 
 
 def test_draw_route_correct_footstep_retrain(teach_server, page, tmp_path):
@@ -66,7 +89,9 @@ def test_draw_route_correct_footstep_retrain(teach_server, page, tmp_path):
         px, py = to_px(state, x, y)
         canvas.click(position={"x": px, "y": py})
     page.click("#finish")
-    page.wait_for_function("document.getElementById('status').textContent.includes('route advice saved')")
+    page.wait_for_function(
+        "document.getElementById('status').textContent.includes('route advice saved')"
+    )
 
     # Pick a planned footstep on the board and click another spot inside its search box.
     step = next(s for s in state["steps"] if s["xy"][0] > 0.8)
@@ -79,7 +104,9 @@ def test_draw_route_correct_footstep_retrain(teach_server, page, tmp_path):
     page.wait_for_function("document.getElementById('status').textContent.includes('better spot')")
     px, py = to_px(state, *spot)
     canvas.click(position={"x": px, "y": py})
-    page.wait_for_function("document.getElementById('status').textContent.includes('footstep advice saved')")
+    page.wait_for_function(
+        "document.getElementById('status').textContent.includes('footstep advice saved')"
+    )
 
     # A bad route (short of the goal) is refused with its reason on the page.
     page.click("#draw")
@@ -94,8 +121,9 @@ def test_draw_route_correct_footstep_retrain(teach_server, page, tmp_path):
     assert saved["footstep_advice"][0]["foothold_xy_m"] == pytest.approx(spot, abs=0.006)
 
     page.click("#retrain")
-    page.wait_for_function("document.getElementById('status').textContent.includes('retrained')",
-                           timeout=120_000)
+    page.wait_for_function(
+        "document.getElementById('status').textContent.includes('retrained')", timeout=120_000
+    )
     after = page.evaluate("fetch('/api/state').then(r => r.json())")
     assert after["route"] != state["route"]  # the new weights plan a new route
     assert after["advice"] == {"route": 1, "footstep": 1}

@@ -6,9 +6,16 @@ import numpy as np
 import pytest
 
 from roughdog.terrain import make_course
-from roughdog.terrain.features import (FEATURE_NAMES, N_FEATURES, WINDOWS_CELLS,
-                                       compute_foothold_slope, foothold_slope,
-                                       compute_feature_maps, feature_maps, sphere_rest)
+from roughdog.terrain.features import (
+    FEATURE_NAMES,
+    N_FEATURES,
+    WINDOWS_CELLS,
+    compute_feature_maps,
+    compute_foothold_slope,
+    feature_maps,
+    foothold_slope,
+    sphere_rest,
+)
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -23,11 +30,15 @@ def brute_force(h: np.ndarray, res: float) -> np.ndarray:
         A = np.column_stack([U.ravel(), V.ravel(), np.ones(w * w)])
         for j in range(h.shape[0]):
             for i in range(h.shape[1]):
-                win = hp[j:j + w, i:i + w]
+                win = hp[j : j + w, i : i + w]
                 coef, *_ = np.linalg.lstsq(A, win.ravel(), rcond=None)
-                out[5 * k:5 * k + 5, j, i] = (np.std(win), coef[0] / res,
-                                              coef[1] / res, win.max() - h[j, i],
-                                              win.min() - h[j, i])
+                out[5 * k : 5 * k + 5, j, i] = (
+                    np.std(win),
+                    coef[0] / res,
+                    coef[1] / res,
+                    win.max() - h[j, i],
+                    win.min() - h[j, i],
+                )
     return out
 
 
@@ -124,8 +135,13 @@ def test_foothold_slope_of_a_plane_and_a_step():
 
 def _grid(h: np.ndarray, res: float) -> HeightMap:
     ny, nx = h.shape
-    return HeightMap(h, res, np.zeros(2), np.array([0.01, res * ny / 2, 0.0]),
-                     np.array([res * (nx - 1), res * ny / 2]))
+    return HeightMap(
+        h,
+        res,
+        np.zeros(2),
+        np.array([0.01, res * ny / 2, 0.0]),
+        np.array([res * (nx - 1), res * ny / 2]),
+    )
 
 
 def test_a_resting_sphere_touches_the_grid_and_enters_it_nowhere():
@@ -135,7 +151,7 @@ def test_a_resting_sphere_touches_the_grid_and_enters_it_nowhere():
     H = np.asarray(hm.heights)
     x, y = rng.uniform(0.02, 0.055, 200), rng.uniform(0.02, 0.045, 200)
     z = sphere_rest(hm, x, y, r).z
-    j, i = np.mgrid[0:H.shape[0], 0:H.shape[1]]
+    j, i = np.mgrid[0 : H.shape[0], 0 : H.shape[1]]
     for xk, yk, zk in zip(x, y, z):
         d2 = (res * i - xk) ** 2 + (res * j - yk) ** 2
         near = d2 <= r * r
@@ -154,6 +170,6 @@ def test_beside_a_step_the_foot_rests_on_its_edge():
     z = sphere_rest(hm, x, np.full(5, 0.02), r).z
     assert z[0] == pytest.approx(r)  # more than r from the edge: on the low ground
     assert z[1] == pytest.approx(r)  # the edge's node is 1.25 cm off, beyond the radius
-    assert z[2] == pytest.approx(0.02 + np.sqrt(r * r - 0.01 ** 2))  # 1 cm off: on the edge
-    assert z[3] == pytest.approx(0.02 + np.sqrt(r * r - 0.005 ** 2))
+    assert z[2] == pytest.approx(0.02 + np.sqrt(r * r - 0.01**2))  # 1 cm off: on the edge
+    assert z[3] == pytest.approx(0.02 + np.sqrt(r * r - 0.005**2))
     assert z[4] == pytest.approx(0.02 + r)

@@ -7,8 +7,21 @@ from roughdog import RoughdogError
 from roughdog.terrain import TERRAIN_CLASSES, HeightMap, make_course
 from roughdog.terrain.layout import BOARD_LEN_M, START_PLATFORM_LEN_M
 
-PAPER_CLASSES = {"flat", "rocks", "slope", "steps", "modular_rocks", "barrier", "modular_logs",
-                 "logs", "gap", "sloped_rocks", "side_slope", "v_ditch", "scaled_steps"}
+PAPER_CLASSES = {
+    "flat",
+    "rocks",
+    "slope",
+    "steps",
+    "modular_rocks",
+    "barrier",
+    "modular_logs",
+    "logs",
+    "gap",
+    "sloped_rocks",
+    "side_slope",
+    "v_ditch",
+    "scaled_steps",
+}
 H = 0.105
 BOARD_X0, BOARD_X1 = START_PLATFORM_LEN_M, START_PLATFORM_LEN_M + BOARD_LEN_M
 
@@ -67,7 +80,7 @@ def test_gap_is_wide_and_deep_with_the_far_side_raised():
     assert np.count_nonzero(in_gap) * hm.resolution == pytest.approx(0.145, abs=hm.resolution)
     assert row.min() == pytest.approx(-0.2)
     first, last = np.flatnonzero(in_gap)[[0, -1]]
-    assert np.all(row[:first] == 0.0) and np.all(row[last + 1:] == 0.06)
+    assert np.all(row[:first] == 0.0) and np.all(row[last + 1 :] == 0.06)
 
 
 def test_tilted_boards_are_continuous_with_the_platforms():

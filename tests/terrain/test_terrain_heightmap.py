@@ -45,11 +45,18 @@ def test_gradient_matches_finite_differences_of_the_interpolant():
     hm = random_map(2)
     rng = np.random.default_rng(3)
     x_min, x_max, y_min, y_max = hm.extent_m
-    x, y = rng.uniform(x_min + 0.01, x_max - 0.01, 200), rng.uniform(y_min + 0.01, y_max - 0.01, 200)
+    x, y = (
+        rng.uniform(x_min + 0.01, x_max - 0.01, 200),
+        rng.uniform(y_min + 0.01, y_max - 0.01, 200),
+    )
     eps = 1e-7
     fd = np.stack(
-        [(hm.height(x + eps, y) - hm.height(x - eps, y)) / (2 * eps),
-         (hm.height(x, y + eps) - hm.height(x, y - eps)) / (2 * eps)], axis=-1)
+        [
+            (hm.height(x + eps, y) - hm.height(x - eps, y)) / (2 * eps),
+            (hm.height(x, y + eps) - hm.height(x, y - eps)) / (2 * eps),
+        ],
+        axis=-1,
+    )
     np.testing.assert_allclose(hm.gradient(x, y), fd, atol=1e-5)
     assert hm.gradient(x.reshape(20, 10), y.reshape(20, 10)).shape == (20, 10, 2)
 
@@ -92,13 +99,17 @@ def test_max_height_is_relative_to_the_start():
 
 
 def test_goal_crossing_and_direction():
-    hm = HeightMap(np.zeros((50, 50)), RES, np.zeros(2), np.array([0.1, 0.1, 0.0]), np.array([0.3, 0.3]))
+    hm = HeightMap(
+        np.zeros((50, 50)), RES, np.zeros(2), np.array([0.1, 0.1, 0.0]), np.array([0.3, 0.3])
+    )
     np.testing.assert_allclose(hm.direction, [np.sqrt(0.5), np.sqrt(0.5)])
     assert not hm.crossed_goal(np.array([0.29, 0.29]))
     assert hm.crossed_goal(np.array([0.3, 0.3]))
     assert hm.crossed_goal(np.array([0.4, 0.2]))  # on the perpendicular line, off-axis
     assert not hm.crossed_goal(np.array([0.35, 0.2]))
-    np.testing.assert_array_equal(hm.crossed_goal(np.array([[0.0, 0.0], [0.5, 0.5]])), [False, True])
+    np.testing.assert_array_equal(
+        hm.crossed_goal(np.array([[0.0, 0.0], [0.5, 0.5]])), [False, True]
+    )
 
 
 def test_with_heights_and_downsampled_keep_the_course():
@@ -107,8 +118,12 @@ def test_with_heights_and_downsampled_keep_the_course():
     assert flat.heights.max() == 0.0 and np.array_equal(flat.start, hm.start)
     coarse = hm.downsampled(4)
     assert (coarse.nx, coarse.ny) == (6, 4) and coarse.resolution == pytest.approx(4 * RES)
-    edges = lambda m: (m.extent_m[0] - m.resolution / 2, m.extent_m[1] + m.resolution / 2,
-                       m.extent_m[2] - m.resolution / 2, m.extent_m[3] + m.resolution / 2)
+    edges = lambda m: (
+        m.extent_m[0] - m.resolution / 2,
+        m.extent_m[1] + m.resolution / 2,
+        m.extent_m[2] - m.resolution / 2,
+        m.extent_m[3] + m.resolution / 2,
+    )
     assert edges(coarse) == pytest.approx(edges(hm))
     assert coarse.heights[1, 2] == pytest.approx(hm.heights[4:8, 8:12].mean())
     with pytest.raises(RoughdogError, match="factor"):
@@ -116,8 +131,13 @@ def test_with_heights_and_downsampled_keep_the_course():
 
 
 def _fields():
-    return dict(heights=np.zeros((10, 20)), resolution=0.01, origin=np.zeros(2),
-                start=np.array([0.02, 0.05, 0.0]), goal=np.array([0.15, 0.05]))
+    return dict(
+        heights=np.zeros((10, 20)),
+        resolution=0.01,
+        origin=np.zeros(2),
+        start=np.array([0.02, 0.05, 0.0]),
+        goal=np.array([0.15, 0.05]),
+    )
 
 
 @pytest.mark.parametrize(

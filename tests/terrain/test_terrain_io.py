@@ -9,15 +9,21 @@ from roughdog.terrain import HeightMap, load_npz, make_course, save_npz
 
 def good_fields():
     rng = np.random.default_rng(0)
-    return dict(heights=rng.uniform(0, 0.1, (12, 30)), resolution=np.float64(0.005),
-                origin=np.array([0.0025, -0.03]), start=np.array([0.02, 0.0, 0.1]),
-                goal=np.array([0.12, 0.0]))
+    return dict(
+        heights=rng.uniform(0, 0.1, (12, 30)),
+        resolution=np.float64(0.005),
+        origin=np.array([0.0025, -0.03]),
+        start=np.array([0.02, 0.0, 0.1]),
+        goal=np.array([0.12, 0.0]),
+    )
 
 
 def test_round_trip_is_exact(tmp_path):
     hm = make_course("rocks", height_m=0.08, seed=3)
     path = save_npz(hm, tmp_path / "rocks.npz")
-    assert path == tmp_path / "rocks.npz" and sorted(p.name for p in tmp_path.iterdir()) == ["rocks.npz"]
+    assert path == tmp_path / "rocks.npz" and sorted(p.name for p in tmp_path.iterdir()) == [
+        "rocks.npz"
+    ]
     back = load_npz(path)
     np.testing.assert_array_equal(back.heights, hm.heights)
     for field in ("origin", "start", "goal"):
@@ -36,9 +42,16 @@ def test_no_second_suffix_and_any_name(tmp_path):
 def test_files_from_plain_np_savez_load(tmp_path):
     f = good_fields()
     path = tmp_path / "foreign.npz"
-    np.savez(path, heights=f["heights"].astype(np.float32), resolution=np.array([0.005], np.float32),
-             origin=f["origin"].astype(np.float32), start=f["start"], goal=f["goal"].tolist(),
-             terrain_id=np.array("steps"), name=np.array([b"held-out 3"]))
+    np.savez(
+        path,
+        heights=f["heights"].astype(np.float32),
+        resolution=np.array([0.005], np.float32),
+        origin=f["origin"].astype(np.float32),
+        start=f["start"],
+        goal=f["goal"].tolist(),
+        terrain_id=np.array("steps"),
+        name=np.array([b"held-out 3"]),
+    )
     hm = load_npz(path)
     assert hm.heights.dtype == np.float64 and hm.resolution == pytest.approx(0.005)
     np.testing.assert_allclose(hm.heights, f["heights"], atol=1e-7)
@@ -88,7 +101,11 @@ def test_object_arrays_are_refused(tmp_path):
 
 @pytest.mark.parametrize(
     "content, problem",
-    [(None, "no such"), (b"this is not a zip archive at all", "not a readable"), ("npy", "single .npy")],
+    [
+        (None, "no such"),
+        (b"this is not a zip archive at all", "not a readable"),
+        ("npy", "single .npy"),
+    ],
 )
 def test_not_an_npz_or_missing_file(tmp_path, content, problem):
     path = tmp_path / "thing.npz"
@@ -125,8 +142,9 @@ def test_save_into_missing_directory_is_refused(tmp_path):
 
 
 def _write_npz(path, heights, **over):
-    keys = dict(heights=heights, resolution=0.005, origin=[0.0, 0.0], start=[0.5, 0.5, 0.0],
-                goal=[1.0, 0.5])
+    keys = dict(
+        heights=heights, resolution=0.005, origin=[0.0, 0.0], start=[0.5, 0.5, 0.0], goal=[1.0, 0.5]
+    )
     keys.update(over)
     np.savez_compressed(path, **keys)
 
@@ -146,13 +164,18 @@ def test_a_lying_header_cannot_make_us_allocate(tmp_path):
     import zipfile
 
     buf = io.BytesIO()
-    np.lib.format.write_array_header_1_0(buf, {"descr": "<f8", "fortran_order": False,
-                                               "shape": (100000, 100000)})
+    np.lib.format.write_array_header_1_0(
+        buf, {"descr": "<f8", "fortran_order": False, "shape": (100000, 100000)}
+    )
     path = tmp_path / "lie.npz"
     with zipfile.ZipFile(path, "w") as z:
         z.writestr("heights.npy", buf.getvalue() + b"\0" * 64)
-        for key, value in (("resolution", 0.005), ("origin", [0.0, 0.0]),
-                           ("start", [0.5, 0.5, 0.0]), ("goal", [1.0, 0.5])):
+        for key, value in (
+            ("resolution", 0.005),
+            ("origin", [0.0, 0.0]),
+            ("start", [0.5, 0.5, 0.0]),
+            ("goal", [1.0, 0.5]),
+        ):
             b = io.BytesIO()
             np.save(b, np.asarray(value))
             z.writestr(f"{key}.npy", b.getvalue())
@@ -160,10 +183,13 @@ def test_a_lying_header_cannot_make_us_allocate(tmp_path):
         load_npz(path)
 
 
-@pytest.mark.parametrize("heights, over, message", [
-    (np.full((200, 300), 1e6), {}, "heights: 1e\\+06 m from zero"),
-    (np.zeros((200, 300)), {"start": [0.5, 0.5, 1e300]}, "start: yaw"),
-])
+@pytest.mark.parametrize(
+    "heights, over, message",
+    [
+        (np.full((200, 300), 1e6), {}, "heights: 1e\\+06 m from zero"),
+        (np.zeros((200, 300)), {"start": [0.5, 0.5, 1e300]}, "start: yaw"),
+    ],
+)
 def test_absurd_heights_and_yaws_are_refused(tmp_path, heights, over, message):
     _write_npz(tmp_path / "x.npz", heights, **over)
     with pytest.raises(RoughdogError, match=message):

@@ -13,8 +13,9 @@ from roughdog.robot.kinematics import feet_jacobians_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 
 
-def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.ndarray,
-                          weight_N: float) -> np.ndarray:
+def vertical_force_shares(
+    p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.ndarray, weight_N: float
+) -> np.ndarray:
     """Vertical forces (4,) on the stance feet that balance the weight at the COG, least
     norm. `stance` is a mask, or per-foot weights in [0, 1] (the norm is sum f^2 / w): a
     foot about to lift, or just down, takes a share that shrinks with its weight."""
@@ -34,8 +35,14 @@ def vertical_force_shares(p_xy_feet: np.ndarray, stance: np.ndarray, cog_xy: np.
     return f
 
 
-def gravity_torques(q: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray, stance: np.ndarray,
-                    cog_W: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+def gravity_torques(
+    q: np.ndarray,
+    R_WB: np.ndarray,
+    p_W_feet: np.ndarray,
+    stance: np.ndarray,
+    cog_W: np.ndarray,
+    params: LittleDogParams = LITTLEDOG,
+) -> np.ndarray:
     """Feed-forward joint torques (4, 3) Nm for the stance legs (`stance`: a mask or
     per-foot load weights, as in `vertical_force_shares`)."""
     weight = params.total_mass_kg * GRAVITY_M_S2

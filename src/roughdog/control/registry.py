@@ -6,7 +6,8 @@ Walking gaits join this registry as they land; unknown names fail listing the kn
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.base import Controller
@@ -23,10 +24,10 @@ class Behaviour(NamedTuple):
 
 
 BEHAVIOURS: dict[str, Behaviour] = {
-    "stand": Behaviour(StandConfig, lambda config, course: StandController(config),
-                       crosses=False),
-    "walk": Behaviour(WalkConfig, lambda config, course: WalkController(config, course),
-                      crosses=True),
+    "stand": Behaviour(StandConfig, lambda config, course: StandController(config), crosses=False),
+    "walk": Behaviour(
+        WalkConfig, lambda config, course: WalkController(config, course), crosses=True
+    ),
 }
 
 
@@ -45,8 +46,10 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(options) - set(fields), key=str)
     if unknown:
-        raise RoughdogError(f"unknown option(s) {', '.join(map(str, unknown))} for behaviour "
-                            f"{name!r}; known: {', '.join(fields)}")
+        raise RoughdogError(
+            f"unknown option(s) {', '.join(map(str, unknown))} for behaviour "
+            f"{name!r}; known: {', '.join(fields)}"
+        )
     cfg = cls()
     ranges = getattr(cls, "RANGES", {})
     values = {}
@@ -66,7 +69,9 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
                 raise RoughdogError(f"{where} must be in [{lo:g}, {hi:g}], got {show_value(value)}")
             value = type(default)(value)
         elif type(default) is not type(value):
-            raise RoughdogError(f"{where} must be {type(default).__name__}, got {show_value(value)}")
+            raise RoughdogError(
+                f"{where} must be {type(default).__name__}, got {show_value(value)}"
+            )
         values[key] = value
     cfg = dataclasses.replace(cfg, **values)
     if hasattr(cfg, "validate"):

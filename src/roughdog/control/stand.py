@@ -34,8 +34,12 @@ class StandConfig:
     feedforward: bool = True  # gravity torques on the stance legs
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {  # inclusive, checked on options
-        "settle_s": (0.0, 10.0), "shift_s": (0.01, 10.0), "lift_s": (0.01, 10.0),
-        "hold_s": (0.0, 10.0), "lower_s": (0.01, 10.0), "lift_height_m": (0.0, 0.1),
+        "settle_s": (0.0, 10.0),
+        "shift_s": (0.01, 10.0),
+        "lift_s": (0.01, 10.0),
+        "hold_s": (0.0, 10.0),
+        "lower_s": (0.01, 10.0),
+        "lift_height_m": (0.0, 0.1),
     }
 
 

@@ -73,8 +73,9 @@ def polygon_margin_m(p_xy: np.ndarray, points_xy: np.ndarray) -> float:
     return float(np.min(n @ np.asarray(p_xy) - c))
 
 
-def project_into_polygon(p_xy: np.ndarray, points_xy: np.ndarray, *,
-                         inset_m: float = 0.0) -> np.ndarray:
+def project_into_polygon(
+    p_xy: np.ndarray, points_xy: np.ndarray, *, inset_m: float = 0.0
+) -> np.ndarray:
     """The nearest point to p inside the support polygon shrunk by `inset_m`."""
     p = np.asarray(p_xy, dtype=float)
     poly = convex_polygon(points_xy)

@@ -27,13 +27,18 @@ import multiprocessing as mp
 import os
 import re
 import tomllib
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.experiments.courses import CourseSpec, load_course
-from roughdog.experiments.trial import (TrialConfig, TrialResult, course_identity, run_trial,
-                                        trial_identity)
+from roughdog.experiments.trial import (
+    TrialConfig,
+    TrialResult,
+    course_identity,
+    run_trial,
+    trial_identity,
+)
 from roughdog.files import write_text_atomic
 from roughdog.sim.start import check_start
 
@@ -76,8 +81,14 @@ def _seed_list(raw, what: str) -> tuple[int, ...]:
     integers as given; at most MAX_SEEDS of them, each in [0, MAX_SEED]."""
     if _integer(raw) and raw > 0:
         first, count = 0, raw
-    elif (isinstance(raw, dict) and set(raw) == {"first", "count"} and _integer(raw["first"])
-            and _integer(raw["count"]) and raw["first"] >= 0 and raw["count"] > 0):
+    elif (
+        isinstance(raw, dict)
+        and set(raw) == {"first", "count"}
+        and _integer(raw["first"])
+        and _integer(raw["count"])
+        and raw["first"] >= 0
+        and raw["count"] > 0
+    ):
         first, count = raw["first"], raw["count"]
     elif isinstance(raw, list) and raw and all(_integer(s) and s >= 0 for s in raw):
         if len(raw) > MAX_SEEDS:
@@ -86,12 +97,16 @@ def _seed_list(raw, what: str) -> tuple[int, ...]:
             raise RoughdogError(f"{what}: {show_value(max(raw))} is above {MAX_SEED}")
         repeated = sorted({s for s in raw if raw.count(s) > 1})
         if repeated:
-            raise RoughdogError(f"{what}: {', '.join(map(str, repeated))} listed twice (the "
-                                "same trial would run twice)")
+            raise RoughdogError(
+                f"{what}: {', '.join(map(str, repeated))} listed twice (the "
+                "same trial would run twice)"
+            )
         return tuple(raw)
     else:
-        raise RoughdogError(f"{what} must be a positive integer, {{first, count}} or a list of "
-                            "distinct integers >= 0")
+        raise RoughdogError(
+            f"{what} must be a positive integer, {{first, count}} or a list of "
+            "distinct integers >= 0"
+        )
     if count > MAX_SEEDS:
         raise RoughdogError(f"{what}: {show_value(count)} of them, at most {MAX_SEEDS}")
     if first + count - 1 > MAX_SEED:
@@ -101,8 +116,10 @@ def _seed_list(raw, what: str) -> tuple[int, ...]:
 
 def _height_cm(value, where: str) -> float:
     if not (is_finite_number(value) and 0.0 < value <= MAX_HEIGHT_CM):
-        raise RoughdogError(f"{where}: 'height_cm' must be a number in (0, {MAX_HEIGHT_CM:g}], "
-                            f"got {show_value(value)}")
+        raise RoughdogError(
+            f"{where}: 'height_cm' must be a number in (0, {MAX_HEIGHT_CM:g}], "
+            f"got {show_value(value)}"
+        )
     return float(value)
 
 
@@ -120,19 +137,22 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
     else:
         board = table.get("board_seed", 0)
         if not (_integer(board) and 0 <= board <= MAX_SEED):
-            raise RoughdogError(f"{where}: 'board_seed' must be an integer in [0, {MAX_SEED}], "
-                                f"got {show_value(board)}")
+            raise RoughdogError(
+                f"{where}: 'board_seed' must be an integer in [0, {MAX_SEED}], "
+                f"got {show_value(board)}"
+            )
         boards = (board,)
     terrain = _need(table, "terrain", where)
     if not isinstance(terrain, str) or not terrain:
-        raise RoughdogError(f"{where}: 'terrain' must be a class name or a .npz path, "
-                            f"got {show_value(terrain)}")
+        raise RoughdogError(
+            f"{where}: 'terrain' must be a class name or a .npz path, got {show_value(terrain)}"
+        )
     if terrain.endswith(".npz") and base_dir is not None and not Path(terrain).is_absolute():
         terrain = str(base_dir / terrain)
     height = _height_cm(table.get("height_cm", 6.4), where)
     family = table.get("family", "A")
     if family not in ("A", "B"):
-        raise RoughdogError(f"{where}: 'family' must be \"A\" or \"B\", got {show_value(family)}")
+        raise RoughdogError(f'{where}: \'family\' must be "A" or "B", got {show_value(family)}')
     specs = [CourseSpec(terrain, height, board, family) for board in boards]
     for spec in specs:
         try:
@@ -148,15 +168,18 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
         raw = tomllib.loads(text)
     except (tomllib.TOMLDecodeError, ValueError) as exc:  # ValueError: an integer past
         # Python's digit limit
-        raise RoughdogError(f"{source}: not valid TOML ({str(exc).splitlines()[0][:200]})") \
-            from None
+        raise RoughdogError(
+            f"{source}: not valid TOML ({str(exc).splitlines()[0][:200]})"
+        ) from None
     unknown = set(raw) - {"name", "seeds", "courses", "configs"}
     if unknown:
         raise RoughdogError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
     name = raw.get("name", "campaign")
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
-        raise RoughdogError(f"{source}: 'name' must be letters, digits, '.', '_' or '-' (at most "
-                            f"100, not starting with '.' or '-'), got {show_value(name)}")
+        raise RoughdogError(
+            f"{source}: 'name' must be letters, digits, '.', '_' or '-' (at most "
+            f"100, not starting with '.' or '-'), got {show_value(name)}"
+        )
     seeds = _seed_list(_need(raw, "seeds", source), f"{source}: 'seeds'")
     tables = _need(raw, "courses", source)
     if not isinstance(tables, list) or not tables:
@@ -169,20 +192,23 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
     labels = [c.label for c in courses]
     repeated = sorted({x for x in labels if labels.count(x) > 1})
     if repeated:
-        raise RoughdogError(f"{source}: course {repeated[0]} is listed twice (the same trials "
-                            "would run twice)")
+        raise RoughdogError(
+            f"{source}: course {repeated[0]} is listed twice (the same trials would run twice)"
+        )
     configs_raw = _need(raw, "configs", source)
     if not isinstance(configs_raw, dict) or not configs_raw:
         raise RoughdogError(f"{source}: 'configs' must hold at least one [configs.NAME] table")
     for config_name, table in configs_raw.items():
         if not isinstance(table, dict):
-            raise RoughdogError(f"{source}: configs.{config_name} must be a table, got "
-                                f"{type(table).__name__}")
+            raise RoughdogError(
+                f"{source}: configs.{config_name} must be a table, got {type(table).__name__}"
+            )
     n_trials = len(seeds) * len(courses) * len(configs_raw)
     if n_trials > MAX_TRIALS:
         raise RoughdogError(f"{source}: {n_trials} trials, at most {MAX_TRIALS}")
-    configs = tuple(TrialConfig.from_dict(n, t, where=f"{source} configs.{n}")
-                    for n, t in configs_raw.items())
+    configs = tuple(
+        TrialConfig.from_dict(n, t, where=f"{source} configs.{n}") for n, t in configs_raw.items()
+    )
     return CampaignSpec(name, tuple(courses), seeds, configs)
 
 
@@ -236,8 +262,11 @@ def _identities(spec: CampaignSpec) -> tuple[dict, dict, dict]:
     """Each course's and configuration's identity documents, and each trial's hash."""
     courses = {c.label: course_identity(c) for c in spec.courses}
     configs = {k.name: k.resolved() for k in spec.configs}
-    hashes = {(c.label, k.name): trial_identity(courses[c.label], configs[k.name])
-              for c in spec.courses for k in spec.configs}
+    hashes = {
+        (c.label, k.name): trial_identity(courses[c.label], configs[k.name])
+        for c in spec.courses
+        for k in spec.configs
+    }
     return courses, configs, hashes
 
 
@@ -253,29 +282,48 @@ def _changes(old: dict, new: dict, prefix: str = "") -> list[str]:
     return out
 
 
-def _check_resume(out: Path, done: list[TrialResult], spec: CampaignSpec,
-                  hashes: dict, courses: dict, configs: dict) -> None:
+def _check_resume(
+    out: Path,
+    done: list[TrialResult],
+    spec: CampaignSpec,
+    hashes: dict,
+    courses: dict,
+    configs: dict,
+) -> None:
     """Refuse to resume into trials run under another course or configuration of the same
     name (naming what changed), or into lines written before trials had identities."""
-    stale = [r for r in done if (r.terrain, r.config) in hashes
-             and r.seed in set(spec.seeds) and r.identity != hashes[(r.terrain, r.config)]]
+    stale = [
+        r
+        for r in done
+        if (r.terrain, r.config) in hashes
+        and r.seed in set(spec.seeds)
+        and r.identity != hashes[(r.terrain, r.config)]
+    ]
     if not stale:
         return
     r = stale[0]
     if not r.identity:
-        raise RoughdogError(f"{out / TRIALS_FILE}: {len(stale)} trial(s) of this spec have no "
-                            "identity (written by an older version); use a fresh --out")
+        raise RoughdogError(
+            f"{out / TRIALS_FILE}: {len(stale)} trial(s) of this spec have no "
+            "identity (written by an older version); use a fresh --out"
+        )
     try:
         before = json.loads((out / IDENTITIES_FILE).read_text())
-        what = (_changes(before["configs"][r.config], configs[r.config])
-                + _changes(before["courses"][r.terrain], courses[r.terrain]))
+        what = _changes(before["configs"][r.config], configs[r.config]) + _changes(
+            before["courses"][r.terrain], courses[r.terrain]
+        )
     except (OSError, ValueError, KeyError, TypeError):
         what = []
-    detail = "; ".join(what[:3]) + (" ..." if len(what) > 3 else "") if what else \
-        "its course, configuration or profile differs"
-    raise RoughdogError(f"{out / TRIALS_FILE}: configuration {r.config!r} on {r.terrain} no "
-                        f"longer matches the trials run under that name ({detail}); use a "
-                        "fresh --out or restore the spec")
+    detail = (
+        "; ".join(what[:3]) + (" ..." if len(what) > 3 else "")
+        if what
+        else "its course, configuration or profile differs"
+    )
+    raise RoughdogError(
+        f"{out / TRIALS_FILE}: configuration {r.config!r} on {r.terrain} no "
+        f"longer matches the trials run under that name ({detail}); use a "
+        "fresh --out or restore the spec"
+    )
 
 
 def _lock(out: Path) -> int:
@@ -296,13 +344,15 @@ def _append_line(fd: int, line: str) -> None:
 
 def _run_one(job: tuple[CourseSpec, int, TrialConfig, str]) -> str:
     course_spec, seed, config, identity = job
-    result, _, _ = run_trial(load_course(course_spec), seed=seed, config=config,
-                             terrain_label=course_spec.label)
+    result, _, _ = run_trial(
+        load_course(course_spec), seed=seed, config=config, terrain_label=course_spec.label
+    )
     return dataclasses.replace(result, identity=identity).to_json()
 
 
-def run_campaign(spec: CampaignSpec, out_dir: str | Path, *, workers: int = 1,
-                 progress: bool = True) -> list[TrialResult]:
+def run_campaign(
+    spec: CampaignSpec, out_dir: str | Path, *, workers: int = 1, progress: bool = True
+) -> list[TrialResult]:
     """Run every trial not already in `out_dir/trials.jsonl`; return all results. Refuses a
     folder another campaign is writing, and trials whose course or configuration changed."""
     out = Path(out_dir)
@@ -314,13 +364,21 @@ def run_campaign(spec: CampaignSpec, out_dir: str | Path, *, workers: int = 1,
         done = read_results(path)
         _check_resume(out, done, spec, hashes, courses, configs)
         have = {trial_key(r.terrain, r.seed, r.config) for r in done}
-        todo = [(c, s, k, hashes[(c.label, k.name)]) for c, s, k in spec.trials()
-                if trial_key(c.label, s, k.name) not in have]
+        todo = [
+            (c, s, k, hashes[(c.label, k.name)])
+            for c, s, k in spec.trials()
+            if trial_key(c.label, s, k.name) not in have
+        ]
         _record_identities(out, courses, configs)
         fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
         try:
-            for line in _map(todo, workers, progress, total=len(spec.trials()),
-                             initial=len(spec.trials()) - len(todo)):
+            for line in _map(
+                todo,
+                workers,
+                progress,
+                total=len(spec.trials()),
+                initial=len(spec.trials()) - len(todo),
+            ):
                 _append_line(fd, line)
         finally:
             os.close(fd)
@@ -347,16 +405,24 @@ def _record_identities(out: Path, courses: dict, configs: dict) -> None:
             doc = {}
     except (OSError, ValueError):
         doc = {}
-    doc = {"configs": {**doc.get("configs", {}), **configs},
-           "courses": {**doc.get("courses", {}), **courses}}
+    doc = {
+        "configs": {**doc.get("configs", {}), **configs},
+        "courses": {**doc.get("courses", {}), **courses},
+    }
     write_text_atomic(path, json.dumps(doc, indent=1, sort_keys=True) + "\n")
 
 
 def _map(jobs: list, workers: int, progress: bool, *, total: int, initial: int) -> Iterable[str]:
     from tqdm import tqdm
 
-    bar = tqdm(total=total, initial=initial, disable=not progress, unit="trial",
-               desc="campaign", dynamic_ncols=True)
+    bar = tqdm(
+        total=total,
+        initial=initial,
+        disable=not progress,
+        unit="trial",
+        desc="campaign",
+        dynamic_ncols=True,
+    )
     try:
         if workers <= 1 or len(jobs) <= 1:
             for job in jobs:

@@ -52,5 +52,6 @@ def load_course(spec: CourseSpec) -> HeightMap:
     """The course a spec names; bad names or files raise RoughdogError."""
     if spec.is_file:
         return load_npz(spec.terrain)
-    return make_course(spec.terrain, height_m=spec.height_cm / 100.0, seed=spec.board_seed,
-                       family=spec.family)
+    return make_course(
+        spec.terrain, height_m=spec.height_cm / 100.0, seed=spec.board_seed, family=spec.family
+    )

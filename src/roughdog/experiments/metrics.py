@@ -38,9 +38,15 @@ def progress_m(p_start_xy: np.ndarray, p_end_xy: np.ndarray, direction_xy: np.nd
     return float(np.dot(np.asarray(p_end_xy) - np.asarray(p_start_xy), direction_xy))
 
 
-def stance_sinks(t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, *,
-                 min_stance_s: float = 0.2, gap_s: float = 0.1,
-                 end_s: float = math.inf) -> list[tuple[int, np.ndarray, float]]:
+def stance_sinks(
+    t_s: np.ndarray,
+    contact: np.ndarray,
+    p_W_feet: np.ndarray,
+    *,
+    min_stance_s: float = 0.2,
+    gap_s: float = 0.1,
+    end_s: float = math.inf,
+) -> list[tuple[int, np.ndarray, float]]:
     """(leg, touchdown xy (2,), sink m) of every stance of every foot starting before `end_s`:
     a run of contact (T, 4) lasting at least `min_stance_s`, gaps shorter than `gap_s` bridged
     (a slipping foot loses the ground for moments); the sink is how far the foot's centre
@@ -77,11 +83,18 @@ def fall_onset_index(tilt: np.ndarray, threshold_deg: float = 10.0) -> int | Non
     return int(under[-1] + 1)
 
 
-def feet_slid_between(t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, i0: int,
-                      i1: int, slid_m: float) -> set[int]:
+def feet_slid_between(
+    t_s: np.ndarray, contact: np.ndarray, p_W_feet: np.ndarray, i0: int, i1: int, slid_m: float
+) -> set[int]:
     """The legs whose stance (`stance_sinks`) first sank more than `slid_m` below where it
     came down in samples [i0, i1): measured on the run up to i1, and not yet up to i0."""
-    before = {(leg, *xy): sink for leg, xy, sink in stance_sinks(
-        t_s[:i0], contact[:i0], p_W_feet[:i0])} if i0 > 1 else {}
-    return {leg for leg, xy, sink in stance_sinks(t_s[:i1], contact[:i1], p_W_feet[:i1])
-            if sink > slid_m and before.get((leg, *xy), 0.0) <= slid_m}
+    before = (
+        {(leg, *xy): sink for leg, xy, sink in stance_sinks(t_s[:i0], contact[:i0], p_W_feet[:i0])}
+        if i0 > 1
+        else {}
+    )
+    return {
+        leg
+        for leg, xy, sink in stance_sinks(t_s[:i1], contact[:i1], p_W_feet[:i1])
+        if sink > slid_m and before.get((leg, *xy), 0.0) <= slid_m
+    }

@@ -7,10 +7,15 @@ from __future__ import annotations
 
 # Table 2: success % of 20 runs, by terrain height and controller elements.
 TABLE2_SUCCESS: dict[tuple[float, str], float] = {}
-for _h, _row in {6.4: (100, 100, 100, 100, 100), 8.0: (100, 60, 95, 95, 55),
-                 10.5: (95, 25, 55, 75, 35), 11.7: (95, 0, 75, 85, 35)}.items():
-    for _name, _v in zip(("all", "no_recovery", "no_stabilization", "no_foot_feedback", "none"),
-                         _row):
+for _h, _row in {
+    6.4: (100, 100, 100, 100, 100),
+    8.0: (100, 60, 95, 95, 55),
+    10.5: (95, 25, 55, 75, 35),
+    11.7: (95, 0, 75, 85, 35),
+}.items():
+    for _name, _v in zip(
+        ("all", "no_recovery", "no_stabilization", "no_foot_feedback", "none"), _row
+    ):
         TABLE2_SUCCESS[(_h, _name)] = float(_v)
 
 # Table 4: cubic spline optimisation vs the older box steps, 10 runs each.
@@ -25,8 +30,12 @@ TABLE4: dict[tuple[float, str], dict[str, float]] = {
 # of the cost weights; None where the paper's robot fell. "uniform" is the paper's "no
 # learning"; the paper has no row for hand-set weights.
 TABLE6_TIME_S: dict[tuple[float, str], float | None] = {
-    (8.0, "hal"): 31.03, (11.7, "hal"): 33.46,
-    (8.0, "footstep-only"): 33.46, (11.7, "footstep-only"): 45.70,
-    (8.0, "route-only"): None, (11.7, "route-only"): None,
-    (8.0, "uniform"): 45.70, (11.7, "uniform"): None,
+    (8.0, "hal"): 31.03,
+    (11.7, "hal"): 33.46,
+    (8.0, "footstep-only"): 33.46,
+    (11.7, "footstep-only"): 45.70,
+    (8.0, "route-only"): None,
+    (11.7, "route-only"): None,
+    (8.0, "uniform"): 45.70,
+    (11.7, "uniform"): None,
 }

@@ -20,8 +20,13 @@ def _figure(course: HeightMap):
     h = 0.5 * course.resolution
     aspect = (y1 - y0) / (x1 - x0)
     fig, ax = plt.subplots(figsize=(10, max(2.5, 10 * aspect + 1.0)), dpi=110)
-    im = ax.imshow(100.0 * np.asarray(course.heights), origin="lower", cmap="terrain",
-                   extent=(x0 - h, x1 + h, y0 - h, y1 + h), interpolation="nearest")
+    im = ax.imshow(
+        100.0 * np.asarray(course.heights),
+        origin="lower",
+        cmap="terrain",
+        extent=(x0 - h, x1 + h, y0 - h, y1 + h),
+        interpolation="nearest",
+    )
     fig.colorbar(im, ax=ax, label="height (cm)", fraction=0.025, pad=0.01)
     sx, sy, yaw = course.start
     ax.plot(sx, sy, "o", color="tab:green", ms=8, label="start")
@@ -53,16 +58,21 @@ def save_figure(fig, path: str | Path) -> None:
     os.replace(tmp, path)
 
 
-def plot_course(course: HeightMap, path: str | Path, *,
-                body_path_xy: np.ndarray | None = None,
-                footholds_xy: np.ndarray | None = None) -> None:
+def plot_course(
+    course: HeightMap,
+    path: str | Path,
+    *,
+    body_path_xy: np.ndarray | None = None,
+    footholds_xy: np.ndarray | None = None,
+) -> None:
     """Height map with start, goal line and optional executed body path / footholds."""
     fig, ax = _figure(course)
     if body_path_xy is not None and len(body_path_xy):
         ax.plot(body_path_xy[:, 0], body_path_xy[:, 1], "-", color="k", lw=1.5, label="body")
     if footholds_xy is not None and len(footholds_xy):
-        ax.plot(footholds_xy[:, 0], footholds_xy[:, 1], ".", color="tab:blue", ms=5,
-                label="footholds")
+        ax.plot(
+            footholds_xy[:, 0], footholds_xy[:, 1], ".", color="tab:blue", ms=5, label="footholds"
+        )
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
 
@@ -78,11 +88,24 @@ def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> N
     planned = np.array(getattr(controller, "footholds_W", []) or np.zeros((0, 3)))
     executed = np.array(getattr(controller, "touchdowns_W", []) or np.zeros((0, 3)))
     if len(planned):
-        ax.plot(planned[:, 0], planned[:, 1], "o", mfc="none", mec="tab:blue", ms=6,
-                label="planned footholds")
+        ax.plot(
+            planned[:, 0],
+            planned[:, 1],
+            "o",
+            mfc="none",
+            mec="tab:blue",
+            ms=6,
+            label="planned footholds",
+        )
     if len(executed):
-        ax.plot(executed[:, 0], executed[:, 1], "+", color="tab:orange", ms=6,
-                label="executed footholds")
+        ax.plot(
+            executed[:, 0],
+            executed[:, 1],
+            "+",
+            color="tab:orange",
+            ms=6,
+            label="executed footholds",
+        )
     ax.plot(rollout.p_WB[:, 0], rollout.p_WB[:, 1], "-", color="k", lw=1.5, label="body")
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
@@ -91,8 +114,9 @@ def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> N
 LEG_COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")  # FL, FR, BL, BR
 
 
-def plot_previews(panels: dict[tuple[str, str], tuple[HeightMap, object]],
-                  path: str | Path) -> None:
+def plot_previews(
+    panels: dict[tuple[str, str], tuple[HeightMap, object]], path: str | Path
+) -> None:
     """A grid of planned crossings (paper Fig. 14): rows are variants, columns courses; each
     panel the height map, the route and the previewed footsteps (`planning.preview`)."""
     import matplotlib
@@ -102,20 +126,27 @@ def plot_previews(panels: dict[tuple[str, str], tuple[HeightMap, object]],
 
     rows = list(dict.fromkeys(r for r, _ in panels))
     cols = list(dict.fromkeys(c for _, c in panels))
-    fig, axes = plt.subplots(len(rows), len(cols), figsize=(6.5 * len(cols), 2.6 * len(rows)),
-                             dpi=100, squeeze=False)
+    fig, axes = plt.subplots(
+        len(rows), len(cols), figsize=(6.5 * len(cols), 2.6 * len(rows)), dpi=100, squeeze=False
+    )
     for (r, c), (course, preview) in panels.items():
         ax = axes[rows.index(r), cols.index(c)]
         x0, x1, y0, y1 = course.extent_m
-        ax.imshow(100.0 * np.asarray(course.heights), origin="lower", cmap="terrain",
-                  extent=(x0, x1, y0, y1), interpolation="nearest")
+        ax.imshow(
+            100.0 * np.asarray(course.heights),
+            origin="lower",
+            cmap="terrain",
+            extent=(x0, x1, y0, y1),
+            interpolation="nearest",
+        )
         ax.plot(*preview.route.waypoints_xy.T, "-", color="white", lw=1.6)
         for leg, colour in enumerate(LEG_COLOURS):
             xy = np.array([s.target_W[:2] for s in preview.steps if s.leg == leg]).reshape(-1, 2)
             ax.plot(*xy.T, ".", color=colour, ms=3.5)
         ax.axvline(course.goal[0], color="tab:red", ls="--", lw=1)
-        ax.set_title(f"{r} on {c}" + ("" if preview.reached_goal else " (plan stops short)"),
-                     fontsize=9)
+        ax.set_title(
+            f"{r} on {c}" + ("" if preview.reached_goal else " (plan stops short)"), fontsize=9
+        )
         ax.set_xticks([])
         ax.set_yticks([])
     save_figure(fig, path)

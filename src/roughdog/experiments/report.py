@@ -25,8 +25,9 @@ class SummaryRow:
     errors: int = 0  # trials whose simulation blew up: not results, so not in n or the rates
 
 
-def summarize(results: Sequence[TrialResult],
-              pool: dict[str, str] | None = None) -> list[SummaryRow]:
+def summarize(
+    results: Sequence[TrialResult], pool: dict[str, str] | None = None
+) -> list[SummaryRow]:
     """One row per (terrain, config), in first-seen order; `pool` maps terrain labels to the
     row they join (several boards of one kind pooled into one row)."""
     pool = pool or {}
@@ -38,14 +39,21 @@ def summarize(results: Sequence[TrialResult],
         rs = [r for r in all_rs if not r.error]
         ok = [r for r in rs if r.success]
         tracking = [r.foot_tracking_error_cm for r in rs if r.foot_tracking_error_cm is not None]
-        rows.append(SummaryRow(
-            terrain, config, len(rs),
-            rate([r.success for r in rs]), rate([r.fell for r in rs]),
-            mean_ci95([r.speed_cm_s for r in ok]), mean_ci95([r.time_s for r in ok]),
-            sum(r.recoveries for r in rs) / len(rs) if rs else float("nan"),
-            sum(tracking) / len(tracking) if tracking else float("nan"),
-            sum(r.realtime_factor for r in rs) / len(rs) if rs else float("nan"),
-            len(all_rs) - len(rs)))
+        rows.append(
+            SummaryRow(
+                terrain,
+                config,
+                len(rs),
+                rate([r.success for r in rs]),
+                rate([r.fell for r in rs]),
+                mean_ci95([r.speed_cm_s for r in ok]),
+                mean_ci95([r.time_s for r in ok]),
+                sum(r.recoveries for r in rs) / len(rs) if rs else float("nan"),
+                sum(tracking) / len(tracking) if tracking else float("nan"),
+                sum(r.realtime_factor for r in rs) / len(rs) if rs else float("nan"),
+                len(all_rs) - len(rs),
+            )
+        )
     return rows
 
 
@@ -64,8 +72,9 @@ class PairedRow:
     p_value: float  # exact two-sided McNemar test on the gained and lost pairs
 
 
-def paired_rows(results: Sequence[TrialResult], rows: Sequence[SummaryRow],
-                pool: dict[str, str] | None = None) -> list[PairedRow]:
+def paired_rows(
+    results: Sequence[TrialResult], rows: Sequence[SummaryRow], pool: dict[str, str] | None = None
+) -> list[PairedRow]:
     """Each configuration of a summary row's terrain against the first one listed there.
     Single runs of a chaotic walk flip on millimetres; pairing by course and seed counts only
     the runs whose outcome changed, which separates a real difference from that noise far
@@ -88,20 +97,42 @@ def paired_rows(results: Sequence[TrialResult], rows: Sequence[SummaryRow],
             continue
         gained = sum(mine[k] and not theirs[k] for k in keys)
         lost = sum(theirs[k] and not mine[k] for k in keys)
-        out.append(PairedRow(row.terrain, row.config, base, len(keys), sum(mine[k] for k in keys),
-                             sum(theirs[k] for k in keys), gained, lost, mcnemar_p(gained, lost)))
+        out.append(
+            PairedRow(
+                row.terrain,
+                row.config,
+                base,
+                len(keys),
+                sum(mine[k] for k in keys),
+                sum(theirs[k] for k in keys),
+                gained,
+                lost,
+                mcnemar_p(gained, lost),
+            )
+        )
     return out
 
 
-PAIRED_HEADER = ("terrain", "config", "against", "pairs", "successes", "theirs", "gained",
-                 "lost", "p")
+PAIRED_HEADER = (
+    "terrain",
+    "config",
+    "against",
+    "pairs",
+    "successes",
+    "theirs",
+    "gained",
+    "lost",
+    "p",
+)
 
 
 def paired_table(rows: Sequence[PairedRow]) -> str:
     lines = ["| " + " | ".join(PAIRED_HEADER) + " |", "|" + "---|" * len(PAIRED_HEADER)]
-    lines += [f"| {r.terrain} | {r.config} | {r.baseline} | {r.pairs} | {r.successes} | "
-              f"{r.baseline_successes} | +{r.gained} | -{r.lost} | {r.p_value:.2g} |"
-              for r in rows]
+    lines += [
+        f"| {r.terrain} | {r.config} | {r.baseline} | {r.pairs} | {r.successes} | "
+        f"{r.baseline_successes} | +{r.gained} | -{r.lost} | {r.p_value:.2g} |"
+        for r in rows
+    ]
     return "\n".join(lines)
 
 
@@ -116,14 +147,33 @@ def _num(x: float, digits: int = 2) -> str:
     return "-" if math.isnan(x) else f"{x:.{digits}f}"
 
 
-HEADER = ("terrain", "config", "n", "success %", "fell %", "speed cm/s", "time s",
-          "recoveries", "track cm", "RTF")
+HEADER = (
+    "terrain",
+    "config",
+    "n",
+    "success %",
+    "fell %",
+    "speed cm/s",
+    "time s",
+    "recoveries",
+    "track cm",
+    "RTF",
+)
 
 
 def _cells(row: SummaryRow, errors: bool = False) -> tuple[str, ...]:
-    cells = (row.terrain, row.config, str(row.n), _num(row.success_pct, 0),
-             _num(row.fell_pct, 0), _pm(row.speed_cm_s), _pm(row.time_s, 1),
-             _num(row.recoveries), _num(row.tracking_cm), _num(row.realtime_factor, 1))
+    cells = (
+        row.terrain,
+        row.config,
+        str(row.n),
+        _num(row.success_pct, 0),
+        _num(row.fell_pct, 0),
+        _pm(row.speed_cm_s),
+        _pm(row.time_s, 1),
+        _num(row.recoveries),
+        _num(row.tracking_cm),
+        _num(row.realtime_factor, 1),
+    )
     return cells + (str(row.errors),) if errors else cells
 
 
@@ -145,27 +195,40 @@ def text_table(rows: Sequence[SummaryRow]) -> str:
     table = [header] + [_cells(r, errors) for r in rows]
     widths = [max(len(r[i]) for r in table) for i in range(len(header))]
     fmt = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths))  # noqa: E731
-    return "\n".join([fmt(table[0]), "  ".join("-" * w for w in widths)] + [fmt(r) for r in table[1:]])
+    return "\n".join(
+        [fmt(table[0]), "  ".join("-" * w for w in widths)] + [fmt(r) for r in table[1:]]
+    )
 
 
-def campaign_report(name: str, rows: Sequence[SummaryRow], *, command: str,
-                    results: Sequence[TrialResult] = (),
-                    pool: dict[str, str] | None = None) -> str:
-    text = (f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
-            f"successful trials, mean ± 95 % Student-t half-width.\n\n{markdown_table(rows)}\n")
+def campaign_report(
+    name: str,
+    rows: Sequence[SummaryRow],
+    *,
+    command: str,
+    results: Sequence[TrialResult] = (),
+    pool: dict[str, str] | None = None,
+) -> str:
+    text = (
+        f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
+        f"successful trials, mean ± 95 % Student-t half-width.\n\n{markdown_table(rows)}\n"
+    )
     paired = paired_rows(results, rows, pool)
     if paired:
-        text += ("\n## Paired with the first configuration\n\nEach run is set against the "
-                 "first configuration's run on the same course and seed. Gained: succeeded "
-                 "here and failed there; lost: the other way. p: exact two-sided McNemar test "
-                 "on those runs, the chance of a split at least this uneven were both "
-                 "configurations equally good.\n\n" + paired_table(paired) + "\n")
+        text += (
+            "\n## Paired with the first configuration\n\nEach run is set against the "
+            "first configuration's run on the same course and seed. Gained: succeeded "
+            "here and failed there; lost: the other way. p: exact two-sided McNemar test "
+            "on those runs, the chance of a split at least this uneven were both "
+            "configurations equally good.\n\n" + paired_table(paired) + "\n"
+        )
     beside = paper_comparison(name, rows, results) if results else ""
     if beside:
-        text += ("\n## Beside the paper\n\nThe paper's numbers are from the real LittleDog; "
-                 "ours from this simulation under the `hw` profile (the courses are named "
-                 "above: family A boards are for development and training, B for "
-                 "evaluation).\n\n" + beside + "\n")
+        text += (
+            "\n## Beside the paper\n\nThe paper's numbers are from the real LittleDog; "
+            "ours from this simulation under the `hw` profile (the courses are named "
+            "above: family A boards are for development and training, B for "
+            "evaluation).\n\n" + beside + "\n"
+        )
     return text
 
 
@@ -175,18 +238,21 @@ def _height_of(results: Sequence[TrialResult], terrain: str) -> float:
 
 def _table2_line(row: SummaryRow, h: float, paper) -> str | None:
     ref = paper.TABLE2_SUCCESS.get((h, row.config))
-    return (f"| {h:g} | {row.config} | {row.success_pct:.0f} | "
-            f"{'-' if ref is None else f'{ref:.0f}'} |")
+    return (
+        f"| {h:g} | {row.config} | {row.success_pct:.0f} | {'-' if ref is None else f'{ref:.0f}'} |"
+    )
 
 
 def _table4_line(row: SummaryRow, h: float, paper) -> str | None:
     ref = paper.TABLE4.get((h, row.config))
     if ref is None:
         return None
-    return (f"| {h:g} | {row.config} | {row.success_pct:.0f} / {ref['success']:.0f} | "
-            f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
-            f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
-            f"{_num(row.recoveries)} / {ref['rec']:.2f} |")
+    return (
+        f"| {h:g} | {row.config} | {row.success_pct:.0f} / {ref['success']:.0f} | "
+        f"{_pm(row.speed_cm_s)} / {ref['speed']:.2f} ± {ref['speed_ci']:.2f} | "
+        f"{_num(row.tracking_cm)} / {ref['track']:.2f} | "
+        f"{_num(row.recoveries)} / {ref['rec']:.2f} |"
+    )
 
 
 def _table6_line(row: SummaryRow, h: float, paper) -> str | None:
@@ -198,18 +264,30 @@ def _table6_line(row: SummaryRow, h: float, paper) -> str | None:
 
 # campaign name -> (header lines, one line per summary row or None to leave the row out)
 _PAPER_TABLES = {
-    "table2": (["| max height cm | config | success % (ours) | success % (paper) |",
-                "|---|---|---|---|"], _table2_line),
-    "table4": (["| max height cm | planner | success % ours / paper | speed cm/s ours / paper "
-                "| track cm ours / paper | recoveries ours / paper |", "|---|---|---|---|---|---|"],
-               _table4_line),
-    "table6": (["| board | weights | success % (ours) | crossing time s (ours) "
-                "| crossing time s (paper) |", "|---|---|---|---|---|"], _table6_line),
+    "table2": (
+        ["| max height cm | config | success % (ours) | success % (paper) |", "|---|---|---|---|"],
+        _table2_line,
+    ),
+    "table4": (
+        [
+            "| max height cm | planner | success % ours / paper | speed cm/s ours / paper "
+            "| track cm ours / paper | recoveries ours / paper |",
+            "|---|---|---|---|---|---|",
+        ],
+        _table4_line,
+    ),
+    "table6": (
+        [
+            "| board | weights | success % (ours) | crossing time s (ours) "
+            "| crossing time s (paper) |",
+            "|---|---|---|---|---|",
+        ],
+        _table6_line,
+    ),
 }
 
 
-def paper_comparison(name: str, rows: Sequence[SummaryRow],
-                     results: Sequence[TrialResult]) -> str:
+def paper_comparison(name: str, rows: Sequence[SummaryRow], results: Sequence[TrialResult]) -> str:
     """A markdown table of ours beside the paper's, for the campaigns that reproduce one."""
     from roughdog.experiments import paper
 

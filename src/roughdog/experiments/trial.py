@@ -45,12 +45,17 @@ class TrialConfig:
             if isinstance(profile, dict):
                 profile = profile_variant(profile)
             elif not isinstance(profile, str):
-                raise RoughdogError(f"'profile' must be a name or a table, got {show_value(profile)}")
+                raise RoughdogError(
+                    f"'profile' must be a name or a table, got {show_value(profile)}"
+                )
             time_limit = table.pop("time_limit_s", cls.time_limit_s)
-            if not (is_finite_number(time_limit) and MIN_TIME_LIMIT_S <= time_limit
-                    <= MAX_TIME_LIMIT_S):
-                raise RoughdogError(f"'time_limit_s' must be a number in [{MIN_TIME_LIMIT_S:g}, "
-                                    f"{MAX_TIME_LIMIT_S:g}], got {show_value(time_limit)}")
+            if not (
+                is_finite_number(time_limit) and MIN_TIME_LIMIT_S <= time_limit <= MAX_TIME_LIMIT_S
+            ):
+                raise RoughdogError(
+                    f"'time_limit_s' must be a number in [{MIN_TIME_LIMIT_S:g}, "
+                    f"{MAX_TIME_LIMIT_S:g}], got {show_value(time_limit)}"
+                )
             cfg = cls(name, behaviour, profile, float(time_limit), tuple(sorted(table.items())))
             cfg.validate()
         except RoughdogError as exc:
@@ -66,9 +71,12 @@ class TrialConfig:
         the behaviour's whole config, the whole profile, the time limit (and the contents of
         a costs file it names)."""
         behaviour = make_behaviour_config(self.behaviour, dict(self.options))
-        doc = {"behaviour": self.behaviour, "config": dataclasses.asdict(behaviour),
-               "profile": dataclasses.asdict(get_profile(self.profile)),
-               "time_limit_s": self.time_limit_s}
+        doc = {
+            "behaviour": self.behaviour,
+            "config": dataclasses.asdict(behaviour),
+            "profile": dataclasses.asdict(get_profile(self.profile)),
+            "time_limit_s": self.time_limit_s,
+        }
         costs = doc["config"].get("costs")
         if costs:
             doc["costs_sha256"] = _file_sha256(costs)
@@ -141,8 +149,13 @@ class TrialResult:
         return cls(**values)
 
 
-_FIELD_KINDS = {"str": (str,), "bool": (bool,), "int": (int,), "float": (int, float),
-                "float | None": (int, float, type(None))}
+_FIELD_KINDS = {
+    "str": (str,),
+    "bool": (bool,),
+    "int": (int,),
+    "float": (int, float),
+    "float | None": (int, float, type(None)),
+}
 
 
 class TrialRun(NamedTuple):
@@ -151,25 +164,29 @@ class TrialRun(NamedTuple):
     controller: Any  # the behaviour's controller, for plots of its plans
 
 
-def run_trial(course: HeightMap, *, seed: int, config: TrialConfig,
-              terrain_label: str | None = None) -> TrialRun:
+def run_trial(
+    course: HeightMap, *, seed: int, config: TrialConfig, terrain_label: str | None = None
+) -> TrialRun:
     """Run one crossing (or behaviour) and measure it; a start the robot cannot stand on is
     refused (RoughdogError) before anything runs."""
     check_start(course)
     behaviour = get_behaviour(config.behaviour)
-    controller = behaviour.make(make_behaviour_config(config.behaviour, dict(config.options)),
-                                course)
+    controller = behaviour.make(
+        make_behaviour_config(config.behaviour, dict(config.options)), course
+    )
     sim = Simulator(course, profile=config.profile, seed=seed)
     p0 = sim.physics.body_position()
-    rollout = sim.run(controller, time_limit_s=config.time_limit_s,
-                      stop_at_goal=behaviour.crosses)
+    rollout = sim.run(controller, time_limit_s=config.time_limit_s, stop_at_goal=behaviour.crosses)
     p1 = sim.physics.body_position()
     crossed = rollout.outcome is Outcome.CROSSED
     if rollout.outcome is Outcome.ERROR:
         p1 = p0
     success = crossed if behaviour.crosses else rollout.outcome is Outcome.DONE
-    distance = (float(np.linalg.norm(course.goal - course.start[:2])) if crossed
-                else progress_m(p0[:2], p1[:2], course.direction))
+    distance = (
+        float(np.linalg.norm(course.goal - course.start[:2]))
+        if crossed
+        else progress_m(p0[:2], p1[:2], course.direction)
+    )
     err = getattr(controller, "foot_tracking_error_m", None)
     if err is not None and not np.isfinite(err):
         err = None

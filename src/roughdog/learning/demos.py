@@ -98,23 +98,31 @@ class Demonstrations:
         if isinstance(advice, RouteAdvice):
             _route_size(_Reader(self.source), advice.path_xy_m, "route advice")
             return dataclasses.replace(
-                self, route_advice=_capped(self, self.route_advice, advice, MAX_ROUTE_ADVICE))
-        return dataclasses.replace(self, footstep_advice=_capped(
-            self, self.footstep_advice, advice, MAX_FOOTSTEP_ADVICE))
+                self, route_advice=_capped(self, self.route_advice, advice, MAX_ROUTE_ADVICE)
+            )
+        return dataclasses.replace(
+            self, footstep_advice=_capped(self, self.footstep_advice, advice, MAX_FOOTSTEP_ADVICE)
+        )
 
     def to_json(self) -> dict[str, Any]:
         return {
             "format": FORMAT,
             "courses": {k: _spec_json(s) for k, s in self.courses.items()},
-            "route_advice": [{"course": a.course, "path_xy_m": a.path_xy_m.round(5).tolist()}
-                             for a in self.route_advice],
-            "footstep_advice": [{
-                "course": a.course, "leg": a.leg.name,
-                "stance_W_m": a.stance_W_m.round(5).tolist(),
-                "box_centre_xy_m": a.box_centre_xy_m.round(5).tolist(),
-                "box_yaw_rad": round(a.box_yaw_rad, 6),
-                "foothold_xy_m": a.foothold_xy_m.round(5).tolist()}
-                for a in self.footstep_advice],
+            "route_advice": [
+                {"course": a.course, "path_xy_m": a.path_xy_m.round(5).tolist()}
+                for a in self.route_advice
+            ],
+            "footstep_advice": [
+                {
+                    "course": a.course,
+                    "leg": a.leg.name,
+                    "stance_W_m": a.stance_W_m.round(5).tolist(),
+                    "box_centre_xy_m": a.box_centre_xy_m.round(5).tolist(),
+                    "box_yaw_rad": round(a.box_yaw_rad, 6),
+                    "foothold_xy_m": a.foothold_xy_m.round(5).tolist(),
+                }
+                for a in self.footstep_advice
+            ],
         }
 
 
@@ -127,8 +135,12 @@ def _capped(demos: Demonstrations, items: tuple, item: Any, limit: int) -> tuple
 def _spec_json(spec: CourseSpec) -> dict[str, Any]:
     if spec.is_file:
         return {"terrain": spec.terrain}
-    return {"terrain": spec.terrain, "height_cm": spec.height_cm,
-            "board_seed": spec.board_seed, "family": spec.family}
+    return {
+        "terrain": spec.terrain,
+        "height_cm": spec.height_cm,
+        "board_seed": spec.board_seed,
+        "family": spec.family,
+    }
 
 
 # ----------------------------------------------------------------------------- reading
@@ -152,8 +164,11 @@ class _Reader:
             self.fail(where, f"expected an object, got {_show(value)}")
         unknown = [] if keys is None else [k for k in value if k not in keys]
         if unknown:
-            self.fail(where, f"unknown key(s) {', '.join(map(_show, unknown[:5]))}"
-                             f"{' ...' if len(unknown) > 5 else ''}; known: {', '.join(keys)}")
+            self.fail(
+                where,
+                f"unknown key(s) {', '.join(map(_show, unknown[:5]))}"
+                f"{' ...' if len(unknown) > 5 else ''}; known: {', '.join(keys)}",
+            )
         return value
 
     def field(self, d: dict, key: str, where: str) -> Any:
@@ -169,10 +184,17 @@ class _Reader:
         return value
 
     def text(self, value: Any, where: str) -> str:
-        if not isinstance(value, str) or not value or len(value) > MAX_LABEL_CHARS \
-                or not value.isprintable():
-            self.fail(where, f"expected a name of 1 to {MAX_LABEL_CHARS} printable characters, "
-                             f"got {_show(value)}")
+        if (
+            not isinstance(value, str)
+            or not value
+            or len(value) > MAX_LABEL_CHARS
+            or not value.isprintable()
+        ):
+            self.fail(
+                where,
+                f"expected a name of 1 to {MAX_LABEL_CHARS} printable characters, "
+                f"got {_show(value)}",
+            )
         return value
 
     def number(self, value: Any, where: str) -> float:
@@ -200,8 +222,7 @@ class _Reader:
                 return [self.number(x, f"{at}[{i}]") for i, x in enumerate(v)]
             return [rows(x, f"{at}[{i}]", dims[1:]) for i, x in enumerate(v)]
 
-        return np.array(rows(value, where, shape), dtype=float).reshape(
-            [d or -1 for d in shape])
+        return np.array(rows(value, where, shape), dtype=float).reshape([d or -1 for d in shape])
 
 
 def _route_size(r: _Reader, path: np.ndarray, where: str) -> None:
@@ -226,8 +247,10 @@ def _course_spec(r: _Reader, d: Any, where: str, base: Path) -> CourseSpec:
         path = Path(terrain)
         return CourseSpec(str(path if path.is_absolute() else base / path))
     if terrain not in TERRAIN_CLASSES:
-        r.fail(f"{where}.terrain", f"unknown {_show(terrain)}; known: {', '.join(TERRAIN_CLASSES)}"
-                                   f" or a .npz path")
+        r.fail(
+            f"{where}.terrain",
+            f"unknown {_show(terrain)}; known: {', '.join(TERRAIN_CLASSES)} or a .npz path",
+        )
     height = r.number(d.get("height_cm", 6.4), f"{where}.height_cm")
     if not 0.0 < height <= 100 * MAX_HEIGHT_M:
         r.fail(f"{where}.height_cm", f"{height:g} is outside (0, {100 * MAX_HEIGHT_M:g}] cm")
@@ -240,8 +263,9 @@ def _course_spec(r: _Reader, d: Any, where: str, base: Path) -> CourseSpec:
     return CourseSpec(terrain, height, seed, family)
 
 
-def parse_demonstrations(doc: Any, *, source: str = "demonstrations",
-                         base: Path = Path(".")) -> Demonstrations:
+def parse_demonstrations(
+    doc: Any, *, source: str = "demonstrations", base: Path = Path(".")
+) -> Demonstrations:
     """Demonstrations from a parsed JSON document; anything malformed is refused by name."""
     r = _Reader(source)
     doc = r.obj(doc, "top level", ("format", "courses", "route_advice", "footstep_advice"))
@@ -250,8 +274,9 @@ def parse_demonstrations(doc: Any, *, source: str = "demonstrations",
     listed = r.obj(doc.get("courses", {}), "courses")
     if len(listed) > MAX_COURSES:
         r.fail("courses", f"{len(listed)} courses; at most {MAX_COURSES}")
-    courses = {r.text(k, "courses"): _course_spec(r, v, f"courses.{k}", base)
-               for k, v in listed.items()}
+    courses = {
+        r.text(k, "courses"): _course_spec(r, v, f"courses.{k}", base) for k, v in listed.items()
+    }
 
     def course_of(d: dict, where: str) -> str:
         name = r.field(d, "course", where)
@@ -262,29 +287,38 @@ def parse_demonstrations(doc: Any, *, source: str = "demonstrations",
         return name
 
     routes, steps = [], []
-    for k, item in enumerate(r.list(doc.get("route_advice", []), "route_advice",
-                                    MAX_ROUTE_ADVICE)):
+    for k, item in enumerate(r.list(doc.get("route_advice", []), "route_advice", MAX_ROUTE_ADVICE)):
         where = f"route_advice[{k}]"
         d = r.obj(item, where, ("course", "path_xy_m"))
-        path = r.array(r.field(d, "path_xy_m", where), f"{where}.path_xy_m", (0, 2),
-                       MAX_ROUTE_POINTS)
+        path = r.array(
+            r.field(d, "path_xy_m", where), f"{where}.path_xy_m", (0, 2), MAX_ROUTE_POINTS
+        )
         _route_size(r, path, f"{where}.path_xy_m")
         routes.append(RouteAdvice(course_of(d, where), path))
-    for k, item in enumerate(r.list(doc.get("footstep_advice", []), "footstep_advice",
-                                    MAX_FOOTSTEP_ADVICE)):
+    for k, item in enumerate(
+        r.list(doc.get("footstep_advice", []), "footstep_advice", MAX_FOOTSTEP_ADVICE)
+    ):
         where = f"footstep_advice[{k}]"
-        d = r.obj(item, where, ("course", "leg", "stance_W_m", "box_centre_xy_m",
-                                "box_yaw_rad", "foothold_xy_m"))
+        d = r.obj(
+            item,
+            where,
+            ("course", "leg", "stance_W_m", "box_centre_xy_m", "box_yaw_rad", "foothold_xy_m"),
+        )
         leg = r.field(d, "leg", where)
         if not isinstance(leg, str) or leg not in Leg.__members__:
-            r.fail(f"{where}.leg", f"expected one of {', '.join(Leg.__members__)}, "
-                                   f"got {_show(leg)}")
-        steps.append(FootstepAdvice(
-            course_of(d, where), Leg[leg],
-            r.array(r.field(d, "stance_W_m", where), f"{where}.stance_W_m", (4, 3)),
-            r.array(r.field(d, "box_centre_xy_m", where), f"{where}.box_centre_xy_m", (2,)),
-            r.number(r.field(d, "box_yaw_rad", where), f"{where}.box_yaw_rad"),
-            r.array(r.field(d, "foothold_xy_m", where), f"{where}.foothold_xy_m", (2,))))
+            r.fail(
+                f"{where}.leg", f"expected one of {', '.join(Leg.__members__)}, got {_show(leg)}"
+            )
+        steps.append(
+            FootstepAdvice(
+                course_of(d, where),
+                Leg[leg],
+                r.array(r.field(d, "stance_W_m", where), f"{where}.stance_W_m", (4, 3)),
+                r.array(r.field(d, "box_centre_xy_m", where), f"{where}.box_centre_xy_m", (2,)),
+                r.number(r.field(d, "box_yaw_rad", where), f"{where}.box_yaw_rad"),
+                r.array(r.field(d, "foothold_xy_m", where), f"{where}.foothold_xy_m", (2,)),
+            )
+        )
     return Demonstrations(courses, tuple(routes), tuple(steps), source)
 
 
@@ -311,6 +345,18 @@ def save_demonstrations(demos: Demonstrations, path: str | os.PathLike) -> Path:
     return p
 
 
-__all__ = ["FORMAT", "MAX_COURSES", "MAX_FILE_BYTES", "MAX_FOOTSTEP_ADVICE", "MAX_ROUTE_ADVICE",
-           "MAX_ROUTE_LENGTH_M", "MAX_ROUTE_POINTS", "Demonstrations", "FootstepAdvice",
-           "RouteAdvice", "load_demonstrations", "parse_demonstrations", "save_demonstrations"]
+__all__ = [
+    "FORMAT",
+    "MAX_COURSES",
+    "MAX_FILE_BYTES",
+    "MAX_FOOTSTEP_ADVICE",
+    "MAX_ROUTE_ADVICE",
+    "MAX_ROUTE_LENGTH_M",
+    "MAX_ROUTE_POINTS",
+    "Demonstrations",
+    "FootstepAdvice",
+    "RouteAdvice",
+    "load_demonstrations",
+    "parse_demonstrations",
+    "save_demonstrations",
+]

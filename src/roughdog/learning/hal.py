@@ -96,27 +96,33 @@ def advised_course(spec: CourseSpec) -> AdvisedCourse:
     return AdvisedCourse(load_course(spec))
 
 
-def footstep_rows(advice: FootstepAdvice,
-                  course: AdvisedCourse) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def footstep_rows(
+    advice: FootstepAdvice, course: AdvisedCourse
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(phi of the expert's foothold (25,), phi of every other reachable candidate (M, 25),
     their distances from the expert's (M,) m). The foothold is snapped to the nearest
     candidate of that step's search box; advice outside the box, or with no other reachable
     candidate (M = 0), is refused rather than left to add no constraint."""
-    cand = course.footsteps.evaluate(advice.stance_W_m, advice.leg,
-                                     frame=(advice.box_centre_xy_m, advice.box_yaw_rad))
+    cand = course.footsteps.evaluate(
+        advice.stance_W_m, advice.leg, frame=(advice.box_centre_xy_m, advice.box_yaw_rad)
+    )
     d = np.linalg.norm(cand.p_W[:, :2] - advice.foothold_xy_m, axis=1)
     k = int(np.argmin(d))
     if d[k] > course.footsteps.config.spacing_m:
         x, y = advice.foothold_xy_m
-        raise RoughdogError(f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m lies "
-                            f"outside that step's search box on course {advice.course!r}")
+        raise RoughdogError(
+            f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m lies "
+            f"outside that step's search box on course {advice.course!r}"
+        )
     others = cand.feasible.copy()
     others[k] = False
     if not others.any():  # nothing to prefer it to: the advice would teach nothing
         x, y = advice.foothold_xy_m
-        raise RoughdogError(f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m: no "
-                            f"other foothold of that step's search box is reachable from its "
-                            f"stance on course {advice.course!r}")
+        raise RoughdogError(
+            f"footstep advice for {advice.leg.name} at ({x:.3f}, {y:.3f}) m: no "
+            f"other foothold of that step's search box is reachable from its "
+            f"stance on course {advice.course!r}"
+        )
     return cand.phi[k], cand.phi[others], d[others]
 
 
@@ -125,8 +131,9 @@ def expert_path(advice: RouteAdvice, course: AdvisedCourse) -> np.ndarray:
     p = advice.path_xy_m
     past = np.asarray(course.course.crossed_goal(p))
     if not past.any():
-        raise RoughdogError(f"route advice on course {advice.course!r} does not reach the goal "
-                            f"line")
+        raise RoughdogError(
+            f"route advice on course {advice.course!r} does not reach the goal line"
+        )
     k = int(np.argmax(past))
     if k == 0:
         raise RoughdogError(f"route advice on course {advice.course!r} starts past the goal line")
@@ -148,6 +155,7 @@ def check_advice(demos: Demonstrations, courses: dict[str, AdvisedCourse]) -> No
     """Refuse, by name, advice whose stance feet, foothold or route points are off its course's
     map: there the planners have no candidates or features, and the advice would be dropped
     or mispriced without a word."""
+
     def on_map(where: str, name: str, xy: np.ndarray, index: bool = True) -> None:
         course = courses[name].course
         off = ~course.contains(xy[:, 0], xy[:, 1])
@@ -157,7 +165,8 @@ def check_advice(demos: Demonstrations, courses: dict[str, AdvisedCourse]) -> No
             raise RoughdogError(
                 f"{demos.source}: {where}{f'[{k}]' if index else ''}: ({xy[k, 0]:.4g}, "
                 f"{xy[k, 1]:.4g}) m is off the map of course {name!r} (x {x0:.3f} to {x1:.3f} m,"
-                f" y {y0:.3f} to {y1:.3f} m)")
+                f" y {y0:.3f} to {y1:.3f} m)"
+            )
 
     for i, a in enumerate(demos.footstep_advice):
         on_map(f"footstep_advice[{i}].stance_W_m", a.course, a.stance_W_m[:, :2])
@@ -187,29 +196,40 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
     if not demos.footstep_advice and not demos.route_advice:
         raise RoughdogError(f"{demos.source}: no advice to learn from")
     used = {a.course for a in demos.footstep_advice} | {a.course for a in demos.route_advice}
-    courses = {name: _named(demos, f"courses.{name}", advised_course, spec)
-               for name, spec in demos.courses.items() if name in used}
+    courses = {
+        name: _named(demos, f"courses.{name}", advised_course, spec)
+        for name, spec in demos.courses.items()
+        if name in used
+    }
     check_advice(demos, courses)
-    steps = [_named(demos, f"footstep_advice[{i}]", footstep_rows, a, courses[a.course])
-             for i, a in enumerate(demos.footstep_advice)]
-    expert_paths = [_named(demos, f"route_advice[{j}]", expert_path, a, courses[a.course])
-                    for j, a in enumerate(demos.route_advice)]
-    expert_mu = [_named(demos, f"route_advice[{j}]", route_counts, a, courses[a.course], path)
-                 for j, (a, path) in enumerate(zip(demos.route_advice, expert_paths))]
+    steps = [
+        _named(demos, f"footstep_advice[{i}]", footstep_rows, a, courses[a.course])
+        for i, a in enumerate(demos.footstep_advice)
+    ]
+    expert_paths = [
+        _named(demos, f"route_advice[{j}]", expert_path, a, courses[a.course])
+        for j, a in enumerate(demos.route_advice)
+    ]
+    expert_mu = [
+        _named(demos, f"route_advice[{j}]", route_counts, a, courses[a.course], path)
+        for j, (a, path) in enumerate(zip(demos.route_advice, expert_paths))
+    ]
     s = config.cell_stride
-    cells = np.vstack([c.features.mu[::s, ::s][c.features.valid[::s, ::s]]
-                       for c in courses.values()])
+    cells = np.vstack(
+        [c.features.mu[::s, ::s][c.features.valid[::s, ::s]] for c in courses.values()]
+    )
     scale = _feature_scale(steps, expert_mu, cells)
 
     diffs = [(e[None] - o) / scale for e, o, _ in steps]  # w.(phi' - phi'') <= -margin + xi
-    margins = [config.margin * np.minimum(1.0, dist / config.footstep_margin_m)
-               for _, _, dist in steps]
+    margins = [
+        config.margin * np.minimum(1.0, dist / config.footstep_margin_m) for _, _, dist in steps
+    ]
     generated: list[list[tuple[np.ndarray, float]]] = [[] for _ in demos.route_advice]
     v = cp.Variable(N_FOOTSTEP_FEATURES)
     xi = cp.Variable(len(steps), nonneg=True) if steps else None
     eta = cp.Variable(len(expert_mu), nonneg=True) if expert_mu else None
     status, converged, rounds, w = "unsolved", False, 0, np.zeros(N_FOOTSTEP_FEATURES)
-    for rounds in range(1, config.max_rounds + 1):
+    for rounds in range(1, config.max_rounds + 1):  # noqa: B007 (the count is reported)
         cons = [(cells / scale) @ v >= config.min_cell_cost]
         for i, d in enumerate(diffs):  # never empty: footstep_rows refuses such advice
             cons.append(d @ v <= -margins[i] + xi[i])
@@ -231,8 +251,9 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
         added = 0
         for j, advice in enumerate(demos.route_advice):
             slack = float(eta.value[j]) if eta.value is not None else 0.0
-            found = _beating_path(courses[advice.course], weights, expert_paths[j],
-                                  expert_mu[j], slack, config)
+            found = _beating_path(
+                courses[advice.course], weights, expert_paths[j], expert_mu[j], slack, config
+            )
             if found is not None and not any(np.allclose(found[0], m) for m, _ in generated[j]):
                 generated[j].append(found)
                 added += 1
@@ -240,17 +261,26 @@ def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalRe
             converged = True
             break
     return HalResult(
-        status=status, weights=CostWeights.from_vector(w), converged=converged, rounds=rounds,
+        status=status,
+        weights=CostWeights.from_vector(w),
+        converged=converged,
+        rounds=rounds,
         footstep_constraints=tuple(len(d) for d in diffs),
         route_constraints=tuple(len(g) for g in generated),
         footstep_slack=np.asarray(xi.value if xi is not None and xi.value is not None else []),
         route_slack=np.asarray(eta.value if eta is not None and eta.value is not None else []),
-        objective=float(problem.value) if problem.value is not None else float("nan"))
+        objective=float(problem.value) if problem.value is not None else float("nan"),
+    )
 
 
-def _beating_path(course: AdvisedCourse, weights: CostWeights, expert: np.ndarray,
-                  expert_mu: np.ndarray, slack: float,
-                  config: HalConfig) -> tuple[np.ndarray, float] | None:
+def _beating_path(
+    course: AdvisedCourse,
+    weights: CostWeights,
+    expert: np.ndarray,
+    expert_mu: np.ndarray,
+    slack: float,
+    config: HalConfig,
+) -> tuple[np.ndarray, float] | None:
     """(feature counts, margin) of the route planner's path under `weights` from the expert's
     start, if it violates its margin constraint beyond the current slack; else None."""
     path = RoutePlanner(course.course, weights, features=course.features).cells_from(expert[0])
@@ -275,5 +305,14 @@ def _feature_scale(steps, expert_mu, cells) -> np.ndarray:
     return np.where(spread > 1e-12, spread, 1.0)
 
 
-__all__ = ["AdvisedCourse", "HalConfig", "HalResult", "advised_course", "check_advice",
-           "expert_path", "footstep_rows", "learn_costs", "route_counts"]
+__all__ = [
+    "AdvisedCourse",
+    "HalConfig",
+    "HalResult",
+    "advised_course",
+    "check_advice",
+    "expert_path",
+    "footstep_rows",
+    "learn_costs",
+    "route_counts",
+]

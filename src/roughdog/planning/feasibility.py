@@ -76,9 +76,16 @@ def dilated_heights(hm: HeightMap, radius_m: float) -> np.ndarray:
     """The highest terrain within `radius_m` of each cell (a grey dilation), cached per map."""
     from scipy.ndimage import maximum_filter
 
-    return per_map(_DILATED, hm, radius_m, lambda: maximum_filter(
-        np.asarray(hm.heights), footprint=disc_footprint(radius_m, hm.resolution),
-        mode="nearest"))
+    return per_map(
+        _DILATED,
+        hm,
+        radius_m,
+        lambda: maximum_filter(
+            np.asarray(hm.heights),
+            footprint=disc_footprint(radius_m, hm.resolution),
+            mode="nearest",
+        ),
+    )
 
 
 def _nearest_height(hm: HeightMap, H: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -101,32 +108,41 @@ class StanceChecker:
         self.A = np.zeros((4, m, 3))
         self.b = np.full((4, m), np.inf)
         for k, w in enumerate(ws):
-            self.A[k, :len(w.b)], self.b[k, :len(w.b)] = w.A, w.b
+            self.A[k, : len(w.b)], self.b[k, : len(w.b)] = w.A, w.b
         self.p_B_bottom = _bottom_grid(params, spec.body_grid)
         self.params, self.spec = params, spec
         self._leg_clear_m = params.shin_capsule_radius_m + spec.margin_m
         self._fractions = np.array(spec.shin_fractions)
 
-    def in_workspace(self, p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray,
-                     tol_m: float = 0.0, legs: slice | list = slice(None)) -> np.ndarray:
+    def in_workspace(
+        self,
+        p_WB: np.ndarray,
+        R_WB: np.ndarray,
+        p_W_feet: np.ndarray,
+        tol_m: float = 0.0,
+        legs: slice | list = slice(None),
+    ) -> np.ndarray:
         """(N, k) whether each foot (N, k, 3) of `legs` lies in its leg's workspace."""
         p_B = to_body(p_WB, R_WB, p_W_feet)
         return self.in_workspace_B(p_B, tol_m, legs)
 
-    def in_workspace_B(self, p_B_feet: np.ndarray, tol_m: float = 0.0,
-                       legs: slice | list = slice(None)) -> np.ndarray:
+    def in_workspace_B(
+        self, p_B_feet: np.ndarray, tol_m: float = 0.0, legs: slice | list = slice(None)
+    ) -> np.ndarray:
         """(N, k) whether body-frame feet (N, k, 3) of `legs` lie in their workspaces."""
         A, b = self.A[legs], self.b[legs]  # (k, m, 3), (k, m)
         viol = p_B_feet.transpose(1, 0, 2) @ A.transpose(0, 2, 1) - b[:, None, :]  # (k, N, m)
         return (viol <= tol_m).all(axis=-1).T
 
-    def collides(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
-                 p_W_feet: np.ndarray) -> np.ndarray:
+    def collides(
+        self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray
+    ) -> np.ndarray:
         """(N,) whether the trunk bottom, knees or shins come within the margin of the terrain."""
         return self.collides_B(hm, p_WB, R_WB, to_body(p_WB, R_WB, p_W_feet))
 
-    def collides_B(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray,
-                   p_B_feet: np.ndarray) -> np.ndarray:
+    def collides_B(
+        self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray, p_B_feet: np.ndarray
+    ) -> np.ndarray:
         """`collides` with the feet (N, 4, 3) already in B. The trunk's bottom must clear the
         terrain below it; the knees and shin capsules the highest terrain within their radius."""
         knees = knees_B(p_B_feet, self.params)
@@ -143,15 +159,17 @@ class StanceChecker:
         legs = to_world(p_WB, R_WB, legs_B)
         H = dilated_heights(hm, self.params.shin_capsule_radius_m)
         leg_gap = legs[..., 2] - _nearest_height(hm, H, legs[..., 0], legs[..., 1])
-        return (body_gap < self.spec.margin_m).any(axis=1) | (leg_gap < self._leg_clear_m).any(axis=1)
+        return (body_gap < self.spec.margin_m).any(axis=1) | (leg_gap < self._leg_clear_m).any(
+            axis=1
+        )
 
 
 @functools.lru_cache(maxsize=8)
-def stance_checker(params: LittleDogParams = LITTLEDOG,
-                   spec: CollisionSpec = CollisionSpec()) -> StanceChecker:
+def stance_checker(
+    params: LittleDogParams = LITTLEDOG, spec: CollisionSpec = CollisionSpec()
+) -> StanceChecker:
     """The cached checker of (params, spec)."""
     return StanceChecker(params, spec)
 
 
-__all__ = ["CollisionSpec", "StanceChecker", "knees_B", "stance_checker",
-           "to_body", "to_world"]
+__all__ = ["CollisionSpec", "StanceChecker", "knees_B", "stance_checker", "to_body", "to_world"]

@@ -25,32 +25,43 @@ import dataclasses
 import json
 import math
 import pathlib
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.files import read_json, write_text_atomic
 from roughdog.conventions import Leg
+from roughdog.files import read_json, write_text_atomic
 from roughdog.terrain.features import FEATURE_NAMES as TERRAIN_NAMES
 from roughdog.terrain.features import FeatureMaps
 
 _MIRRORED = {n: n.replace("slope_", "slope_out_") for n in TERRAIN_NAMES if n.startswith("slope_")}
 FOOTSTEP_FEATURES: tuple[str, ...] = tuple(_MIRRORED.get(n, n) for n in TERRAIN_NAMES) + (
-    "collision", "dist_nominal_m", "support_area_m2", "support_inradius_m", "const")
+    "collision",
+    "dist_nominal_m",
+    "support_area_m2",
+    "support_inradius_m",
+    "const",
+)
 N_FOOTSTEP_FEATURES = len(FOOTSTEP_FEATURES)
 _SLOPE_X = np.array([n.startswith("slope_x") for n in TERRAIN_NAMES])
 _SLOPE_Y = np.array([n.startswith("slope_y") for n in TERRAIN_NAMES])
 
 DEFAULT_WEIGHTS: dict[str, float] = {
     # Rough spots: residual height std in the foot's neighbourhood (per m).
-    "std_5_m": 100.0, "std_7_m": 60.0, "std_11_m": 20.0,
+    "std_5_m": 100.0,
+    "std_7_m": 60.0,
+    "std_11_m": 20.0,
     # Walls or rocks rising next to the foot (toe/shin strikes), per m above the foot.
-    "max_rel_5_m": 15.0, "max_rel_7_m": 8.0,
+    "max_rel_5_m": 15.0,
+    "max_rel_7_m": 8.0,
     # Edges and rock tops: ground dropping away near the foot (min_rel <= 0, so w < 0 costs).
-    "min_rel_5_m": -40.0, "min_rel_7_m": -25.0, "min_rel_11_m": -10.0,
+    "min_rel_5_m": -40.0,
+    "min_rel_7_m": -25.0,
+    "min_rel_11_m": -10.0,
     # Mild preference for ground that rises outward over ground that rises inward.
-    "slope_out_x_11": -0.2, "slope_out_y_11": -0.2,
+    "slope_out_x_11": -0.2,
+    "slope_out_y_11": -0.2,
     "collision": 5.0,
     "dist_nominal_m": 20.0,  # 4 cm off nominal costs 0.8
     "support_area_m2": -40.0,  # ~0.01 m^2 triangles: +-20 % is +-0.08
@@ -76,13 +87,16 @@ class CostWeights:
         object.__setattr__(self, "values", vals)
 
     @classmethod
-    def from_mapping(cls, weights: Mapping[str, float], *,
-                     default: float | None = None) -> CostWeights:
+    def from_mapping(
+        cls, weights: Mapping[str, float], *, default: float | None = None
+    ) -> CostWeights:
         """From name -> weight; names missing take `default` (None: a missing name is an error)."""
         unknown = sorted(set(weights) - set(FOOTSTEP_FEATURES))
         if unknown:
-            raise RoughdogError(f"weights: unknown feature(s) {', '.join(unknown)}; "
-                                f"known: {', '.join(FOOTSTEP_FEATURES)}")
+            raise RoughdogError(
+                f"weights: unknown feature(s) {', '.join(unknown)}; "
+                f"known: {', '.join(FOOTSTEP_FEATURES)}"
+            )
         missing = [n for n in FOOTSTEP_FEATURES if n not in weights]
         if missing and default is None:
             raise RoughdogError(f"weights: missing feature(s) {', '.join(missing)}")
@@ -149,13 +163,19 @@ def triangle_area_inradius(tri_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     a, b, c = tri_xy[:, 0], tri_xy[:, 1], tri_xy[:, 2]
     ab, ac = b - a, c - a
     area = 0.5 * np.abs(ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0])
-    perim = (np.linalg.norm(ab, axis=1) + np.linalg.norm(ac, axis=1)
-             + np.linalg.norm(c - b, axis=1))
+    perim = np.linalg.norm(ab, axis=1) + np.linalg.norm(ac, axis=1) + np.linalg.norm(c - b, axis=1)
     return area, 2.0 * area / np.maximum(perim, 1e-12)
 
 
-def footstep_features(fm: FeatureMaps, leg: Leg, p_W_cand: np.ndarray, p_W_nominal: np.ndarray,
-                      yaw_rad: float, support_xy: np.ndarray, collides: np.ndarray) -> np.ndarray:
+def footstep_features(
+    fm: FeatureMaps,
+    leg: Leg,
+    p_W_cand: np.ndarray,
+    p_W_nominal: np.ndarray,
+    yaw_rad: float,
+    support_xy: np.ndarray,
+    collides: np.ndarray,
+) -> np.ndarray:
     """phi (N, 25) for candidates (N, 3) of `leg`; `support_xy` (N, 3, 2) is each candidate's
     next-step support triangle, `collides` (N,) its default-pose collision."""
     n = len(p_W_cand)
@@ -168,6 +188,14 @@ def footstep_features(fm: FeatureMaps, leg: Leg, p_W_cand: np.ndarray, p_W_nomin
     return phi
 
 
-__all__ = ["DEFAULT_WEIGHTS", "FOOTSTEP_FEATURES", "N_FOOTSTEP_FEATURES", "CostWeights",
-           "footstep_features", "load_weights", "save_weights", "terrain_features",
-           "triangle_area_inradius"]
+__all__ = [
+    "DEFAULT_WEIGHTS",
+    "FOOTSTEP_FEATURES",
+    "N_FOOTSTEP_FEATURES",
+    "CostWeights",
+    "footstep_features",
+    "load_weights",
+    "save_weights",
+    "terrain_features",
+    "triangle_area_inradius",
+]

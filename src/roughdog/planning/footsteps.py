@@ -32,10 +32,9 @@ import numpy as np
 
 from roughdog.conventions import TROT_PAIRS, WALK_CYCLE, Leg
 from roughdog.planning.feasibility import CollisionSpec, stance_checker, to_body
-from roughdog.planning.stance import body_poses_over
 from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights, footstep_features
 from roughdog.planning.route import Route
-from roughdog.planning.stance import StanceConfig, home_offsets_B
+from roughdog.planning.stance import StanceConfig, body_poses_over, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain.features import feature_maps, foothold_slope
 from roughdog.terrain.heightmap import HeightMap
@@ -152,19 +151,31 @@ def separated_best(p_xy: np.ndarray, k: int, min_sep_m: float) -> list[int]:
 class FootstepPlanner:
     """Plans walking footsteps over one course (feature maps computed once, here)."""
 
-    def __init__(self, course: HeightMap, route: Route, *,
-                 config: FootstepConfig = FootstepConfig(),
-                 weights: CostWeights = CostWeights(), params: LittleDogParams = LITTLEDOG):
+    def __init__(
+        self,
+        course: HeightMap,
+        route: Route,
+        *,
+        config: FootstepConfig = FootstepConfig(),
+        weights: CostWeights = CostWeights(),
+        params: LittleDogParams = LITTLEDOG,
+    ):
         self.course, self.route, self.config, self.weights, self.params = (
-            course, route, config, weights, params)
+            course,
+            route,
+            config,
+            weights,
+            params,
+        )
         self.features = feature_maps(course)
         self._slope = foothold_slope(course, config.slope_radius_m)
         self.checker = stance_checker(params, config.collision)
         self._home = home_offsets_B(params)[:, :2]
         self._w = weights.to_vector()
         self._walk_box = box_offsets(config.half_fore_m, config.half_lat_m, config.spacing_m)
-        self._trot_box = box_offsets(config.trot_half_fore_m, config.trot_half_lat_m,
-                                     config.spacing_m)
+        self._trot_box = box_offsets(
+            config.trot_half_fore_m, config.trot_half_lat_m, config.spacing_m
+        )
 
     def foot_centre_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """The planned height of a foot's centre over (x, y): the ground there plus the
@@ -175,8 +186,11 @@ class FootstepPlanner:
     def _frame(self, p_W_feet: np.ndarray, d_m: float) -> tuple[np.ndarray, float, float]:
         """(target centre xy, yaw there, yaw at the current centre)."""
         s0, _ = self.route.nearest(p_W_feet[:, :2].mean(axis=0))
-        return (self.route.point_at(s0 + d_m), self.route.heading_at(s0 + d_m),
-                self.route.heading_at(s0))
+        return (
+            self.route.point_at(s0 + d_m),
+            self.route.heading_at(s0 + d_m),
+            self.route.heading_at(s0),
+        )
 
     def box_frame(self, p_W_feet: np.ndarray) -> tuple[np.ndarray, float]:
         """(target centre xy, yaw) that frames the next step's search box from this stance."""
@@ -191,9 +205,16 @@ class FootstepPlanner:
         xy = target + _rot2(yaw) @ self._home[int(leg)]
         return np.r_[xy, self.foot_centre_z(*xy)]
 
-    def evaluate(self, p_W_feet: np.ndarray, leg: Leg, *, trot: bool = False,
-                 p_W_stance: np.ndarray | None = None, d_body_m: float | None = None,
-                 frame: tuple[np.ndarray, float] | None = None) -> Candidates:
+    def evaluate(
+        self,
+        p_W_feet: np.ndarray,
+        leg: Leg,
+        *,
+        trot: bool = False,
+        p_W_stance: np.ndarray | None = None,
+        d_body_m: float | None = None,
+        frame: tuple[np.ndarray, float] | None = None,
+    ) -> Candidates:
         """Score every candidate of `leg`'s box. The nominal spot comes from `p_W_feet` (the
         target centre `d_body_m` ahead, default the config's), or from `frame` = (target centre
         xy, yaw) as `box_frame` gave it; the after-step stance is `p_W_stance` (default
@@ -239,8 +260,14 @@ class FootstepPlanner:
         """The body poses (N, 3), (N, 3, 3) the planner assumes over stances (N, 4, 3)."""
         return body_poses_over(stances, yaw, self.config.stance)
 
-    def _check(self, feet_before: np.ndarray, stances: np.ndarray, yaw0: float, yaw: float,
-               moving: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    def _check(
+        self,
+        feet_before: np.ndarray,
+        stances: np.ndarray,
+        yaw0: float,
+        yaw: float,
+        moving: list[int],
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(feasible (N,), collides (N,)) of after-step stances (N, 4, 3)."""
         cfg, chk = self.config, self.checker
         p1, R1 = self.body_poses(stances, yaw)
@@ -265,8 +292,13 @@ class FootstepPlanner:
         if idx.size == 0:
             return 0, 0.0, [], n_eval
         idx = idx[np.argsort(cand.cost[idx], kind="stable")]
-        picks = [0] if depth == 1 else separated_best(cand.p_W[idx, :2], self.config.branching,
-                                                       self.config.min_separation_m)
+        picks = (
+            [0]
+            if depth == 1
+            else separated_best(
+                cand.p_W[idx, :2], self.config.branching, self.config.min_separation_m
+            )
+        )
         best = None
         for i in idx[picks]:
             step = [(leg, cand.p_W[i], cand.phi[i], cand.p_W_nominal)]
@@ -280,26 +312,57 @@ class FootstepPlanner:
                 best = (reached, total, step + rest)
         return best[0], best[1], best[2], n_eval
 
-    def plan(self, p_W_feet: np.ndarray, leg: Leg, *, horizon: int | None = None,
-             d_body_m: float | None = None) -> FootstepResult:
+    def plan(
+        self,
+        p_W_feet: np.ndarray,
+        leg: Leg,
+        *,
+        horizon: int | None = None,
+        d_body_m: float | None = None,
+    ) -> FootstepResult:
         """Plan `leg`'s next foothold with a branching search of depth `horizon`; `d_body_m`
         overrides how far ahead the target centre lies (a shorter step as a fallback)."""
         t0 = time.perf_counter()
         feet = np.array(p_W_feet, dtype=float).reshape(4, 3)
         leg = Leg(leg)
-        reached, total, branch, n_eval = self._search(feet, leg, horizon or self.config.horizon,
-                                                      d_body_m)
+        reached, total, branch, n_eval = self._search(
+            feet, leg, horizon or self.config.horizon, d_body_m
+        )
         dt = time.perf_counter() - t0
         if not branch:
             nominal = self.nominal_foot(feet, leg)
-            return FootstepResult(FootstepStatus.NO_FEASIBLE, leg, feet[int(leg)].copy(), math.inf,
-                                  n_eval, dt, nominal, np.full(N_FOOTSTEP_FEATURES, np.nan))
+            return FootstepResult(
+                FootstepStatus.NO_FEASIBLE,
+                leg,
+                feet[int(leg)].copy(),
+                math.inf,
+                n_eval,
+                dt,
+                nominal,
+                np.full(N_FOOTSTEP_FEATURES, np.nan),
+            )
         _, p, phi, nominal = branch[0]
-        return FootstepResult(FootstepStatus.OK, leg, p.copy(), total, n_eval, dt, nominal, phi,
-                              tuple(b[0] for b in branch), np.array([b[1] for b in branch]))
+        return FootstepResult(
+            FootstepStatus.OK,
+            leg,
+            p.copy(),
+            total,
+            n_eval,
+            dt,
+            nominal,
+            phi,
+            tuple(b[0] for b in branch),
+            np.array([b[1] for b in branch]),
+        )
 
-    def plan_or_shorter(self, p_W_feet: np.ndarray, leg: Leg, *, horizon: int | None = None,
-                        shorter: tuple[float, ...] = (0.5, 0.0)) -> FootstepResult:
+    def plan_or_shorter(
+        self,
+        p_W_feet: np.ndarray,
+        leg: Leg,
+        *,
+        horizon: int | None = None,
+        shorter: tuple[float, ...] = (0.5, 0.0),
+    ) -> FootstepResult:
         """`plan`, and if it finds nothing, one step deep with the target centre only these
         fractions of `d_body_m` ahead (a shorter step, then a step back under the body)."""
         res = self.plan(p_W_feet, leg, horizon=horizon)
@@ -309,8 +372,13 @@ class FootstepPlanner:
             res = self.plan(p_W_feet, leg, horizon=1, d_body_m=factor * self.config.d_body_m)
         return res
 
-    def plan_pair(self, p_W_feet: np.ndarray, legs: tuple[Leg, Leg] = (Leg.BR, Leg.FR), *,
-                  horizon: int | None = None) -> tuple[FootstepResult, FootstepResult]:
+    def plan_pair(
+        self,
+        p_W_feet: np.ndarray,
+        legs: tuple[Leg, Leg] = (Leg.BR, Leg.FR),
+        *,
+        horizon: int | None = None,
+    ) -> tuple[FootstepResult, FootstepResult]:
         """Two consecutive steps (the walking controller plans a back/front pair at a time);
         the second is planned from the stance after the first (unchanged if it failed)."""
         feet = np.array(p_W_feet, dtype=float).reshape(4, 3)
@@ -319,8 +387,9 @@ class FootstepPlanner:
             feet[int(first.leg)] = first.p_W_target
         return first, self.plan(feet, legs[1], horizon=horizon)
 
-    def plan_trot_pair(self, p_W_feet: np.ndarray,
-                       pair: tuple[Leg, Leg] = TROT_PAIRS[0]) -> TrotPairResult:
+    def plan_trot_pair(
+        self, p_W_feet: np.ndarray, pair: tuple[Leg, Leg] = TROT_PAIRS[0]
+    ) -> TrotPairResult:
         """Greedy one-step plan for a diagonal pair moving together (paper sec. 3.4): each foot's
         box (smaller, `trot_d_body_m` ahead) is scored with the other foot at its nominal spot,
         then the `trot_top_k` best of each are checked jointly and the cheapest pair is taken."""
@@ -337,7 +406,7 @@ class FootstepPlanner:
             cand = self.evaluate(feet, leg, trot=True, p_W_stance=stance_nom)
             n_eval += len(cand.p_W)
             idx = np.flatnonzero(cand.feasible)
-            tops.append((cand, idx[np.argsort(cand.cost[idx], kind="stable")][:cfg.trot_top_k]))
+            tops.append((cand, idx[np.argsort(cand.cost[idx], kind="stable")][: cfg.trot_top_k]))
         (ca, ia), (cb, ib) = tops
         if ia.size and ib.size:
             ii, jj = (m.ravel() for m in np.meshgrid(ia, ib, indexing="ij"))
@@ -347,11 +416,32 @@ class FootstepPlanner:
             total = np.where(ok, ca.cost[ii] + cb.cost[jj], np.inf)
             k = int(np.argmin(total))
             if np.isfinite(total[k]):
-                return TrotPairResult(FootstepStatus.OK, (a, b), stances[k, [int(a), int(b)]],
-                                      float(total[k]), n_eval, time.perf_counter() - t0)
-        return TrotPairResult(FootstepStatus.NO_FEASIBLE, (a, b), feet[[int(a), int(b)]], math.inf,
-                              n_eval, time.perf_counter() - t0)
+                return TrotPairResult(
+                    FootstepStatus.OK,
+                    (a, b),
+                    stances[k, [int(a), int(b)]],
+                    float(total[k]),
+                    n_eval,
+                    time.perf_counter() - t0,
+                )
+        return TrotPairResult(
+            FootstepStatus.NO_FEASIBLE,
+            (a, b),
+            feet[[int(a), int(b)]],
+            math.inf,
+            n_eval,
+            time.perf_counter() - t0,
+        )
 
 
-__all__ = ["Candidates", "FootstepConfig", "FootstepPlanner", "FootstepResult", "FootstepStatus",
-           "TrotPairResult", "box_offsets", "next_leg", "separated_best"]
+__all__ = [
+    "Candidates",
+    "FootstepConfig",
+    "FootstepPlanner",
+    "FootstepResult",
+    "FootstepStatus",
+    "TrotPairResult",
+    "box_offsets",
+    "next_leg",
+    "separated_best",
+]

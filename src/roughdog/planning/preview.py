@@ -36,9 +36,14 @@ class Preview:
     box_half_m: tuple[float, float]  # (fore, lateral) half-sizes of the search boxes
 
 
-def preview_crossing(course: HeightMap, weights: CostWeights = CostWeights(), *,
-                     config: FootstepConfig = FootstepConfig(),
-                     features: RouteFeatures | None = None, horizon: int = 1) -> Preview:
+def preview_crossing(
+    course: HeightMap,
+    weights: CostWeights = CostWeights(),
+    *,
+    config: FootstepConfig = FootstepConfig(),
+    features: RouteFeatures | None = None,
+    horizon: int = 1,
+) -> Preview:
     """Route from the start, then the walk cycle's footsteps along it until the centre of the
     feet crosses the goal line (or no step is found, or MAX_STEPS). `config`: the footstep
     planner's; a walk's is `WalkConfig.footstep_config()`."""

@@ -43,7 +43,7 @@ def disc_kernel(radius_cells: float) -> np.ndarray:
     """A normalised disc of cells whose centres lie within `radius_cells` of the middle one."""
     r = int(math.floor(radius_cells))
     u = np.arange(-r, r + 1)
-    k = (u[None, :] ** 2 + u[:, None] ** 2 <= radius_cells ** 2 + 1e-9).astype(float)
+    k = (u[None, :] ** 2 + u[:, None] ** 2 <= radius_cells**2 + 1e-9).astype(float)
     return k / k.sum()
 
 
@@ -82,8 +82,13 @@ class RouteFeatures:
 
     def centre_of(self, j: np.ndarray, i: np.ndarray) -> np.ndarray:
         """World (x, y) (..., 2) of cell centres."""
-        return np.stack([self.origin[0] + np.asarray(i) * self.resolution,
-                         self.origin[1] + np.asarray(j) * self.resolution], axis=-1)
+        return np.stack(
+            [
+                self.origin[0] + np.asarray(i) * self.resolution,
+                self.origin[1] + np.asarray(j) * self.resolution,
+            ],
+            axis=-1,
+        )
 
     @property
     def mean_mu(self) -> np.ndarray:
@@ -103,8 +108,13 @@ class RouteFeatures:
         price = lateral_cost * max(float(self.mean_mu @ weights.to_vector()), COST_FLOOR)
         return price * self.lateral_m(NEIGHBOURS[:, ::-1] * self.resolution)
 
-    def path_counts(self, p_xy: np.ndarray, *, spacing_m: float | None = None,
-                    lateral_cost: float = LATERAL_COST) -> np.ndarray:
+    def path_counts(
+        self,
+        p_xy: np.ndarray,
+        *,
+        spacing_m: float | None = None,
+        lateral_cost: float = LATERAL_COST,
+    ) -> np.ndarray:
         """Feature counts (25,) of a body path (K, 2): the integral of mu along it (trapezoid
         rule at the nearest cells, the path resampled every `spacing_m`, by default one
         diagonal cell step, so that a grid path is counted exactly as the route solver prices
@@ -134,9 +144,13 @@ def _resample(p: np.ndarray, spacing_m: float) -> np.ndarray:
     return np.vstack(out)
 
 
-def route_features(course: HeightMap, *, radius_m: float = ROUTE_RADIUS_M,
-                   edge_margin_m: float = EDGE_MARGIN_M,
-                   params: LittleDogParams = LITTLEDOG) -> RouteFeatures:
+def route_features(
+    course: HeightMap,
+    *,
+    radius_m: float = ROUTE_RADIUS_M,
+    edge_margin_m: float = EDGE_MARGIN_M,
+    params: LittleDogParams = LITTLEDOG,
+) -> RouteFeatures:
     """mu for every body cell of `course` (the body yawed along the course direction)."""
     fm = feature_maps(course)
     res = fm.resolution
@@ -170,4 +184,11 @@ def route_features(course: HeightMap, *, radius_m: float = ROUTE_RADIUS_M,
     return RouteFeatures(mu, valid, res, np.asarray(fm.origin, dtype=float), yaw)
 
 
-__all__ = ["COST_FLOOR", "LATERAL_COST", "ROUTE_RADIUS_M", "RouteFeatures", "disc_kernel", "route_features"]
+__all__ = [
+    "COST_FLOOR",
+    "LATERAL_COST",
+    "ROUTE_RADIUS_M",
+    "RouteFeatures",
+    "disc_kernel",
+    "route_features",
+]

@@ -16,8 +16,13 @@ from scipy import ndimage
 from roughdog import RoughdogError
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.route import Route
-from roughdog.planning.route_costs import (COST_FLOOR, LATERAL_COST, ROUTE_RADIUS_M, RouteFeatures,
-                                           route_features)
+from roughdog.planning.route_costs import (
+    COST_FLOOR,
+    LATERAL_COST,
+    ROUTE_RADIUS_M,
+    RouteFeatures,
+    route_features,
+)
 from roughdog.planning.value_function import ValueFunction, ValueStatus, solve_values
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.terrain.heightmap import HeightMap
@@ -41,20 +46,29 @@ class RouteConfig:
 class RoutePlanner:
     """The value function of one course under one weight vector."""
 
-    def __init__(self, course: HeightMap, weights: CostWeights = CostWeights(), *,
-                 config: RouteConfig = RouteConfig(), features: RouteFeatures | None = None,
-                 params: LittleDogParams = LITTLEDOG):
+    def __init__(
+        self,
+        course: HeightMap,
+        weights: CostWeights = CostWeights(),
+        *,
+        config: RouteConfig = RouteConfig(),
+        features: RouteFeatures | None = None,
+        params: LittleDogParams = LITTLEDOG,
+    ):
         self.course, self.weights, self.config = course, weights, config
-        self.features = features or route_features(course, radius_m=config.radius_m,
-                                                   params=params)
+        self.features = features or route_features(course, radius_m=config.radius_m, params=params)
         self.cost = self.features.cost_map(weights, floor=config.cost_floor)
         goal = self.goal_cells()
         self.values: ValueFunction = solve_values(
-            self.cost, goal, self.features.resolution,
-            self.features.step_extra(weights, config.lateral_cost))
+            self.cost,
+            goal,
+            self.features.resolution,
+            self.features.step_extra(weights, config.lateral_cost),
+        )
         if self.values.status is not ValueStatus.OK:
-            raise RoughdogError(f"route: no valid body position on or past the goal line of "
-                                f"course {course.name!r}")
+            raise RoughdogError(
+                f"route: no valid body position on or past the goal line of course {course.name!r}"
+            )
 
     def goal_cells(self) -> np.ndarray:
         """Valid cells on or past the goal line (ny, nx)."""
@@ -78,8 +92,10 @@ class RoutePlanner:
         cells = self.values.descend(int(j), int(i))
         if cells is None:
             x, y = np.asarray(p_xy, dtype=float)[:2]
-            raise RoughdogError(f"route: the goal cannot be reached from ({x:.3f}, {y:.3f}) m "
-                                f"on course {self.course.name!r}")
+            raise RoughdogError(
+                f"route: the goal cannot be reached from ({x:.3f}, {y:.3f}) m "
+                f"on course {self.course.name!r}"
+            )
         return self.features.centre_of(cells[:, 0], cells[:, 1])
 
     def route_from(self, p_xy: np.ndarray) -> Route:

@@ -38,16 +38,21 @@ def _hermite(x0, x1, v0, v1, s, h, h2, h3, order: int):
     return 2 * c + 6 * s * d
 
 
-def spline_weights(knots: np.ndarray, t: np.ndarray | float,
-                   order: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def spline_weights(
+    knots: np.ndarray, t: np.ndarray | float, order: int = 0
+) -> tuple[np.ndarray, np.ndarray]:
     """Weights (Wx, Wv), each (M, K), with d^order p / dt^order (t_m) = Wx[m] x + Wv[m] v."""
     knots = np.asarray(knots, dtype=float)
     t = np.atleast_1d(np.asarray(t, dtype=float))
     i, s, h = _segments(knots, t)
     u = s / h
     if order == 0:  # Hermite basis h00, h10, h01, h11
-        w = (1 - 3 * u**2 + 2 * u**3, h * (u - 2 * u**2 + u**3), 3 * u**2 - 2 * u**3,
-             h * (u**3 - u**2))
+        w = (
+            1 - 3 * u**2 + 2 * u**3,
+            h * (u - 2 * u**2 + u**3),
+            3 * u**2 - 2 * u**3,
+            h * (u**3 - u**2),
+        )
     elif order == 1:
         w = ((6 * u**2 - 6 * u) / h, 1 - 4 * u + 3 * u**2, (6 * u - 6 * u**2) / h, 3 * u**2 - 2 * u)
     elif order == 2:
@@ -79,8 +84,9 @@ def c2_matrices(knots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return H1, H2
 
 
-def clamped_velocities(knots: np.ndarray, x: np.ndarray, v0: np.ndarray,
-                       vT: np.ndarray) -> np.ndarray:
+def clamped_velocities(
+    knots: np.ndarray, x: np.ndarray, v0: np.ndarray, vT: np.ndarray
+) -> np.ndarray:
     """Knot velocities (K, n) of the C2 spline through x (K, n) with end velocities v0, vT."""
     x = np.asarray(x, dtype=float).reshape(len(knots), -1)
     H1, H2 = c2_matrices(knots)
@@ -125,8 +131,17 @@ class CubicSpline:
             return self._eval_scalar(float(t), order)
         t_arr = np.asarray(t, dtype=float)
         i, s, h = _segments(self.knots, t_arr.reshape(-1))
-        out = _hermite(self.x[i], self.x[i + 1], self.v[i], self.v[i + 1], s[:, None],
-                       h[:, None], h[:, None] ** 2, h[:, None] ** 3, order)
+        out = _hermite(
+            self.x[i],
+            self.x[i + 1],
+            self.v[i],
+            self.v[i + 1],
+            s[:, None],
+            h[:, None],
+            h[:, None] ** 2,
+            h[:, None] ** 3,
+            order,
+        )
         return out.reshape(t_arr.shape + (self.x.shape[1],))
 
     def _eval_scalar(self, t: float, order: int) -> np.ndarray:
@@ -136,8 +151,7 @@ class CubicSpline:
         i = min(max(bisect.bisect_right(knots, t) - 1, 0), len(knots) - 2)
         s, h = t - knots[i], knots[i + 1] - knots[i]
         h2 = h * h
-        return _hermite(self.x[i], self.x[i + 1], self.v[i], self.v[i + 1], s, h, h2, h2 * h,
-                        order)
+        return _hermite(self.x[i], self.x[i + 1], self.v[i], self.v[i + 1], s, h, h2, h2 * h, order)
 
     def position(self, t: np.ndarray | float) -> np.ndarray:
         """Position at t: shape (n,) for scalar t, (..., n) for an array."""
@@ -150,5 +164,10 @@ class CubicSpline:
         return self._eval(t, 2)
 
 
-__all__ = ["CubicSpline", "c2_matrices", "clamped_velocities", "knot_acceleration_weights",
-           "spline_weights"]
+__all__ = [
+    "CubicSpline",
+    "c2_matrices",
+    "clamped_velocities",
+    "knot_acceleration_weights",
+    "spline_weights",
+]

@@ -41,8 +41,9 @@ def home_offsets_B(params: LittleDogParams = LITTLEDOG) -> np.ndarray:
     return _home_offsets(params).copy()
 
 
-def home_feet_W(centre_xy: np.ndarray, ground_z: float, yaw_rad: float,
-                params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+def home_feet_W(
+    centre_xy: np.ndarray, ground_z: float, yaw_rad: float, params: LittleDogParams = LITTLEDOG
+) -> np.ndarray:
     """Home footholds (4, 3) around a centre, yawed; z is left at `ground_z`."""
     off = home_offsets_B(params)[:, :2] @ Rz(yaw_rad)[:2, :2].T
     feet = np.zeros((4, 3))
@@ -51,8 +52,9 @@ def home_feet_W(centre_xy: np.ndarray, ground_z: float, yaw_rad: float,
     return feet
 
 
-def body_poses_over(p_W_feet: np.ndarray, yaw_rad: float,
-                    config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
+def body_poses_over(
+    p_W_feet: np.ndarray, yaw_rad: float, config: StanceConfig = StanceConfig()
+) -> tuple[np.ndarray, np.ndarray]:
     """Nominal body poses for N stances (N, 4, 3): (p_WB (N, 3), R_WB (N, 3, 3)).
 
     The centre of the feet raised by the body height along the tilted body z; yawed along the
@@ -80,8 +82,9 @@ def body_poses_over(p_W_feet: np.ndarray, yaw_rad: float,
     return centre + R[:, :, 2] * config.body_height_m, R
 
 
-def body_pose_over(p_W_feet: np.ndarray, yaw_rad: float,
-                   config: StanceConfig = StanceConfig()) -> tuple[np.ndarray, np.ndarray]:
+def body_pose_over(
+    p_W_feet: np.ndarray, yaw_rad: float, config: StanceConfig = StanceConfig()
+) -> tuple[np.ndarray, np.ndarray]:
     """Nominal body pose (p_WB (3,), R_WB (3, 3)) for a set of footholds (4, 3)."""
     p, R = body_poses_over(np.asarray(p_W_feet, dtype=float)[None], yaw_rad, config)
     return p[0], R[0]

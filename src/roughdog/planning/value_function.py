@@ -44,8 +44,7 @@ def _graph_structure(shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
     return indices, indptr
 
 
-def edge_costs(cost: np.ndarray, cell_m: float,
-               step_extra: np.ndarray | None = None) -> np.ndarray:
+def edge_costs(cost: np.ndarray, cell_m: float, step_extra: np.ndarray | None = None) -> np.ndarray:
     """(ny, nx, 8): length * (c(a) + c(b)) / 2 to each neighbour, plus `step_extra` (8,) per
     direction of move (default 0); inf off the grid or where either cell is infinite."""
     extra = np.zeros(8) if step_extra is None else np.asarray(step_extra, dtype=float)
@@ -53,7 +52,7 @@ def edge_costs(cost: np.ndarray, cell_m: float,
     padded = np.pad(cost, 1, constant_values=np.inf)
     w = np.empty((8, ny, nx))  # one contiguous plane per direction, then cell-major
     for k, (dj, di) in enumerate(NEIGHBOURS):
-        np.add(cost, padded[1 + dj:1 + dj + ny, 1 + di:1 + di + nx], out=w[k])
+        np.add(cost, padded[1 + dj : 1 + dj + ny, 1 + di : 1 + di + nx], out=w[k])
         w[k] *= 0.5 * _STEP_CELLS[k] * cell_m
         if extra[k]:
             w[k] += extra[k]
@@ -86,8 +85,9 @@ class ValueFunction:
         return np.column_stack(np.divmod(np.array(path), nx))
 
 
-def solve_values(cost: np.ndarray, goal: np.ndarray, cell_m: float = 1.0,
-                 step_extra: np.ndarray | None = None) -> ValueFunction:
+def solve_values(
+    cost: np.ndarray, goal: np.ndarray, cell_m: float = 1.0, step_extra: np.ndarray | None = None
+) -> ValueFunction:
     """Shortest-path values from every cell to the `goal` cells (bool, same shape as `cost`).
 
     `cost` is per unit length, > 0 or inf (a cell never to enter); `cell_m` the grid spacing;
@@ -105,17 +105,20 @@ def solve_values(cost: np.ndarray, goal: np.ndarray, cell_m: float = 1.0,
         e = np.asarray(step_extra, dtype=float)
         if e.shape != (8,) or not np.allclose(e, e[::-1]) or np.any(e < 0):
             raise ValueError("step_extra: 8 costs >= 0, a move's equal to its reverse's")
-    graph = sp.csr_matrix((edge_costs(c, cell_m, step_extra).ravel(), indices, indptr),
-                          shape=(n, n))
+    graph = sp.csr_matrix(
+        (edge_costs(c, cell_m, step_extra).ravel(), indices, indptr), shape=(n, n)
+    )
     finite = np.isfinite(c.ravel())
     sources = np.flatnonzero(goal.ravel() & finite)
     if sources.size == 0:
-        return ValueFunction(ValueStatus.NO_GOAL, np.full(c.shape, np.inf),
-                             np.full(n, -1), time.perf_counter() - t0)
+        return ValueFunction(
+            ValueStatus.NO_GOAL, np.full(c.shape, np.inf), np.full(n, -1), time.perf_counter() - t0
+        )
     # Edge costs are symmetric, so the distance *from* the goal set is the value *to* it, and
     # each cell's predecessor on its shortest path from the goal is its successor towards it.
-    dist, pred, _ = dijkstra(graph, directed=True, indices=sources, min_only=True,
-                             return_predecessors=True)
+    dist, pred, _ = dijkstra(
+        graph, directed=True, indices=sources, min_only=True, return_predecessors=True
+    )
     pred = np.where(pred < 0, -1, pred)
     return ValueFunction(ValueStatus.OK, dist.reshape(c.shape), pred, time.perf_counter() - t0)
 

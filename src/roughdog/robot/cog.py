@@ -50,7 +50,12 @@ def _constants(params: LittleDogParams) -> _MassConstants:
     m_h, m_u, m_l = params.hip_link.mass_kg, params.upper_link.mass_kg, params.lower_link.mass_kg
     body_com = np.array(params.body.com_m, dtype=float)
     m = _MassConstants(
-        p_B_hip=p_B_hip, c_hip=c_hip, o_ry=o_ry, c_up=c_up, o_knee=o_knee, c_low=c_low,
+        p_B_hip=p_B_hip,
+        c_hip=c_hip,
+        o_ry=o_ry,
+        c_up=c_up,
+        o_knee=o_knee,
+        c_low=c_low,
         link_mass=np.array([m_h, m_u, m_l]),
         body_com=body_com,
         body_mass=params.body.mass_kg,
@@ -76,7 +81,8 @@ def _ry(s: np.ndarray, c: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def link_coms_B(q: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
-    """COMs of the hip, upper and lower links of every leg in B, shape (4, 3, 3) [leg, link, xyz]."""
+    """COMs of the hip, upper and lower links of every leg in B, shape (4, 3, 3) [leg, link,
+    xyz]."""
     m = _constants(params)
     q = np.asarray(q, dtype=float)
     ang = np.empty_like(q)
@@ -116,8 +122,9 @@ def cog_B(q: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
     return (total + m.const) / m.total_mass
 
 
-def cog_W(p_WB: np.ndarray, R_WB: np.ndarray, q: np.ndarray,
-          params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+def cog_W(
+    p_WB: np.ndarray, R_WB: np.ndarray, q: np.ndarray, params: LittleDogParams = LITTLEDOG
+) -> np.ndarray:
     """Whole-robot centre of mass in W (m), shape (3,)."""
     return np.asarray(R_WB) @ cog_B(q, params) + p_WB
 

@@ -62,7 +62,11 @@ def leg_constants(params: LittleDogParams = LITTLEDOG) -> LegConstants:
         return hit[1]
     rows = []
     for leg in LEGS:
-        o_ry, o_knee, o_foot = params.hip_ry_offset(leg), params.knee_offset(), params.foot_offset(leg)
+        o_ry, o_knee, o_foot = (
+            params.hip_ry_offset(leg),
+            params.knee_offset(),
+            params.foot_offset(leg),
+        )
         if o_ry[0] != 0.0 or o_ry[2] != 0.0 or o_knee[1] != 0.0 or o_foot[1] != 0.0:
             raise ValueError("kinematics assumes a lateral hip_ry offset and sagittal leg links")
         l1, a1 = np.hypot(o_knee[0], o_knee[2]), np.arctan2(o_knee[0], -o_knee[2])
@@ -73,10 +77,29 @@ def leg_constants(params: LittleDogParams = LITTLEDOG) -> LegConstants:
         delta_lim = b - a1 - (q_min[2] if branch > 0 else q_max[2])
         delta_max = min(abs(delta_lim), np.pi)
         d_min = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(delta_max))
-        rows.append((params.p_B_hip(leg), o_ry[1], l1, a1, l2, b, branch, q_min, q_max,
-                     np.hypot(d_min, o_ry[1]), np.hypot(l1 + l2, o_ry[1]),
-                     o_ry[1] ** 2, l1**2 + l2**2, 1.0 / (2 * l1 * l2), b - a1,
-                     l1 * np.sin(a1), l1 * np.cos(a1), l2 * np.sin(a1), l2 * np.cos(a1)))
+        rows.append(
+            (
+                params.p_B_hip(leg),
+                o_ry[1],
+                l1,
+                a1,
+                l2,
+                b,
+                branch,
+                q_min,
+                q_max,
+                np.hypot(d_min, o_ry[1]),
+                np.hypot(l1 + l2, o_ry[1]),
+                o_ry[1] ** 2,
+                l1**2 + l2**2,
+                1.0 / (2 * l1 * l2),
+                b - a1,
+                l1 * np.sin(a1),
+                l1 * np.cos(a1),
+                l2 * np.sin(a1),
+                l2 * np.cos(a1),
+            )
+        )
     cols = [np.array(c, dtype=float) for c in zip(*rows)]
     consts = LegConstants(*cols)
     for arr in cols:
@@ -88,6 +111,7 @@ def leg_constants(params: LittleDogParams = LITTLEDOG) -> LegConstants:
 
 
 # ----------------------------------------------------------------------------- forward
+
 
 def _fk_parts(q: np.ndarray, c: LegConstants, sl):
     """Sines/cosines and the sagittal upper/lower leg vectors for rows `sl` of q (n, 3)."""
@@ -124,8 +148,9 @@ def feet_positions_B(q: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.n
     return _fk_rows(np.asarray(q, dtype=float), leg_constants(params), slice(None))
 
 
-def feet_positions_W(p_WB: np.ndarray, R_WB: np.ndarray, q: np.ndarray,
-                     params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+def feet_positions_W(
+    p_WB: np.ndarray, R_WB: np.ndarray, q: np.ndarray, params: LittleDogParams = LITTLEDOG
+) -> np.ndarray:
     """Foot centres in W, shape (4, 3), for body pose (p_WB, R_WB)."""
     return feet_positions_B(q, params) @ np.asarray(R_WB).T + p_WB
 
@@ -171,6 +196,7 @@ def feet_jacobians_B(q: np.ndarray, params: LittleDogParams = LITTLEDOG) -> np.n
 
 # ----------------------------------------------------------------------------- inverse
 
+
 @dataclasses.dataclass(frozen=True)
 class IkResult:
     """Joint angles (3,), whether they reach the target within joint limits, and why not."""
@@ -215,14 +241,17 @@ def _ik_rows(r: np.ndarray, c: LegConstants, sl) -> tuple[np.ndarray, np.ndarray
     return q, ok
 
 
-def feet_ik_B(p_B_feet: np.ndarray, params: LittleDogParams = LITTLEDOG) -> tuple[np.ndarray, np.ndarray]:
+def feet_ik_B(
+    p_B_feet: np.ndarray, params: LittleDogParams = LITTLEDOG
+) -> tuple[np.ndarray, np.ndarray]:
     """IK of all legs: (q (4, 3), ok (4,) bool). Failed legs get clamped, finite angles."""
     c = leg_constants(params)
     return _ik_rows(np.asarray(p_B_feet, dtype=float) - c.p_B_hip, c, slice(None))
 
 
-def feet_ik_W(p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray,
-              params: LittleDogParams = LITTLEDOG) -> tuple[np.ndarray, np.ndarray]:
+def feet_ik_W(
+    p_WB: np.ndarray, R_WB: np.ndarray, p_W_feet: np.ndarray, params: LittleDogParams = LITTLEDOG
+) -> tuple[np.ndarray, np.ndarray]:
     """IK of all legs for world-frame foot targets (4, 3) and body pose (p_WB, R_WB)."""
     return feet_ik_B((np.asarray(p_W_feet) - p_WB) @ np.asarray(R_WB), params)
 
@@ -246,11 +275,15 @@ def _reason(r: np.ndarray, i: int, c: LegConstants) -> str:
     if wz2 < 0.0:
         parts.append(f"out of reach: target within {abs(c.dy[i]) * 100:.2f} cm of the hip_rx axis")
     if k > 1.0 + _REACH_TOL:
-        parts.append(f"out of reach: {np.linalg.norm(r) * 100:.2f} cm from the hip, "
-                     f"max {c.r_max[i] * 100:.2f} cm")
+        parts.append(
+            f"out of reach: {np.linalg.norm(r) * 100:.2f} cm from the hip, "
+            f"max {c.r_max[i] * 100:.2f} cm"
+        )
     if k < -1.0 - _REACH_TOL:
-        parts.append(f"out of reach: {np.linalg.norm(r) * 100:.2f} cm from the hip, "
-                     f"min {c.r_min[i] * 100:.2f} cm")
+        parts.append(
+            f"out of reach: {np.linalg.norm(r) * 100:.2f} cm from the hip, "
+            f"min {c.r_min[i] * 100:.2f} cm"
+        )
     # Angles of the (reach-clamped) solution without joint limits, to name offending joints.
     wide = dataclasses.replace(c, q_min=np.full((4, 3), -np.inf), q_max=np.full((4, 3), np.inf))
     q_raw = _ik_rows(r.reshape(1, 3), wide, slice(i, i + 1))[0][0]

@@ -24,8 +24,10 @@ def _v(x) -> str:
 
 def _inertial(link: LinkInertia, leg: Leg | None = None) -> str:
     com = link.com_m if leg is None else link.com_for(leg)
-    return (f'<inertial pos="{_v(com)}" mass="{link.mass_kg:.10g}" '
-            f'diaginertia="{_v(link.inertia_kg_m2)}"/>')
+    return (
+        f'<inertial pos="{_v(com)}" mass="{link.mass_kg:.10g}" '
+        f'diaginertia="{_v(link.inertia_kg_m2)}"/>'
+    )
 
 
 def joint_names(leg: Leg) -> list[str]:
@@ -38,8 +40,10 @@ def _leg_xml(p: LittleDogParams, leg: Leg) -> str:
     tau = p.torque_limit_nm
 
     def joint(i: int, axis: str) -> str:
-        return (f'<joint name="{names[i]}" axis="{axis}" range="{lo[i]:.10g} {hi[i]:.10g}" '
-                f'actuatorfrclimited="true" actuatorfrcrange="{-tau[i]:.10g} {tau[i]:.10g}"/>')
+        return (
+            f'<joint name="{names[i]}" axis="{axis}" range="{lo[i]:.10g} {hi[i]:.10g}" '
+            f'actuatorfrclimited="true" actuatorfrcrange="{-tau[i]:.10g} {tau[i]:.10g}"/>'
+        )
 
     foot = p.foot_offset(leg)
     shin_from, shin_to = 0.15 * foot, 0.6 * foot
@@ -71,8 +75,10 @@ def robot_defaults_xml(p: LittleDogParams = LITTLEDOG, *, geom_attrs: str = "") 
     """The `<default>` block: joint armature and damping, and `geom_attrs` for every geom
     (the world's contact settings)."""
     geom = f"<geom {geom_attrs}/>" if geom_attrs else ""
-    return (f'<default><joint armature="{p.armature_kg_m2:.10g}" '
-            f'damping="{p.joint_damping_nm_s_per_rad:.10g}"/>{geom}</default>')
+    return (
+        f'<default><joint armature="{p.armature_kg_m2:.10g}" '
+        f'damping="{p.joint_damping_nm_s_per_rad:.10g}"/>{geom}</default>'
+    )
 
 
 def robot_body_xml(p: LittleDogParams = LITTLEDOG) -> str:
@@ -95,11 +101,15 @@ def robot_actuator_xml(p: LittleDogParams = LITTLEDOG) -> str:
     rows = []
     for leg in LEGS:
         for i, name in enumerate(joint_names(leg)):
-            rows.append(f'<position name="{name}_pd" joint="{name}" kp="{p.kp_nm_per_rad[i]:.10g}" '
-                        f'kv="{p.kd_nm_s_per_rad[i]:.10g}"/>')
+            rows.append(
+                f'<position name="{name}_pd" joint="{name}" kp="{p.kp_nm_per_rad[i]:.10g}" '
+                f'kv="{p.kd_nm_s_per_rad[i]:.10g}"/>'
+            )
     for leg in LEGS:
         for i, name in enumerate(joint_names(leg)):
             tau = p.torque_limit_nm[i]
-            rows.append(f'<motor name="{name}_ff" joint="{name}" ctrllimited="true" '
-                        f'ctrlrange="{-tau:.10g} {tau:.10g}"/>')
+            rows.append(
+                f'<motor name="{name}_ff" joint="{name}" ctrllimited="true" '
+                f'ctrlrange="{-tau:.10g} {tau:.10g}"/>'
+            )
     return "\n    ".join(rows)

@@ -30,9 +30,13 @@ class StateEstimate:
     def rpy(self) -> np.ndarray:
         """Roll, pitch, yaw (rad) of R_WB = Rz(yaw) Ry(pitch) Rx(roll)."""
         R = self.R_WB
-        return np.array([np.arctan2(R[2, 1], R[2, 2]),
-                         np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)),
-                         np.arctan2(R[1, 0], R[0, 0])])
+        return np.array(
+            [
+                np.arctan2(R[2, 1], R[2, 2]),
+                np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)),
+                np.arctan2(R[1, 0], R[0, 0]),
+            ]
+        )
 
 
 @dataclasses.dataclass(frozen=True)

@@ -120,9 +120,13 @@ def exp_so3(rotvec: np.ndarray) -> np.ndarray:
         return np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
     x, y, z = x / angle, y / angle, z / angle
     s, c = math.sin(angle), 1.0 - math.cos(angle)  # R = I + s K + c K^2, K = [axis]x
-    return np.array([[1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
-                     [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
-                     [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
+    return np.array(
+        [
+            [1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+            [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+            [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)],
+        ]
+    )
 
 
 def log_so3(R: np.ndarray) -> np.ndarray:
@@ -139,8 +143,9 @@ def log_so3(R: np.ndarray) -> np.ndarray:
 def log_so3_batch(R: np.ndarray) -> np.ndarray:
     """Rotation vectors (n, 3) of rotation matrices (n, 3, 3) (angles below pi)."""
     R = np.asarray(R, dtype=float)
-    w = 0.5 * np.column_stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0],
-                               R[:, 1, 0] - R[:, 0, 1]])  # sin(angle) * axis
+    w = 0.5 * np.column_stack(
+        [R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]]
+    )  # sin(angle) * axis
     s = np.sqrt((w * w).sum(axis=1))
     angle = np.arctan2(s, 0.5 * (R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0))
     scale = np.ones_like(s)

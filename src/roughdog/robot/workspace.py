@@ -44,8 +44,14 @@ class WorkspaceSpec:
     lateral_half_m: float = 0.06  # about the home foot y
     # Sphere-face normals: (polar angle from straight down in deg, count, azimuth phase).
     rings: tuple[tuple[float, int, float], ...] = (
-        (0.0, 1, 0.0), (15.0, 6, 0.0), (30.0, 10, 0.5), (45.0, 14, 0.0), (60.0, 16, 0.5),
-        (75.0, 16, 0.0), (90.0, 16, 0.5))
+        (0.0, 1, 0.0),
+        (15.0, 6, 0.0),
+        (30.0, 10, 0.5),
+        (45.0, 14, 0.0),
+        (60.0, 16, 0.5),
+        (75.0, 16, 0.0),
+        (90.0, 16, 0.5),
+    )
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -117,14 +123,19 @@ def _fl_polytope(params: LittleDogParams, spec: WorkspaceSpec) -> tuple[np.ndarr
     c = leg_constants(params)
     i = int(Leg.FL)
     home = feet_positions_B(params.q_home_all, params)[i] - c.p_B_hip[i]
-    dy, lo, hi = c.dy[i], c.q_min[i, 0] + spec.roll_margin_rad, c.q_max[i, 0] - spec.roll_margin_rad
-    # Roll wedge: (ry, rz) = Rx(q0) (dy, wz), wz << 0, so q0 <= hi  <=>  r . (0, cos hi, sin hi) <= dy.
-    fixed = [((0.0, np.cos(hi), np.sin(hi)), dy), ((0.0, -np.cos(lo), -np.sin(lo)), -dy),
-             ((0.0, 0.0, 1.0), -spec.z_top_below_hip_m),
-             ((1.0, 0.0, 0.0), home[0] + spec.fore_aft_out_m),
-             ((-1.0, 0.0, 0.0), -(home[0] - spec.fore_aft_in_m)),
-             ((0.0, 1.0, 0.0), home[1] + spec.lateral_half_m),
-             ((0.0, -1.0, 0.0), -(home[1] - spec.lateral_half_m))]
+    dy = c.dy[i]
+    lo, hi = c.q_min[i, 0] + spec.roll_margin_rad, c.q_max[i, 0] - spec.roll_margin_rad
+    # Roll wedge: (ry, rz) = Rx(q0) (dy, wz), wz << 0, so
+    # q0 <= hi  <=>  r . (0, cos hi, sin hi) <= dy.
+    fixed = [
+        ((0.0, np.cos(hi), np.sin(hi)), dy),
+        ((0.0, -np.cos(lo), -np.sin(lo)), -dy),
+        ((0.0, 0.0, 1.0), -spec.z_top_below_hip_m),
+        ((1.0, 0.0, 0.0), home[0] + spec.fore_aft_out_m),
+        ((-1.0, 0.0, 0.0), -(home[0] - spec.fore_aft_in_m)),
+        ((0.0, 1.0, 0.0), home[1] + spec.lateral_half_m),
+        ((0.0, -1.0, 0.0), -(home[1] - spec.lateral_half_m)),
+    ]
     A_fix = np.array([a for a, _ in fixed])
     b_fix = np.array([v for _, v in fixed])
     U = []
@@ -156,8 +167,9 @@ def _fl_polytope(params: LittleDogParams, spec: WorkspaceSpec) -> tuple[np.ndarr
 
 
 @functools.lru_cache(maxsize=8)
-def leg_workspaces(params: LittleDogParams = LITTLEDOG,
-                   spec: WorkspaceSpec = WorkspaceSpec()) -> tuple[LegWorkspace, ...]:
+def leg_workspaces(
+    params: LittleDogParams = LITTLEDOG, spec: WorkspaceSpec = WorkspaceSpec()
+) -> tuple[LegWorkspace, ...]:
     """The four `LegWorkspace`s (FL, FR, BL, BR), built once per (params, spec)."""
     A_fl, b_fl = _fl_polytope(params, spec)
     home_B = feet_positions_B(params.q_home_all, params)
@@ -167,7 +179,9 @@ def leg_workspaces(params: LittleDogParams = LITTLEDOG,
         A = A_fl * np.array([leg.fore_sign, leg.side_sign, 1.0])  # mirror of FL
         b = b_fl + A @ p_hip  # A (p_B - p_hip) <= b_fl
         V = HalfspaceIntersection(np.hstack([A, -b[:, None]]), home_B[int(leg)]).intersections
-        edges = {tuple(sorted((t[k], t[(k + 1) % 3]))) for t in ConvexHull(V).simplices for k in range(3)}
+        edges = {
+            tuple(sorted((t[k], t[(k + 1) % 3]))) for t in ConvexHull(V).simplices for k in range(3)
+        }
         e = np.array(sorted(edges))
         start, delta = V[e[:, 0]], V[e[:, 1]] - V[e[:, 0]]
         for arr in (A, b, V, start, delta):

@@ -13,5 +13,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 try:
     import mujoco  # noqa: F401  (imported once here so that a bad MUJOCO_GL is caught here)
 except RuntimeError:
-    raise RoughdogError(f"MUJOCO_GL={os.environ['MUJOCO_GL']!r} is not a GL backend MuJoCo "
-                        "knows; use egl, osmesa or glfw") from None
+    raise RoughdogError(
+        f"MUJOCO_GL={os.environ['MUJOCO_GL']!r} is not a GL backend MuJoCo "
+        "knows; use egl, osmesa or glfw"
+    ) from None

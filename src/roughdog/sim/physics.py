@@ -12,9 +12,16 @@ import numpy as np
 from roughdog.conventions import LEGS
 from roughdog.robot import mjcf
 
-WARNING_NAMES = tuple(sorted((n.removeprefix("mjWARN_") for n, w in
-                             mujoco.mjtWarning.__members__.items() if n.startswith("mjWARN_")),
-                            key=lambda n: int(mujoco.mjtWarning.__members__["mjWARN_" + n])))
+WARNING_NAMES = tuple(
+    sorted(
+        (
+            n.removeprefix("mjWARN_")
+            for n, w in mujoco.mjtWarning.__members__.items()
+            if n.startswith("mjWARN_")
+        ),
+        key=lambda n: int(mujoco.mjtWarning.__members__["mjWARN_" + n]),
+    )
+)
 
 
 class Physics:
@@ -43,8 +50,10 @@ class Physics:
         self.shin_geoms = np.array([gid(f"{leg.name}_shin") for leg in LEGS])
         self._shin_of_geom = np.full(model.ngeom, -1, dtype=int)
         self._shin_of_geom[self.shin_geoms] = np.arange(4)
-        self._shin_collision_bits = (model.geom_contype[self.shin_geoms].copy(),
-                                     model.geom_conaffinity[self.shin_geoms].copy())
+        self._shin_collision_bits = (
+            model.geom_contype[self.shin_geoms].copy(),
+            model.geom_conaffinity[self.shin_geoms].copy(),
+        )
 
     # ----- time and stepping -----
     @property
@@ -79,8 +88,9 @@ class Physics:
         self.forward()
 
     # ----- commands -----
-    def set_setpoints(self, q_des: np.ndarray, tau_ff: np.ndarray | None = None,
-                      qd_des: np.ndarray | None = None) -> None:
+    def set_setpoints(
+        self, q_des: np.ndarray, tau_ff: np.ndarray | None = None, qd_des: np.ndarray | None = None
+    ) -> None:
         """The PD servos' set-points. MuJoCo's position actuator damps the joint velocity
         itself; a desired velocity enters as b qd_des on the feed-forward actuator, which makes
         the law b (qd_des - qd)."""

@@ -67,6 +67,7 @@ PROFILES: dict[str, Profile] = {
     ),
 }
 
+
 def get_profile(name: str | Profile) -> Profile:
     """The profile of that name; unknown names fail listing the known ones."""
     if isinstance(name, Profile):
@@ -74,8 +75,9 @@ def get_profile(name: str | Profile) -> Profile:
     try:
         return PROFILES[name]
     except (KeyError, TypeError):
-        raise RoughdogError(f"unknown profile {show_value(name)}; known: "
-                            f"{', '.join(PROFILES)}") from None
+        raise RoughdogError(
+            f"unknown profile {show_value(name)}; known: {', '.join(PROFILES)}"
+        ) from None
 
 
 class RandomPushes:
@@ -101,8 +103,14 @@ class RandomPushes:
         """Every push starting at or before t_s, as (t_s, fx_N, fy_N, duration_s)."""
         while self._next_t_s <= t_s:
             angle = float(self._rng.uniform(0.0, 2.0 * np.pi))
-            self.pushes.append((self._next_t_s, self.force_n * math.cos(angle),
-                                self.force_n * math.sin(angle), self.duration_s))
+            self.pushes.append(
+                (
+                    self._next_t_s,
+                    self.force_n * math.cos(angle),
+                    self.force_n * math.sin(angle),
+                    self.duration_s,
+                )
+            )
             self._next_t_s += self._gap()
         return self.pushes
 
@@ -128,9 +136,20 @@ _NUMBERS: dict[str, tuple[float, float, bool]] = {
 }
 _FRICTION_MAX = 5.0
 _LATENCY_MAX = 50
-_TUNABLE = ("friction_range", "friction_patch_m", "noise_position_m", "noise_attitude_rad",
-            "noise_joint_rad", "latency_cycles", "shin_collisions", "push_force_n",
-            "push_duration_s", "push_interval_s", "slip_fraction", "slip_friction")
+_TUNABLE = (
+    "friction_range",
+    "friction_patch_m",
+    "noise_position_m",
+    "noise_attitude_rad",
+    "noise_joint_rad",
+    "latency_cycles",
+    "shin_collisions",
+    "push_force_n",
+    "push_duration_s",
+    "push_interval_s",
+    "slip_fraction",
+    "slip_friction",
+)
 
 
 _is_number = is_finite_number
@@ -139,28 +158,41 @@ _is_number = is_finite_number
 def _checked(key: str, value):
     """The value as the Profile holds it, or a one-line RoughdogError naming the key."""
     if key == "friction_range":
-        ok = isinstance(value, list) and (value == [] or (
-            len(value) == 2 and all(_is_number(v) for v in value)
-            and 0 < value[0] <= value[1] <= _FRICTION_MAX))
+        ok = isinstance(value, list) and (
+            value == []
+            or (
+                len(value) == 2
+                and all(_is_number(v) for v in value)
+                and 0 < value[0] <= value[1] <= _FRICTION_MAX
+            )
+        )
         if not ok:
-            raise RoughdogError(f"profile: friction_range must be [] or [low, high] with "
-                                f"0 < low <= high <= {_FRICTION_MAX:g}, got {show_value(value)}")
+            raise RoughdogError(
+                f"profile: friction_range must be [] or [low, high] with "
+                f"0 < low <= high <= {_FRICTION_MAX:g}, got {show_value(value)}"
+            )
         return tuple(float(v) for v in value) or None
     if key == "shin_collisions":
         if not isinstance(value, bool):
-            raise RoughdogError(f"profile: shin_collisions must be true or false, got {show_value(value)}")
+            raise RoughdogError(
+                f"profile: shin_collisions must be true or false, got {show_value(value)}"
+            )
         return value
     if key == "latency_cycles":
-        if not (isinstance(value, int) and not isinstance(value, bool)
-                and 0 <= value <= _LATENCY_MAX):
-            raise RoughdogError(f"profile: latency_cycles must be an integer in "
-                                f"[0, {_LATENCY_MAX}], got {show_value(value)}")
+        if not (
+            isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= _LATENCY_MAX
+        ):
+            raise RoughdogError(
+                f"profile: latency_cycles must be an integer in "
+                f"[0, {_LATENCY_MAX}], got {show_value(value)}"
+            )
         return value
     low, high, low_open = _NUMBERS[key]
     if not (_is_number(value) and (value > low if low_open else value >= low) and value <= high):
         interval = f"{'(' if low_open else '['}{low:g}, {high:g}]"
-        raise RoughdogError(f"profile: {key} must be a finite number in {interval}, "
-                            f"got {show_value(value)}")
+        raise RoughdogError(
+            f"profile: {key} must be a finite number in {interval}, got {show_value(value)}"
+        )
     return float(value)
 
 
@@ -173,13 +205,17 @@ def profile_variant(spec: dict) -> Profile:
     base = get_profile(spec.pop("base", "ideal"))
     unknown = [k for k in spec if k not in _TUNABLE]
     if unknown:
-        raise RoughdogError(f"profile: unknown key{'s' if len(unknown) > 1 else ''} "
-                            f"{', '.join(show_value(k) for k in unknown[:5])}; known: base, "
-                            f"{', '.join(_TUNABLE)}")
+        raise RoughdogError(
+            f"profile: unknown key{'s' if len(unknown) > 1 else ''} "
+            f"{', '.join(show_value(k) for k in unknown[:5])}; known: base, "
+            f"{', '.join(_TUNABLE)}"
+        )
     changes = {key: _checked(key, value) for key, value in spec.items()}
     profile = dataclasses.replace(base, **changes)
     if profile.push_force_n > 0 and profile.push_interval_s <= profile.push_duration_s:
-        raise RoughdogError(f"profile: push_interval_s ({profile.push_interval_s:g}) must "
-                            f"exceed push_duration_s ({profile.push_duration_s:g})")
+        raise RoughdogError(
+            f"profile: push_interval_s ({profile.push_interval_s:g}) must "
+            f"exceed push_duration_s ({profile.push_duration_s:g})"
+        )
     name = base.name + "".join(f",{k}={v}" for k, v in sorted(spec.items()))
     return dataclasses.replace(profile, name=name)

@@ -65,8 +65,14 @@ class Rollout:
 class Simulator:
     """One robot on one course under one disturbance profile; deterministic for a seed."""
 
-    def __init__(self, course: HeightMap, *, profile: str | Profile = "ideal", seed: int = 0,
-                 params: LittleDogParams = LITTLEDOG):
+    def __init__(
+        self,
+        course: HeightMap,
+        *,
+        profile: str | Profile = "ideal",
+        seed: int = 0,
+        params: LittleDogParams = LITTLEDOG,
+    ):
         self.course = course
         self.params = params
         self.profile = get_profile(profile)
@@ -159,8 +165,9 @@ class Simulator:
         return bool(self.course.crossed_goal(self.physics.body_position()[:2]))
 
     # ----- a whole run -----
-    def run(self, controller: Controller, *, time_limit_s: float,
-            stop_at_goal: bool = True) -> Rollout:
+    def run(
+        self, controller: Controller, *, time_limit_s: float, stop_at_goal: bool = True
+    ) -> Rollout:
         """Drive `controller` from the current state until crossing, fall, done or time-out."""
         est = self.estimate()
         controller.reset(est)
@@ -189,16 +196,27 @@ class Simulator:
                 break
         wall = time.perf_counter() - wall0
         arr = {k: np.array(v) for k, v in logs.items()}
-        return Rollout(outcome=outcome, time_s=self.physics.time_s - t_start, wall_s=wall,
-                       fall_reason=reason, error=error, **arr)
+        return Rollout(
+            outcome=outcome,
+            time_s=self.physics.time_s - t_start,
+            wall_s=wall,
+            fall_reason=reason,
+            error=error,
+            **arr,
+        )
 
     def _log(self, logs: dict[str, list], command: JointCommand, est: StateEstimate) -> None:
         ph = self.physics
         R = ph.body_rotation()
         logs["t_s"].append(ph.time_s)
         logs["p_WB"].append(ph.body_position())
-        logs["rpy"].append([np.arctan2(R[2, 1], R[2, 2]), np.arcsin(np.clip(-R[2, 0], -1, 1)),
-                            np.arctan2(R[1, 0], R[0, 0])])
+        logs["rpy"].append(
+            [
+                np.arctan2(R[2, 1], R[2, 2]),
+                np.arcsin(np.clip(-R[2, 0], -1, 1)),
+                np.arctan2(R[1, 0], R[0, 0]),
+            ]
+        )
         logs["cog_W"].append(ph.cog_W())
         logs["p_W_feet"].append(ph.foot_positions_W())
         logs["contact"].append(est.contact)

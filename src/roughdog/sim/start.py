@@ -22,8 +22,7 @@ def start_pose(course: HeightMap, params: LittleDogParams = LITTLEDOG):
     p_B_feet = feet_positions_B(params.q_home_all)
     p_W_feet_xy = (R_WB @ p_B_feet.T).T[:, :2] + [x, y]
     z_ground = float(np.max(course.height(p_W_feet_xy[:, 0], p_W_feet_xy[:, 1])))
-    z_body = z_ground - float(p_B_feet[:, 2].min()) + params.foot_radius_m \
-        + PLACEMENT_CLEARANCE_M
+    z_body = z_ground - float(p_B_feet[:, 2].min()) + params.foot_radius_m + PLACEMENT_CLEARANCE_M
     return np.array([x, y, z_body]), R_WB, p_W_feet_xy
 
 
@@ -45,9 +44,11 @@ def check_start(course: HeightMap, params: LittleDogParams = LITTLEDOG) -> None:
         raise RoughdogError(f"{where}: the robot's stance there does not fit on the map")
     z_feet = course.height(feet_xy[:, 0], feet_xy[:, 1])
     if np.ptp(z_feet) > MAX_START_STEP_M:
-        raise RoughdogError(f"{where}: the ground under the four feet differs by "
-                            f"{100 * np.ptp(z_feet):.1f} cm (at most "
-                            f"{100 * MAX_START_STEP_M:g}); the robot cannot stand there")
+        raise RoughdogError(
+            f"{where}: the ground under the four feet differs by "
+            f"{100 * np.ptp(z_feet):.1f} cm (at most "
+            f"{100 * MAX_START_STEP_M:g}); the robot cannot stand there"
+        )
     bottom = p_WB[2] - params.body_box_half_m[2]
     rise = float(np.max(course.height(trunk[:, 0], trunk[:, 1]))) - bottom
     if rise > 0:

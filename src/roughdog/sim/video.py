@@ -25,8 +25,15 @@ class RenderUnavailable(RuntimeError):
     """No GL context could be created for headless rendering."""
 
 
-def render_rollout(course: HeightMap, qpos: np.ndarray, path: str | Path, *, fps: int = 20,
-                   width: int = 480, height: int = 320) -> int:
+def render_rollout(
+    course: HeightMap,
+    qpos: np.ndarray,
+    path: str | Path,
+    *,
+    fps: int = 20,
+    width: int = 480,
+    height: int = 320,
+) -> int:
     """Write an MP4 of the logged states (T, nq) at `fps`; returns the number of frames."""
     import imageio.v2 as imageio
 
@@ -38,9 +45,11 @@ def render_rollout(course: HeightMap, qpos: np.ndarray, path: str | Path, *, fps
     try:
         renderer = mujoco.Renderer(model, height=height, width=width)
     except Exception as exc:  # any GL failure: no context, no EGL, no display
-        raise RenderUnavailable(f"headless rendering unavailable ({type(exc).__name__}: "
-                                f"{str(exc).splitlines()[0] if str(exc) else 'no detail'}); "
-                                "set MUJOCO_GL=egl or osmesa") from None
+        raise RenderUnavailable(
+            f"headless rendering unavailable ({type(exc).__name__}: "
+            f"{str(exc).splitlines()[0] if str(exc) else 'no detail'}); "
+            "set MUJOCO_GL=egl or osmesa"
+        ) from None
     cam = mujoco.MjvCamera()
     cam.type = mujoco.mjtCamera.mjCAMERA_FREE
     cam.distance, cam.azimuth, cam.elevation = 0.9, 125.0, -22.0
@@ -50,8 +59,9 @@ def render_rollout(course: HeightMap, qpos: np.ndarray, path: str | Path, *, fps
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.stem + ".part" + path.suffix)
     n = 0
-    with imageio.get_writer(tmp, fps=fps, codec="libx264", quality=6,
-                            macro_block_size=8, ffmpeg_log_level="error") as writer:
+    with imageio.get_writer(
+        tmp, fps=fps, codec="libx264", quality=6, macro_block_size=8, ffmpeg_log_level="error"
+    ) as writer:
         for qp in frames:
             data.qpos[:] = qp
             mujoco.mj_kinematics(model, data)

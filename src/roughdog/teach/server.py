@@ -11,9 +11,10 @@ import json
 import math
 import secrets
 import sys
+from collections.abc import Callable
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from importlib import resources
-from typing import Any, Callable
+from typing import Any
 
 from roughdog import RoughdogError
 from roughdog.teach.session import TeachSession
@@ -50,8 +51,7 @@ def _refuse_constant(name: str) -> Any:
 def parse_body(raw: bytes) -> dict:
     """A JSON object, refusing NaN, Infinity, overflowing numbers and deep nesting."""
     try:
-        doc = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant,
-                         parse_float=_finite)
+        doc = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant, parse_float=_finite)
     except RecursionError:
         raise Refused(400, "the JSON is nested too deep") from None
     except ValueError as exc:  # JSONDecodeError, UnicodeDecodeError, the two above
@@ -61,8 +61,9 @@ def parse_body(raw: bytes) -> dict:
     return doc
 
 
-def make_handler(session: TeachSession, token: str,
-                 timeout_s: float = 5.0) -> type[BaseHTTPRequestHandler]:
+def make_handler(
+    session: TeachSession, token: str, timeout_s: float = 5.0
+) -> type[BaseHTTPRequestHandler]:
     png = session.map_png()
     page = _page(token)
 
@@ -81,13 +82,15 @@ def make_handler(session: TeachSession, token: str,
             self.end_headers()
             self.wfile.write(body)
 
-        def send_error(self, code: int, message: str | None = None,
-                       explain: str | None = None) -> None:
+        def send_error(
+            self, code: int, message: str | None = None, explain: str | None = None
+        ) -> None:
             """http.server's own refusals (bad request line, unknown method) as JSON too."""
             self.request_version = "HTTP/1.0"  # unparsed lines count as 0.9: no status line
             self.close_connection = True
-            self._send(code, _error(message or self.responses.get(code, ("error",))[0]),
-                       "application/json")
+            self._send(
+                code, _error(message or self.responses.get(code, ("error",))[0]), "application/json"
+            )
 
         def _answer(self, route: Callable[[], tuple[int, bytes, str]]) -> None:
             try:
@@ -97,8 +100,11 @@ def make_handler(session: TeachSession, token: str,
             except RoughdogError as exc:
                 code, body, kind = 400, _error(str(exc)), "application/json"
             except Exception as exc:  # a bug: say so on both ends, keep serving
-                print(f"roughdog teach: {self.command} {self.path} failed: "
-                      f"{type(exc).__name__}: {exc}", file=sys.stderr)
+                print(
+                    f"roughdog teach: {self.command} {self.path} failed: "
+                    f"{type(exc).__name__}: {exc}",
+                    file=sys.stderr,
+                )
                 code, body, kind = 500, _error(f"internal error: {exc}"), "application/json"
             self.close_connection = True
             self._send(code, body, kind)
@@ -113,8 +119,9 @@ def make_handler(session: TeachSession, token: str,
                 raise Refused(403, f"requests from {origin[:80]} are not allowed")
 
         def _read_json(self) -> dict:
-            if not secrets.compare_digest(self.headers.get(TOKEN_HEADER, "").encode(),
-                                          token.encode()):
+            if not secrets.compare_digest(
+                self.headers.get(TOKEN_HEADER, "").encode(), token.encode()
+            ):
                 raise Refused(403, f"missing or wrong {TOKEN_HEADER} (reload the page)")
             kind = self.headers.get("Content-Type", "").split(";")[0].strip().lower()
             if kind != "application/json":
@@ -153,8 +160,9 @@ def make_handler(session: TeachSession, token: str,
                 if self.path == "/api/route":
                     session.message = session.add_route(body.get("path_xy_m"))
                 elif self.path == "/api/footstep":
-                    session.message = session.add_footstep(body.get("index"),
-                                                           body.get("foothold_xy_m"))
+                    session.message = session.add_footstep(
+                        body.get("index"), body.get("foothold_xy_m")
+                    )
                 elif self.path == "/api/retrain":
                     session.message = session.retrain()
                 else:
@@ -181,12 +189,16 @@ class _Server(ThreadingHTTPServer):
         """A client that hung up or timed out is not news; anything else gets one line."""
         exc = sys.exc_info()[1]
         if not isinstance(exc, OSError):
-            print(f"roughdog teach: request from {client_address[0]} failed: "
-                  f"{type(exc).__name__}: {exc}", file=sys.stderr)
+            print(
+                f"roughdog teach: request from {client_address[0]} failed: "
+                f"{type(exc).__name__}: {exc}",
+                file=sys.stderr,
+            )
 
 
-def serve(session: TeachSession, *, host: str = "127.0.0.1", port: int = 0,
-          timeout_s: float = 5.0) -> ThreadingHTTPServer:
+def serve(
+    session: TeachSession, *, host: str = "127.0.0.1", port: int = 0, timeout_s: float = 5.0
+) -> ThreadingHTTPServer:
     """A started-but-not-serving server (call `serve_forever`); port 0 picks a free one.
     Its `token` is the secret the served page sends with each change."""
     token = secrets.token_urlsafe(32)

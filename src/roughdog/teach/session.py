@@ -13,10 +13,21 @@ import numpy as np
 from roughdog import RoughdogError
 from roughdog.conventions import Leg
 from roughdog.experiments.courses import CourseSpec, load_course
-from roughdog.learning.demos import (Demonstrations, FootstepAdvice, RouteAdvice,
-                                     load_demonstrations, save_demonstrations)
-from roughdog.learning.hal import (WALK_FOOTSTEPS, advised_course, expert_path, footstep_rows,
-                                   learn_costs, route_counts)
+from roughdog.learning.demos import (
+    Demonstrations,
+    FootstepAdvice,
+    RouteAdvice,
+    load_demonstrations,
+    save_demonstrations,
+)
+from roughdog.learning.hal import (
+    WALK_FOOTSTEPS,
+    advised_course,
+    expert_path,
+    footstep_rows,
+    learn_costs,
+    route_counts,
+)
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.planning.preview import PlannedStep, preview_crossing
 from roughdog.planning.stance import home_offsets_B
@@ -43,15 +54,17 @@ def _kind(v: Any) -> str:
 class TeachSession:
     """One course, one demonstrations file. Thread-safe: the web server calls it per request."""
 
-    def __init__(self, spec: CourseSpec, demos_path: str | Path,
-                 weights: CostWeights = CostWeights()):
+    def __init__(
+        self, spec: CourseSpec, demos_path: str | Path, weights: CostWeights = CostWeights()
+    ):
         self.spec, self.path = spec, Path(demos_path)
         self.course = load_course(spec)
         self.label = spec.label
         if not self.path.parent.is_dir():
             raise RoughdogError(f"-o {self.path}: directory {self.path.parent} does not exist")
-        self.demos = (load_demonstrations(self.path) if self.path.exists()
-                      else Demonstrations()).with_course(self.label, spec)
+        self.demos = (
+            load_demonstrations(self.path) if self.path.exists() else Demonstrations()
+        ).with_course(self.label, spec)
         self.weights = weights
         self.lock = threading.Lock()
         self.message = ""
@@ -59,8 +72,12 @@ class TeachSession:
 
     # ----- planning -----
     def _replan(self) -> None:
-        preview = preview_crossing(self.course, self.weights, config=WALK_FOOTSTEPS,
-                                   features=advised_course(self.spec).features)
+        preview = preview_crossing(
+            self.course,
+            self.weights,
+            config=WALK_FOOTSTEPS,
+            features=advised_course(self.spec).features,
+        )
         self.route, self.steps, self._box_half = preview.route, preview.steps, preview.box_half_m
 
     # ----- what the page draws -----
@@ -69,19 +86,35 @@ class TeachSession:
         mine = [a for a in self.demos.route_advice if a.course == self.label]
         return {
             "course": self.label,
-            "map": {"origin": c.origin.tolist(), "resolution": c.resolution,
-                    "nx": c.nx, "ny": c.ny},
-            "start": c.start[:2].tolist(), "goal": c.goal.tolist(),
+            "map": {
+                "origin": c.origin.tolist(),
+                "resolution": c.resolution,
+                "nx": c.nx,
+                "ny": c.ny,
+            },
+            "start": c.start[:2].tolist(),
+            "goal": c.goal.tolist(),
             "direction": c.direction.tolist(),
             "route": self.route.waypoints_xy.round(4).tolist(),
-            "steps": [{"index": i, "leg": s.leg, "xy": s.target_W[:2].round(4).tolist(),
-                       "box": self._box_corners(s).round(4).tolist()}
-                      for i, s in enumerate(self.steps)],
-            "advice": {"route": len(mine),
-                       "footstep": sum(a.course == self.label for a in self.demos.footstep_advice)},
+            "steps": [
+                {
+                    "index": i,
+                    "leg": s.leg,
+                    "xy": s.target_W[:2].round(4).tolist(),
+                    "box": self._box_corners(s).round(4).tolist(),
+                }
+                for i, s in enumerate(self.steps)
+            ],
+            "advice": {
+                "route": len(mine),
+                "footstep": sum(a.course == self.label for a in self.demos.footstep_advice),
+            },
             "expert_routes": [a.path_xy_m.round(4).tolist() for a in mine],
-            "corrections": [a.foothold_xy_m.round(4).tolist()
-                            for a in self.demos.footstep_advice if a.course == self.label],
+            "corrections": [
+                a.foothold_xy_m.round(4).tolist()
+                for a in self.demos.footstep_advice
+                if a.course == self.label
+            ],
             "message": self.message,
         }
 
@@ -127,8 +160,14 @@ class TeachSession:
             raise RoughdogError(f"no planned footstep {index}")
         xy = self._points_m([foothold_xy], "a foothold")[0]
         s = self.steps[int(index)]
-        advice = FootstepAdvice(self.label, Leg(s.leg), s.stance_W.copy(), s.box_centre_xy.copy(),
-                                float(s.box_yaw_rad), xy)
+        advice = FootstepAdvice(
+            self.label,
+            Leg(s.leg),
+            s.stance_W.copy(),
+            s.box_centre_xy.copy(),
+            float(s.box_yaw_rad),
+            xy,
+        )
         footstep_rows(advice, advised_course(self.spec))  # inside the search box?
         self._keep(self.demos.add(advice))
         return f"footstep advice saved ({Leg(s.leg).name} of step {index})"
@@ -137,7 +176,8 @@ class TeachSession:
         """(N, 2) world points from request data, refused unless finite numbers on the map:
         the demonstrations file must stay valid JSON about this course."""
         if not _is_sequence(value) or not all(
-                _is_sequence(row) and len(row) == 2 and all(map(_is_real, row)) for row in value):
+            _is_sequence(row) and len(row) == 2 and all(map(_is_real, row)) for row in value
+        ):
             raise RoughdogError(f"{what} needs [x, y] pairs of numbers (m), got {_kind(value)}")
         try:
             p = np.array([[float(v) for v in row] for row in value], dtype=float).reshape(-1, 2)
@@ -147,8 +187,9 @@ class TeachSession:
             raise RoughdogError(f"{what} needs finite coordinates")
         if not self.course.contains(p[:, 0], p[:, 1]).all():
             x0, x1, y0, y1 = self.course.extent_m
-            raise RoughdogError(f"{what} leaves the map (x {x0:.3f} to {x1:.3f} m, "
-                                f"y {y0:.3f} to {y1:.3f} m)")
+            raise RoughdogError(
+                f"{what} leaves the map (x {x0:.3f} to {x1:.3f} m, y {y0:.3f} to {y1:.3f} m)"
+            )
         return p
 
     def _keep(self, demos: Demonstrations) -> None:
@@ -161,8 +202,10 @@ class TeachSession:
             raise RoughdogError(f"HAL was not solved (status {result.status})")
         self.weights = result.weights
         self._replan()
-        return (f"retrained on {len(self.demos.footstep_advice)} footstep and "
-                f"{len(self.demos.route_advice)} route advice ({result.rounds} rounds)")
+        return (
+            f"retrained on {len(self.demos.footstep_advice)} footstep and "
+            f"{len(self.demos.route_advice)} route advice ({result.rounds} rounds)"
+        )
 
 
 __all__ = ["TeachSession"]

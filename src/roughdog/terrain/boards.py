@@ -50,8 +50,10 @@ def steps(grid: CourseGrid, height_m: float, rng: np.random.Generator) -> np.nda
     """Staircase of three risers (each about H/3, jittered, summing to H) with 30-36 cm
     treads, longer than the stance so all four feet fit on one; goal platform at H."""
     risers = rng.dirichlet([8.0, 8.0, 8.0]) * height_m
-    x_riser = grid.board_x0_m + rng.uniform(0.1, 0.2) + np.concatenate(
-        [[0.0], np.cumsum(rng.uniform(0.30, 0.36, 2))]
+    x_riser = (
+        grid.board_x0_m
+        + rng.uniform(0.1, 0.2)
+        + np.concatenate([[0.0], np.cumsum(rng.uniform(0.30, 0.36, 2))])
     )
     z = np.zeros(grid.X.shape)
     for x_r, dz in zip(x_riser, risers):

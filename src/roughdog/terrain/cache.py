@@ -3,7 +3,8 @@
 
 from __future__ import annotations
 
-from typing import Callable, Hashable, TypeVar
+from collections.abc import Callable, Hashable
+from typing import TypeVar
 
 from roughdog.terrain.heightmap import HeightMap
 

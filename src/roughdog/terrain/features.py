@@ -26,7 +26,12 @@ from roughdog.terrain.heightmap import HeightMap
 
 WINDOWS_CELLS: tuple[int, ...] = (5, 7, 11, 21)
 _KINDS: tuple[str, ...] = (
-    "std_{w}_m", "slope_x_{w}", "slope_y_{w}", "max_rel_{w}_m", "min_rel_{w}_m")
+    "std_{w}_m",
+    "slope_x_{w}",
+    "slope_y_{w}",
+    "max_rel_{w}_m",
+    "min_rel_{w}_m",
+)
 FEATURE_NAMES: tuple[str, ...] = tuple(k.format(w=w) for w in WINDOWS_CELLS for k in _KINDS)
 N_FEATURES = len(FEATURE_NAMES)
 
@@ -50,8 +55,9 @@ class FeatureMaps:
         """One feature map (ny, nx) by name."""
         return self.data[self.names.index(name)]
 
-    def at(self, x: np.ndarray | float, y: np.ndarray | float, *,
-           bilinear: bool = False) -> np.ndarray:
+    def at(
+        self, x: np.ndarray | float, y: np.ndarray | float, *, bilinear: bool = False
+    ) -> np.ndarray:
         """Features at world points (x, y), shape (..., 20): nearest cell, or bilinear between
         cell centres; clamped to the map outside it."""
         ny, nx = self.data.shape[1:]
@@ -67,12 +73,14 @@ class FeatureMaps:
         i0 = np.clip(np.floor(u).astype(np.intp), 0, nx - 2)
         j0 = np.clip(np.floor(v).astype(np.intp), 0, ny - 2)
         fx, fy = (u - i0)[..., None], (v - j0)[..., None]
-        return ((1 - fy) * ((1 - fx) * f[j0, i0] + fx * f[j0, i0 + 1])
-                + fy * ((1 - fx) * f[j0 + 1, i0] + fx * f[j0 + 1, i0 + 1]))
+        return (1 - fy) * ((1 - fx) * f[j0, i0] + fx * f[j0, i0 + 1]) + fy * (
+            (1 - fx) * f[j0 + 1, i0] + fx * f[j0 + 1, i0 + 1]
+        )
 
 
-def compute_feature_maps(heights: np.ndarray, resolution: float,
-                         origin: np.ndarray = np.zeros(2)) -> FeatureMaps:
+def compute_feature_maps(
+    heights: np.ndarray, resolution: float, origin: np.ndarray = np.zeros(2)
+) -> FeatureMaps:
     """All 20 feature maps of a height grid (ny, nx), row j = y, column i = x (uncached)."""
     h = np.asarray(heights, dtype=float)
     h = h - h.mean()  # conditioning for the E[h^2] - E[h]^2 variance
@@ -86,10 +94,18 @@ def compute_feature_maps(heights: np.ndarray, resolution: float,
         mean_sq = ndimage.uniform_filter(h * h, size=w, mode="nearest")
         # Least-squares plane over the square: the x and y ramps are orthogonal to each other
         # and to the constant, so each slope is a separable correlation.
-        sum_ux = ndimage.uniform_filter1d(ndimage.correlate1d(h, ramp, axis=1, mode="nearest"),
-                                          w, axis=0, mode="nearest") * w
-        sum_uy = ndimage.uniform_filter1d(ndimage.correlate1d(h, ramp, axis=0, mode="nearest"),
-                                          w, axis=1, mode="nearest") * w
+        sum_ux = (
+            ndimage.uniform_filter1d(
+                ndimage.correlate1d(h, ramp, axis=1, mode="nearest"), w, axis=0, mode="nearest"
+            )
+            * w
+        )
+        sum_uy = (
+            ndimage.uniform_filter1d(
+                ndimage.correlate1d(h, ramp, axis=0, mode="nearest"), w, axis=1, mode="nearest"
+            )
+            * w
+        )
         bx, by = sum_ux / (w * s_uu), sum_uy / (w * s_uu)  # height per cell
         out[k] = np.sqrt(np.maximum(mean_sq - mean * mean, 0.0))
         out[k + 1] = bx / resolution
@@ -133,8 +149,9 @@ class SphereRest(NamedTuple):
     # rests on a grid node off the centre (a rock's edge), else 0
 
 
-def sphere_rest(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
-                radius_m: float) -> SphereRest:
+def sphere_rest(
+    hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float, radius_m: float
+) -> SphereRest:
     """Where a sphere of `radius_m` rests on the terrain over (x, y): its centre is at the
     highest of h + sqrt(r^2 - d^2) over the grid nodes within r and of the surface below the
     centre + r. Beside a rock the sphere rests on its edge, not at the ground's height there
@@ -146,19 +163,20 @@ def sphere_rest(hm: HeightMap, x: np.ndarray | float, y: np.ndarray | float,
     u = np.arange(-k, k + 1)
     i = np.rint((x - hm.origin[0]) / res).astype(int)[..., None, None] + u[None, :]
     j = np.rint((y - hm.origin[1]) / res).astype(int)[..., None, None] + u[:, None]
-    d2 = ((hm.origin[0] + res * i - x[..., None, None]) ** 2
-          + (hm.origin[1] + res * j - y[..., None, None]) ** 2)
+    d2 = (hm.origin[0] + res * i - x[..., None, None]) ** 2 + (
+        hm.origin[1] + res * j - y[..., None, None]
+    ) ** 2
     h = H[np.clip(j, 0, H.shape[0] - 1), np.clip(i, 0, H.shape[1] - 1)]
-    z = np.where(d2 <= radius_m * radius_m,
-                 h + np.sqrt(np.maximum(radius_m * radius_m - d2, 0.0)), -np.inf)
+    z = np.where(
+        d2 <= radius_m * radius_m, h + np.sqrt(np.maximum(radius_m * radius_m - d2, 0.0)), -np.inf
+    )
     flat = z.reshape(*z.shape[:-2], -1)
     best = flat.argmax(axis=-1)
     z_node = np.take_along_axis(flat, best[..., None], axis=-1)[..., 0]
     d_node = np.sqrt(np.take_along_axis(d2.reshape(flat.shape), best[..., None], axis=-1)[..., 0])
     z_below = hm.height(x, y) + radius_m
     on_edge = z_node > z_below
-    return SphereRest(np.where(on_edge, z_node, z_below),
-                      np.where(on_edge, d_node / radius_m, 0.0))
+    return SphereRest(np.where(on_edge, z_node, z_below), np.where(on_edge, d_node / radius_m, 0.0))
 
 
 _SLOPES: dict = {}
@@ -167,19 +185,32 @@ _FEATURES: dict = {}
 
 def foothold_slope(hm: HeightMap, radius_m: float) -> np.ndarray:
     """The cached `compute_foothold_slope` of a (frozen) height map (read-only)."""
+
     def compute() -> np.ndarray:
         out = compute_foothold_slope(hm.heights, hm.resolution, radius_m)
         out.setflags(write=False)
         return out
+
     return per_map(_SLOPES, hm, float(radius_m), compute)
 
 
 def feature_maps(hm: HeightMap) -> FeatureMaps:
     """The cached `FeatureMaps` of a (frozen) height map, computed on first use."""
-    return per_map(_FEATURES, hm, None,
-                   lambda: compute_feature_maps(hm.heights, hm.resolution, hm.origin))
+    return per_map(
+        _FEATURES, hm, None, lambda: compute_feature_maps(hm.heights, hm.resolution, hm.origin)
+    )
 
 
-__all__ = ["FEATURE_NAMES", "N_FEATURES", "WINDOWS_CELLS", "FeatureMaps", "compute_feature_maps",
-           "compute_foothold_slope", "disc_footprint", "feature_maps", "foothold_slope",
-           "SphereRest", "sphere_rest"]
+__all__ = [
+    "FEATURE_NAMES",
+    "N_FEATURES",
+    "WINDOWS_CELLS",
+    "FeatureMaps",
+    "compute_feature_maps",
+    "compute_foothold_slope",
+    "disc_footprint",
+    "feature_maps",
+    "foothold_slope",
+    "SphereRest",
+    "sphere_rest",
+]

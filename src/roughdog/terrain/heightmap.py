@@ -74,13 +74,17 @@ class HeightMap:
                 f"got shape {heights.shape}"
             )
         if heights.size > MAX_CELLS:
-            raise RoughdogError(f"heights: {heights.shape[0]} x {heights.shape[1]} cells, at most "
-                                f"{MAX_CELLS} in all")
+            raise RoughdogError(
+                f"heights: {heights.shape[0]} x {heights.shape[1]} cells, at most "
+                f"{MAX_CELLS} in all"
+            )
         if not np.all(np.isfinite(heights)):
             raise RoughdogError("heights: contains NaN or infinite values")
         if np.abs(heights).max() > MAX_ABS_HEIGHT_M:
-            raise RoughdogError(f"heights: {np.abs(heights).max():.4g} m from zero, at most "
-                                f"{MAX_ABS_HEIGHT_M:g} (heights are in metres)")
+            raise RoughdogError(
+                f"heights: {np.abs(heights).max():.4g} m from zero, at most "
+                f"{MAX_ABS_HEIGHT_M:g} (heights are in metres)"
+            )
         res = _float_array(self.resolution, "resolution")
         if res.size != 1:
             raise RoughdogError(f"resolution: expected a scalar, got shape {res.shape}")
@@ -150,13 +154,16 @@ class HeightMap:
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         return (x >= x_min) & (x <= x_max) & (y >= y_min) & (y <= y_max)
 
-    def nearest_cell(self, x: np.ndarray | float,
-                     y: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+    def nearest_cell(
+        self, x: np.ndarray | float, y: np.ndarray | float
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(row j, column i) of the cell centre nearest each (x, y), clamped to the grid."""
         u = (np.asarray(x, dtype=float) - self.origin[0]) / self.resolution
         v = (np.asarray(y, dtype=float) - self.origin[1]) / self.resolution
-        return (np.clip(np.rint(v).astype(np.intp), 0, self.ny - 1),
-                np.clip(np.rint(u).astype(np.intp), 0, self.nx - 1))
+        return (
+            np.clip(np.rint(v).astype(np.intp), 0, self.ny - 1),
+            np.clip(np.rint(u).astype(np.intp), 0, self.nx - 1),
+        )
 
     # Surface queries.
     def _cell(self, x: np.ndarray | float, y: np.ndarray | float):
@@ -237,9 +244,7 @@ class HeightMap:
         ny2, nx2 = -(-self.ny // f), -(-self.nx // f)
         if ny2 < 2 or nx2 < 2:
             raise RoughdogError(f"factor: {f} leaves fewer than 2 cells along an axis")
-        padded = np.pad(
-            self.heights, ((0, ny2 * f - self.ny), (0, nx2 * f - self.nx)), mode="edge"
-        )
+        padded = np.pad(self.heights, ((0, ny2 * f - self.ny), (0, nx2 * f - self.nx)), mode="edge")
         coarse = padded.reshape(ny2, f, nx2, f).mean(axis=(1, 3))
         return dataclasses.replace(
             self,

@@ -23,8 +23,18 @@ from roughdog.terrain.heightmap import MAX_CELLS, HeightMap
 REQUIRED_KEYS = ("heights", "resolution", "origin", "start", "goal")
 # What a damaged or hostile archive raises from zipfile, zlib and numpy's header parser
 # (an unsupported compression or zip version, an encrypted member, a garbled header).
-_UNREADABLE = (ValueError, OSError, EOFError, KeyError, zipfile.BadZipFile, zlib.error,
-               NotImplementedError, RuntimeError, SyntaxError, tokenize.TokenError)
+_UNREADABLE = (
+    ValueError,
+    OSError,
+    EOFError,
+    KeyError,
+    zipfile.BadZipFile,
+    zlib.error,
+    NotImplementedError,
+    RuntimeError,
+    SyntaxError,
+    tokenize.TokenError,
+)
 OPTIONAL_KEYS = ("terrain_id", "name")
 
 
@@ -94,8 +104,11 @@ def _declared_size(archive: np.lib.npyio.NpzFile, key: str) -> int:
     try:
         with archive.zip.open(f"{key}.npy") as f:
             version = np.lib.format.read_magic(f)
-            read = (np.lib.format.read_array_header_1_0 if version == (1, 0)
-                    else np.lib.format.read_array_header_2_0)
+            read = (
+                np.lib.format.read_array_header_1_0
+                if version == (1, 0)
+                else np.lib.format.read_array_header_2_0
+            )
             shape, _, dtype = read(f)
     except _UNREADABLE as exc:
         raise RoughdogError(f"{key}: unreadable ({exc})") from None

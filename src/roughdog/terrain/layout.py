@@ -112,7 +112,8 @@ def rock_mosaic(
     fist-sized rocks of the LittleDog boards); each cell of the grid belongs to the nearest
     centre (Voronoi). Each rock's peak lies in [rock_lo, rock_hi], alike among neighbours
     (a smooth random field over ~18 cm patches plus scatter), and the rock is a
-    rounded boulder: a flat-topped dome that falls to `rim_fraction` of its peak at the nominal rim, so
+    rounded boulder: a flat-topped dome that falls to `rim_fraction` of its peak at the
+    nominal rim, so
     neighbouring rocks meet in a step of a few centimetres between sloped sides (real rocks
     set in a board) rather than in cliffs as tall as the rocks themselves.
     """
@@ -126,6 +127,7 @@ def rock_mosaic(
     pj = (centres[:, 1] - ys[0]) / (3 * spacing_m)
     pi = (centres[:, 0] - xs[0]) / (3 * spacing_m)
     from scipy.ndimage import map_coordinates
+
     smooth = map_coordinates(patch, [pj + 1, pi + 1], order=1, mode="nearest")
     mix = np.clip(0.65 * smooth + 0.35 * rng.uniform(0.0, 1.0, len(centres)), 0.0, 1.0)
     peaks = rock_lo_m + (rock_hi_m - rock_lo_m) * mix

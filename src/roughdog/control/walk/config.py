@@ -85,46 +85,68 @@ class WalkConfig:
 
     # Each number's allowed range (inclusive), checked wherever a config is made from options.
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
-        "alpha": (0.0, 1.0), "pose_filter_s": (0.0, 1.0), "route_replan_m": (0.001, 1.0),
-        "horizon": (1, 6), "branching": (1, 10), "d_body_m": (0.01, 0.2),
-        "cog_margin_m": (0.0, 0.05), "max_foothold_slope_deg": (1.0, 90.0),
-        "foothold_slope_radius_m": (0.001, 0.05), "body_height_m": (0.05, 0.3),
-        "tilt_gain": (0.0, 1.0), "trunk_clearance_radius_m": (0.0, 0.1),
-        "shift_s": (0.01, 5.0), "shift_speed_m_s": (0.0, 1.0), "swing_lead_s": (0.0, 0.5),
-        "swing_ramp_cone_m": (0.001, 0.1), "swing_speed_m_s": (0.01, 5.0),
-        "touchdown_force_n": (0.0, 50.0), "early_touchdown_after": (0.0, 1.0),
-        "late_touchdown_speed_m_s": (0.0, 1.0), "late_touchdown_depth_m": (0.0, 0.1),
-        "settle_s": (0.0, 5.0), "unload_s": (0.0, 2.0), "load_gain_m_s_per_n": (0.0, 0.1),
-        "load_level_max_m": (0.0, 0.05), "preload_m": (0.0, 0.02), "liftoff_max_n": (0.0, 50.0),
-        "max_wait_s": (0.0, 10.0), "recovery_margin_m": (0.0, 0.1),
-        "recovery_lower_s": (0.01, 5.0), "replan_tolerance_m": (0.0, 0.1),
+        "alpha": (0.0, 1.0),
+        "pose_filter_s": (0.0, 1.0),
+        "route_replan_m": (0.001, 1.0),
+        "horizon": (1, 6),
+        "branching": (1, 10),
+        "d_body_m": (0.01, 0.2),
+        "cog_margin_m": (0.0, 0.05),
+        "max_foothold_slope_deg": (1.0, 90.0),
+        "foothold_slope_radius_m": (0.001, 0.05),
+        "body_height_m": (0.05, 0.3),
+        "tilt_gain": (0.0, 1.0),
+        "trunk_clearance_radius_m": (0.0, 0.1),
+        "shift_s": (0.01, 5.0),
+        "shift_speed_m_s": (0.0, 1.0),
+        "swing_lead_s": (0.0, 0.5),
+        "swing_ramp_cone_m": (0.001, 0.1),
+        "swing_speed_m_s": (0.01, 5.0),
+        "touchdown_force_n": (0.0, 50.0),
+        "early_touchdown_after": (0.0, 1.0),
+        "late_touchdown_speed_m_s": (0.0, 1.0),
+        "late_touchdown_depth_m": (0.0, 0.1),
+        "settle_s": (0.0, 5.0),
+        "unload_s": (0.0, 2.0),
+        "load_gain_m_s_per_n": (0.0, 0.1),
+        "load_level_max_m": (0.0, 0.05),
+        "preload_m": (0.0, 0.02),
+        "liftoff_max_n": (0.0, 50.0),
+        "max_wait_s": (0.0, 10.0),
+        "recovery_margin_m": (0.0, 0.1),
+        "recovery_lower_s": (0.01, 5.0),
+        "replan_tolerance_m": (0.0, 0.1),
     }
 
     def effective(self) -> WalkConfig:
         """The settings the controller runs: `load_handover = False` zeroes its three."""
         if self.load_handover:
             return self
-        return dataclasses.replace(self, unload_s=0.0, load_gain_m_s_per_n=0.0,
-                                   liftoff_max_n=0.0)
+        return dataclasses.replace(self, unload_s=0.0, load_gain_m_s_per_n=0.0, liftoff_max_n=0.0)
 
     def footstep_config(self) -> FootstepConfig:
         """The footstep planner's configuration for this walk: what the walk plans, and so
         what a preview of it (the teaching page, the Table 6 figure) and HAL must use."""
         stance = StanceConfig(body_height_m=self.body_height_m, tilt_gain=self.tilt_gain)
-        return dataclasses.replace(FootstepConfig(), d_body_m=self.d_body_m,
-                                   horizon=self.horizon, branching=self.branching,
-                                   max_slope_deg=self.max_foothold_slope_deg,
-                                   slope_radius_m=self.foothold_slope_radius_m,
-                                   stance=stance,
-                                   collision=CollisionSpec(
-                                       body_radius_m=self.trunk_clearance_radius_m))
+        return dataclasses.replace(
+            FootstepConfig(),
+            d_body_m=self.d_body_m,
+            horizon=self.horizon,
+            branching=self.branching,
+            max_slope_deg=self.max_foothold_slope_deg,
+            slope_radius_m=self.foothold_slope_radius_m,
+            stance=stance,
+            collision=CollisionSpec(body_radius_m=self.trunk_clearance_radius_m),
+        )
 
     def validate(self) -> None:
         from roughdog import RoughdogError
 
         if self.motion_planner not in MOTION_PLANNERS:
-            raise RoughdogError(f"motion_planner {self.motion_planner!r} unknown; "
-                                f"known: {', '.join(MOTION_PLANNERS)}")
+            raise RoughdogError(
+                f"motion_planner {self.motion_planner!r} unknown; "
+                f"known: {', '.join(MOTION_PLANNERS)}"
+            )
         if self.route not in ROUTES:
             raise RoughdogError(f"route {self.route!r} unknown; known: {', '.join(ROUTES)}")
         if not 0.0 <= self.alpha <= 1.0:
@@ -132,8 +154,9 @@ class WalkConfig:
         if self.horizon < 1 or self.branching < 1:
             raise RoughdogError("horizon and branching must be at least 1")
         if not 0.0 < self.max_foothold_slope_deg <= 90.0:
-            raise RoughdogError(f"max_foothold_slope_deg must be in (0, 90], "
-                                f"got {self.max_foothold_slope_deg}")
+            raise RoughdogError(
+                f"max_foothold_slope_deg must be in (0, 90], got {self.max_foothold_slope_deg}"
+            )
         for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
             if not getattr(self, name) > 0.0:
                 raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
@@ -142,5 +165,6 @@ class WalkConfig:
 
             load_weights(self.costs)  # refused now, not in the first trial
         if self.trunk_clearance_radius_m < 0.0:
-            raise RoughdogError(f"trunk_clearance_radius_m must be at least 0, "
-                                f"got {self.trunk_clearance_radius_m}")
+            raise RoughdogError(
+                f"trunk_clearance_radius_m must be at least 0, got {self.trunk_clearance_radius_m}"
+            )

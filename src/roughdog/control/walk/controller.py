@@ -33,13 +33,20 @@ from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
 from roughdog.terrain import HeightMap
 
-
 # Where a walk's time goes (`WalkController.time_s`): the plan clock running through a COG
 # shift, a swing, a recovery, a repair step or a hold; or standing still while a foot whose
 # swing is over is lowered to the ground, or while a support foot is not down, or while the
 # foot about to lift still carries load.
-PHASES = ("shift", "swing", "recovery", "repair", "hold", "late touchdown",
-          "waiting for support", "waiting for unload")
+PHASES = (
+    "shift",
+    "swing",
+    "recovery",
+    "repair",
+    "hold",
+    "late touchdown",
+    "waiting for support",
+    "waiting for unload",
+)
 
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 
@@ -47,8 +54,14 @@ _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one fr
 class WalkController:
     """Static walk over a known height map, two steps per plan (back leg, then front leg)."""
 
-    def __init__(self, config: WalkConfig, course: HeightMap, *,
-                 params: LittleDogParams = LITTLEDOG, planner: WalkPlanner | None = None):
+    def __init__(
+        self,
+        config: WalkConfig,
+        course: HeightMap,
+        *,
+        params: LittleDogParams = LITTLEDOG,
+        planner: WalkPlanner | None = None,
+    ):
         config.validate()
         self.config = config.effective()
         self.course = course
@@ -99,11 +112,19 @@ class WalkController:
         b = WALK_CYCLE[(self._cycle_index + 1) % 4]
         return (int(a), int(b)) if not Leg(a).is_front else (int(a),)
 
-    def _new_plan(self, estimate: StateEstimate, p_WB: np.ndarray, R_WB: np.ndarray,
-                  v_xy: np.ndarray, *, horizon: int | None) -> StepPlan:
+    def _new_plan(
+        self,
+        estimate: StateEstimate,
+        p_WB: np.ndarray,
+        R_WB: np.ndarray,
+        v_xy: np.ndarray,
+        *,
+        horizon: int | None,
+    ) -> StepPlan:
         legs = self._next_legs()
-        plan = self.planner.plan(self.stance_W, legs, p_WB=p_WB, R_WB=R_WB, v_body_xy=v_xy,
-                                 q=estimate.q, horizon=horizon)
+        plan = self.planner.plan(
+            self.stance_W, legs, p_WB=p_WB, R_WB=R_WB, v_body_xy=v_xy, q=estimate.q, horizon=horizon
+        )
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0
@@ -162,7 +183,9 @@ class WalkController:
         stance_cmd_W = self.stance_W - np.outer(self._press_m + self._level_m, [0.0, 0.0, 1.0])
         feet_B = inverse_transform_points(p_des, R_des, stance_cmd_W)
         if cfg.stabilization:
-            moved = inverse_transform_points(p_des, R_des, transform_points(est.p_WB, est.R_WB, feet_B))
+            moved = inverse_transform_points(
+                p_des, R_des, transform_points(est.p_WB, est.R_WB, feet_B)
+            )
             feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
 
         # A foot that has just come down bears little weight yet: handed at once to the
@@ -188,8 +211,14 @@ class WalkController:
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
         if cfg.feedforward:
-            tau_ff = gravity_torques(q, R_des, transform_points(p_des, R_des, feet_B), load_w,
-                                     p_des + R_des @ cog_B(q, self.params), self.params)
+            tau_ff = gravity_torques(
+                q,
+                R_des,
+                transform_points(p_des, R_des, feet_B),
+                load_w,
+                p_des + R_des @ cog_B(q, self.params),
+                self.params,
+            )
         self._q_prev = q
         self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
 
@@ -211,16 +240,21 @@ class WalkController:
         if start.any():  # the first cycle on the ground: roll on from here
             self._roll_p0[start] = self.stance_W[start]
             self._roll_R0[start] = R_W_lower[start]
-            self._roll_n[start] = self.course.normal(self.stance_W[start, 0],
-                                                     self.stance_W[start, 1])
+            self._roll_n[start] = self.course.normal(
+                self.stance_W[start, 0], self.stance_W[start, 1]
+            )
             self._roll_on |= start
         if rolling.any():
             M = R_W_lower[rolling] @ self._roll_R0[rolling].transpose(0, 2, 1)
             dphi = log_so3_batch(M)
             n = self._roll_n[rolling]
-            r_x_n = np.column_stack([dphi[:, 1] * n[:, 2] - dphi[:, 2] * n[:, 1],
-                                     dphi[:, 2] * n[:, 0] - dphi[:, 0] * n[:, 2],
-                                     dphi[:, 0] * n[:, 1] - dphi[:, 1] * n[:, 0]])
+            r_x_n = np.column_stack(
+                [
+                    dphi[:, 1] * n[:, 2] - dphi[:, 2] * n[:, 1],
+                    dphi[:, 2] * n[:, 0] - dphi[:, 0] * n[:, 2],
+                    dphi[:, 0] * n[:, 1] - dphi[:, 1] * n[:, 0],
+                ]
+            )
             self.stance_W[rolling] = self._roll_p0[rolling] + self.params.foot_radius_m * r_x_n
 
     def _restart_rolling(self, leg: int | slice) -> None:
@@ -242,8 +276,14 @@ class WalkController:
                     break  # only the next swing's foot
         return np.clip(w, 0.05, 1.0) * stance
 
-    def _balance_loads(self, est: StateEstimate, plan: StepPlan, stance: np.ndarray,
-                       load_w: np.ndarray, cog_prev_B: np.ndarray) -> None:
+    def _balance_loads(
+        self,
+        est: StateEstimate,
+        plan: StepPlan,
+        stance: np.ndarray,
+        load_w: np.ndarray,
+        cog_prev_B: np.ndarray,
+    ) -> None:
         """On four feet, twist the stance (one diagonal pair down, the other up) until the
         feet carry their planned shares of the weight. Statics fix every other part of
         the load distribution; this one is set by millimetres of height-map and servo
@@ -258,8 +298,11 @@ class WalkController:
         weight = self.params.total_mass_kg * GRAVITY_M_S2
         share = vertical_force_shares(self.stance_W[:, :2], load_w, cog_xy, weight)
         twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
-        self._level_m = np.clip(self._level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S
-                                * twist * _TWIST, -cfg.load_level_max_m, cfg.load_level_max_m)
+        self._level_m = np.clip(
+            self._level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S * twist * _TWIST,
+            -cfg.load_level_max_m,
+            cfg.load_level_max_m,
+        )
 
     def _press_unloaded_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
         """A stance foot that lost the ground is pressed down until it finds it again."""
@@ -271,8 +314,10 @@ class WalkController:
                     self._restart_rolling(leg)
                     self._press_m[leg] = 0.0
             else:
-                self._press_m[leg] = min(self._press_m[leg] + cfg.late_touchdown_speed_m_s
-                                         * CONTROL_DT_S, cfg.late_touchdown_depth_m)
+                self._press_m[leg] = min(
+                    self._press_m[leg] + cfg.late_touchdown_speed_m_s * CONTROL_DT_S,
+                    cfg.late_touchdown_depth_m,
+                )
 
     def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
         """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
@@ -297,8 +342,9 @@ class WalkController:
             return False
         return float(est.f_W_feet[lifting, 2]) > self.config.liftoff_max_n
 
-    def _advance(self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float,
-                 moving: int | None) -> str:
+    def _advance(
+        self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float, moving: int | None
+    ) -> str:
         """Touchdowns, then the plan clock moves on or stands still; the phase (`PHASES`)
         this control cycle was spent in."""
         cfg = self.config
@@ -367,9 +413,17 @@ class WalkController:
         self._wait_s = 0.0
         self._press_m[leg] = 0.0
         p_WB, R_WB = self.plan.body_pose(self.t_plan)
-        plan = self.planner.plan(self.stance_W, (leg,), p_WB=p_WB, R_WB=R_WB,
-                                 v_body_xy=np.zeros(2), q=est.q, horizon=1, fresh=True,
-                                 in_place=True)
+        plan = self.planner.plan(
+            self.stance_W,
+            (leg,),
+            p_WB=p_WB,
+            R_WB=R_WB,
+            v_body_xy=np.zeros(2),
+            q=est.q,
+            horizon=1,
+            fresh=True,
+            in_place=True,
+        )
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0
@@ -400,8 +454,9 @@ class WalkController:
         spot[2] -= self.config.preload_m
         lower = self.planner.put_down(p_now, spot, self.config.recovery_lower_s)
         _, R_planned = plan.body_pose(self.t_plan)
-        self.plan = self.planner.recovery(self.stance_W, moving, lower, est.p_WB, est.R_WB,
-                                          est.q, R_planned)
+        self.plan = self.planner.recovery(
+            self.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned
+        )
         self._touched = set()
         self._late_drop_m = 0.0
         self.t_plan = 0.0

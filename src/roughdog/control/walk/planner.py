@@ -13,14 +13,20 @@ import dataclasses
 
 import numpy as np
 
+from roughdog.control.support import project_into_polygon
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPlan, Trajectory
-from roughdog.control.support import project_into_polygon
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepPlanner
-from roughdog.planning.motion import (BoxConfig, CogConfig, CogProblem, SwingConfig,
-                                      motion_planner, plan_swing)
+from roughdog.planning.motion import (
+    BoxConfig,
+    CogConfig,
+    CogProblem,
+    SwingConfig,
+    motion_planner,
+    plan_swing,
+)
 from roughdog.planning.motion.qp import reset_warm_starts
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
@@ -34,8 +40,15 @@ BOX_SHIFT_S = 0.8  # the older method moves the COG in a straight line, stopping
 
 
 class WalkPlanner:
-    def __init__(self, course: HeightMap, config: WalkConfig, *, route: Route | None = None,
-                 weights: CostWeights | None = None, params: LittleDogParams = LITTLEDOG):
+    def __init__(
+        self,
+        course: HeightMap,
+        config: WalkConfig,
+        *,
+        route: Route | None = None,
+        weights: CostWeights | None = None,
+        params: LittleDogParams = LITTLEDOG,
+    ):
         self.course = course
         self.config = config
         self.params = params
@@ -44,12 +57,14 @@ class WalkPlanner:
         self.route_planner: RoutePlanner | None = None
         if route is None and config.route == "value":
             self.route_planner = RoutePlanner(
-                course, weights, config=RouteConfig(replan_drift_m=config.route_replan_m))
+                course, weights, config=RouteConfig(replan_drift_m=config.route_replan_m)
+            )
             route = self.route_planner.route_from(course.start[:2])
         self.route = route or Route.straight(course)
         self.route_replans = 0
-        self.footsteps = FootstepPlanner(course, self.route, config=config.footstep_config(),
-                                         weights=weights, params=params)
+        self.footsteps = FootstepPlanner(
+            course, self.route, config=config.footstep_config(), weights=weights, params=params
+        )
         self.motion = motion_planner(config.motion_planner)
         if config.motion_planner == "box":
             box = BoxConfig()
@@ -57,12 +72,17 @@ class WalkPlanner:
             self.margin_m = box.cog.margin_m
             self.shift_s = max(config.shift_s, BOX_SHIFT_S)
         else:
-            self.swing_config = dataclasses.replace(SwingConfig(),
-                                                    speed_m_s=config.swing_speed_m_s,
-                                                    ramp_cone_m=config.swing_ramp_cone_m)
-            self.cog_config = dataclasses.replace(CogConfig(), margin_m=config.cog_margin_m,
-                                                  stance=self.footsteps.config.stance,
-                                                  shift_speed_m_s=config.shift_speed_m_s)
+            self.swing_config = dataclasses.replace(
+                SwingConfig(),
+                speed_m_s=config.swing_speed_m_s,
+                ramp_cone_m=config.swing_ramp_cone_m,
+            )
+            self.cog_config = dataclasses.replace(
+                CogConfig(),
+                margin_m=config.cog_margin_m,
+                stance=self.footsteps.config.stance,
+                shift_speed_m_s=config.shift_speed_m_s,
+            )
             self.margin_m = config.cog_margin_m
             self.shift_s = config.shift_s
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
@@ -87,8 +107,9 @@ class WalkPlanner:
             self._pending[2].result()  # a finished search keeps its result for `_footholds`
 
     # ----- footsteps -----
-    def _search(self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None,
-                in_place: bool = False) -> list:
+    def _search(
+        self, feet: np.ndarray, legs: tuple[int, ...], horizon: int | None, in_place: bool = False
+    ) -> list:
         """Footholds for `legs` in turn, each falling back on shorter steps if need be;
         `in_place`: a step under the feet's present centre first."""
         feet = feet.copy()
@@ -114,8 +135,14 @@ class WalkPlanner:
         feet = plan.feet_end_W
         self._pending = (feet, legs, self._pool.submit(self._search, feet, legs, None))
 
-    def _footholds(self, stance_W: np.ndarray, legs: tuple[int, ...],
-                   horizon: int | None, fresh: bool = False, in_place: bool = False) -> list:
+    def _footholds(
+        self,
+        stance_W: np.ndarray,
+        legs: tuple[int, ...],
+        horizon: int | None,
+        fresh: bool = False,
+        in_place: bool = False,
+    ) -> list:
         pending, self._pending = self._pending, None
         if fresh and pending is not None:  # an out-of-turn step: keep the pending search
             self._pending = pending
@@ -128,10 +155,19 @@ class WalkPlanner:
         return self._search(stance_W, legs, horizon, in_place)
 
     # ----- a plan -----
-    def plan(self, stance_W: np.ndarray, legs: tuple[int, ...], *, p_WB: np.ndarray,
-             R_WB: np.ndarray, v_body_xy: np.ndarray, q: np.ndarray,
-             horizon: int | None, fresh: bool = False,
-             in_place: bool = False) -> StepPlan | None:
+    def plan(
+        self,
+        stance_W: np.ndarray,
+        legs: tuple[int, ...],
+        *,
+        p_WB: np.ndarray,
+        R_WB: np.ndarray,
+        v_body_xy: np.ndarray,
+        q: np.ndarray,
+        horizon: int | None,
+        fresh: bool = False,
+        in_place: bool = False,
+    ) -> StepPlan | None:
         """Footholds, swings and the body trajectory for `legs`; None if nothing is feasible.
         `fresh`: an out-of-turn step, searched now, leaving any background search alone;
         `in_place`: a step to the leg's spot under the feet's present centre if one is
@@ -139,28 +175,36 @@ class WalkPlanner:
         self._settle()
         self._follow_route(stance_W)
         targets = self._footholds(stance_W, legs, horizon, fresh, in_place)
-        legs = legs[:len(targets)]
+        legs = legs[: len(targets)]
         if not legs:
             return None
         swings: list[Trajectory] = []
         for leg, target in zip(legs, targets):
-            sw = self.motion.plan_swing(stance_W[leg], target, self.course,
-                                        config=self.swing_config)
+            sw = self.motion.plan_swing(
+                stance_W[leg], target, self.course, config=self.swing_config
+            )
             if not sw.status.usable:
                 break
             swings.append(sw.spline)
-        legs, targets = legs[:len(swings)], np.array(targets[:len(swings)])
+        legs, targets = legs[: len(swings)], np.array(targets[: len(swings)])
         if not legs:
             return None
         cog_xy = (p_WB + R_WB @ cog_B(q, self.params))[:2]
         s0, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
         yaw = self.route.heading_at(s0)
         problem = CogProblem(
-            p_W_feet=stance_W.copy(), legs=tuple(Leg(g) for g in legs), p_W_targets=targets,
-            p_W_cog_xy=cog_xy, v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
-            yaw_rad=yaw, shift_s=self.shift_s,
-            swing_s=tuple(sw.duration for sw in swings), swings=tuple(swings),
-            R_W_body0=np.asarray(R_WB, dtype=float), z_body0_m=float(p_WB[2]))
+            p_W_feet=stance_W.copy(),
+            legs=tuple(Leg(g) for g in legs),
+            p_W_targets=targets,
+            p_W_cog_xy=cog_xy,
+            v_W_cog_xy=np.asarray(v_body_xy, dtype=float)[:2],
+            yaw_rad=yaw,
+            shift_s=self.shift_s,
+            swing_s=tuple(sw.duration for sw in swings),
+            swings=tuple(swings),
+            R_W_body0=np.asarray(R_WB, dtype=float),
+            z_body0_m=float(p_WB[2]),
+        )
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
             problem = problem.single_step()
@@ -170,9 +214,15 @@ class WalkPlanner:
         n = cog.n_moves
         shift_s = float(cog.knots[2])  # the COG planner may lengthen a long shift
         starts = tuple(shift_s + sum(sw.duration for sw in swings[:k]) for k in range(n))
-        return StepPlan(legs=tuple(legs[:n]), feet_start_W=stance_W.copy(),
-                        targets_W=targets[:n], swing_start_s=starts, swings=tuple(swings[:n]),
-                        body=CogBody(cog), duration_s=float(cog.knots[-1]))
+        return StepPlan(
+            legs=tuple(legs[:n]),
+            feet_start_W=stance_W.copy(),
+            targets_W=targets[:n],
+            swing_start_s=starts,
+            swings=tuple(swings[:n]),
+            body=CogBody(cog),
+            duration_s=float(cog.knots[-1]),
+        )
 
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""
@@ -187,8 +237,16 @@ class WalkPlanner:
 
     def hold(self, stance_W: np.ndarray, p_WB: np.ndarray, R_WB: np.ndarray) -> StepPlan:
         """Stand where the body is for a moment (no feasible step right now)."""
-        return StepPlan((), stance_W.copy(), np.zeros((0, 3)), (), (),
-                        ShiftedBody(p_WB, p_WB, R_WB, HOLD_S), HOLD_S, kind="hold")
+        return StepPlan(
+            (),
+            stance_W.copy(),
+            np.zeros((0, 3)),
+            (),
+            (),
+            ShiftedBody(p_WB, p_WB, R_WB, HOLD_S),
+            HOLD_S,
+            kind="hold",
+        )
 
     def put_down(self, p_from_W: np.ndarray, p_to_W: np.ndarray, duration_s: float) -> Trajectory:
         """A quick swing onto a foothold, clearing the terrain; a straight line if the swing
@@ -196,21 +254,36 @@ class WalkPlanner:
         sw = plan_swing(p_from_W, p_to_W, self.course, duration_s=duration_s)
         if sw.status.usable:
             return sw.spline
-        return MinJerkLine(np.asarray(p_from_W, dtype=float), np.asarray(p_to_W, dtype=float),
-                           duration_s)
+        return MinJerkLine(
+            np.asarray(p_from_W, dtype=float), np.asarray(p_to_W, dtype=float), duration_s
+        )
 
-    def recovery(self, stance_W: np.ndarray, leg: int, lower: Trajectory, p_WB: np.ndarray,
-                 R_WB: np.ndarray, q: np.ndarray, R_to_WB: np.ndarray | None = None) -> StepPlan:
+    def recovery(
+        self,
+        stance_W: np.ndarray,
+        leg: int,
+        lower: Trajectory,
+        p_WB: np.ndarray,
+        R_WB: np.ndarray,
+        q: np.ndarray,
+        R_to_WB: np.ndarray | None = None,
+    ) -> StepPlan:
         """Put `leg` down along `lower` while the COG moves back over the other three feet
         and the body turns from `R_WB` to `R_to_WB` (the planned attitude; None: held)."""
         others = [i for i in range(4) if i != leg]
         cog_W = p_WB + R_WB @ cog_B(q, self.params)
-        safe = project_into_polygon(cog_W[:2], stance_W[others, :2],
-                                    inset_m=self.margin_m)
+        safe = project_into_polygon(cog_W[:2], stance_W[others, :2], inset_m=self.margin_m)
         p_to = p_WB + np.r_[safe - cog_W[:2], 0.0]
-        return StepPlan((leg,), stance_W.copy(), np.asarray(lower.position(lower.duration))[None],
-                        (0.0,), (lower,), ShiftedBody(p_WB, p_to, R_WB, lower.duration, R_to_WB),
-                        lower.duration, kind="recovery")
+        return StepPlan(
+            (leg,),
+            stance_W.copy(),
+            np.asarray(lower.position(lower.duration))[None],
+            (0.0,),
+            (lower,),
+            ShiftedBody(p_WB, p_to, R_WB, lower.duration, R_to_WB),
+            lower.duration,
+            kind="recovery",
+        )
 
     def close(self) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)

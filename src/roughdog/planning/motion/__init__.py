@@ -7,13 +7,18 @@ spline optimisation, paper sec. 5) or "box" (the paper's previous method, Table 
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable
+from collections.abc import Callable
 
 from roughdog import RoughdogError
 from roughdog.planning.motion.box import BoxConfig, plan_box_cog, plan_box_swing
 from roughdog.planning.motion.cog import CogConfig, CogData, CogPlan, CogProblem, plan_cog
-from roughdog.planning.motion.foot import (SwingConfig, SwingPlan, SwingProblem, plan_swing,
-                                           plan_swing_with_fallback)
+from roughdog.planning.motion.foot import (
+    SwingConfig,
+    SwingPlan,
+    SwingProblem,
+    plan_swing,
+    plan_swing_with_fallback,
+)
 from roughdog.planning.motion.qp import PlanStatus, QpSettings
 
 
@@ -40,7 +45,23 @@ def motion_planner(name: str) -> MotionPlanner:
     return MOTION_PLANNERS[name]
 
 
-__all__ = ["BoxConfig", "CogConfig", "CogData", "CogPlan", "CogProblem", "MOTION_PLANNERS",
-           "MotionPlanner", "PlanStatus", "QpSettings", "SwingConfig", "SwingPlan",
-           "SwingProblem", "motion_planner", "plan_box_cog", "plan_box_swing", "plan_cog",
-           "plan_swing", "plan_swing_with_fallback"]
+__all__ = [
+    "BoxConfig",
+    "CogConfig",
+    "CogData",
+    "CogPlan",
+    "CogProblem",
+    "MOTION_PLANNERS",
+    "MotionPlanner",
+    "PlanStatus",
+    "QpSettings",
+    "SwingConfig",
+    "SwingPlan",
+    "SwingProblem",
+    "motion_planner",
+    "plan_box_cog",
+    "plan_box_swing",
+    "plan_cog",
+    "plan_swing",
+    "plan_swing_with_fallback",
+]

@@ -35,8 +35,12 @@ class BoxConfig:
     cog: CogConfig = CogConfig()
 
 
-def box_corners(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap,
-                config: BoxConfig = BoxConfig()) -> np.ndarray:
+def box_corners(
+    p_start_W: np.ndarray,
+    p_target_W: np.ndarray,
+    course: HeightMap,
+    config: BoxConfig = BoxConfig(),
+) -> np.ndarray:
     """The four corners (4, 3): start, above start, above target, target."""
     S, G = np.asarray(p_start_W, dtype=float), np.asarray(p_target_W, dtype=float)
     n = max(2, math.ceil(np.hypot(*(G[:2] - S[:2])) / config.sample_spacing_m) + 1)
@@ -46,19 +50,32 @@ def box_corners(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap
     return np.array([S, np.r_[S[:2], z_top], np.r_[G[:2], z_top], G])
 
 
-def plan_box_swing(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap, *,
-                   config: BoxConfig = BoxConfig(), duration_s: float | None = None) -> SwingPlan:
+def plan_box_swing(
+    p_start_W: np.ndarray,
+    p_target_W: np.ndarray,
+    course: HeightMap,
+    *,
+    config: BoxConfig = BoxConfig(),
+    duration_s: float | None = None,
+) -> SwingPlan:
     """Box step; segment times from their lengths at `speed_m_s` (scaled to `duration_s`)."""
     t0 = time.perf_counter()
     x = box_corners(p_start_W, p_target_W, course, config)
-    seg = np.maximum(np.linalg.norm(np.diff(x, axis=0), axis=1) / config.speed_m_s,
-                     config.min_segment_s)
+    seg = np.maximum(
+        np.linalg.norm(np.diff(x, axis=0), axis=1) / config.speed_m_s, config.min_segment_s
+    )
     if duration_s is not None:
         seg *= duration_s / seg.sum()
     knots = np.r_[0.0, np.cumsum(seg)]
     spline = CubicSpline(knots, x, np.zeros_like(x))
-    return SwingPlan(PlanStatus.SOLVED, spline, float(knots[-1]), time.perf_counter() - t0,
-                     np.zeros(0), np.zeros(0))
+    return SwingPlan(
+        PlanStatus.SOLVED,
+        spline,
+        float(knots[-1]),
+        time.perf_counter() - t0,
+        np.zeros(0),
+        np.zeros(0),
+    )
 
 
 def plan_box_cog(problem: CogProblem, *, config: BoxConfig = BoxConfig()) -> CogPlan:
@@ -71,13 +88,21 @@ def plan_box_cog(problem: CogProblem, *, config: BoxConfig = BoxConfig()) -> Cog
         problem = problem.single_step()
         d = cog_data(problem, cfg)
     if d is None:
-        return CogPlan(PlanStatus.INFEASIBLE, None, np.zeros(0), len(problem.legs),
-                       time.perf_counter() - t0, None, None)
+        return CogPlan(
+            PlanStatus.INFEASIBLE,
+            None,
+            np.zeros(0),
+            len(problem.legs),
+            time.perf_counter() - t0,
+            None,
+            None,
+        )
     knots = d.knots[[0, 2, -1]]
     x = np.array([d.body0_xy, d.entry_xy, d.entry_xy])
     spline = CubicSpline(knots, x, np.zeros_like(x))
-    return CogPlan(PlanStatus.SOLVED, spline, d.knots, len(problem.legs),
-                   time.perf_counter() - t0, None, d)
+    return CogPlan(
+        PlanStatus.SOLVED, spline, d.knots, len(problem.legs), time.perf_counter() - t0, None, d
+    )
 
 
 __all__ = ["BoxConfig", "box_corners", "plan_box_cog", "plan_box_swing"]

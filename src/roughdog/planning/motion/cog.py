@@ -31,8 +31,14 @@ import time
 
 import numpy as np
 
-from roughdog.planning.motion.cog_data import (CogConfig, CogData, CogProblem, cog_B_home,
-                                               cog_data, rotations)
+from roughdog.planning.motion.cog_data import (
+    CogConfig,
+    CogData,
+    CogProblem,
+    cog_B_home,
+    cog_data,
+    rotations,
+)
 from roughdog.planning.motion.qp import PlanStatus, QpSettings, StructuredQp
 from roughdog.planning.splines import CubicSpline, c2_matrices
 from roughdog.robot.workspace import leg_workspaces
@@ -88,8 +94,9 @@ def _layout(K: int, n_half: int, faces: int) -> _Layout:
     r0 = 2 * (K - 2) + 8
     tri_rows = r0 + np.arange((K - 3) * n_half).reshape(K - 3, n_half)
     r1 = r0 + tri_rows.size
-    ws_r = np.broadcast_to((r1 + np.arange(n_pts * faces)).reshape(n_pts, faces, 1),
-                           (n_pts, faces, 3))
+    ws_r = np.broadcast_to(
+        (r1 + np.arange(n_pts * faces)).reshape(n_pts, faces, 1), (n_pts, faces, 3)
+    )
     ws_c = np.broadcast_to((4 * K + np.arange(3 * n_pts)).reshape(n_pts, 1, 3), ws_r.shape)
     F = np.zeros((3 * n_pts, nv))
     p = np.arange(n_pts)
@@ -97,11 +104,16 @@ def _layout(K: int, n_half: int, faces: int) -> _Layout:
         F[3 * p + d, 4 * K + 3 * p + d] = 1.0
         if d < 2:
             F[3 * p + d, d * K + 1 + p // 4] = 1.0
-    x_idx = np.array([np.concatenate([np.arange(d * K, (d + 1) * K),
-                                      np.arange((2 + d) * K, (3 + d) * K)]) for d in range(2)])
+    x_idx = np.array(
+        [
+            np.concatenate([np.arange(d * K, (d + 1) * K), np.arange((2 + d) * K, (3 + d) * K)])
+            for d in range(2)
+        ]
+    )
     q_idx = np.concatenate([np.arange(1, K), np.arange(K + 1, 2 * K)])
-    return _Layout(K, r1 + n_pts * faces, nv, tri_rows, ws_r, ws_c, ws_A, ws_b,
-                   F.T @ F, x_idx, q_idx)
+    return _Layout(
+        K, r1 + n_pts * faces, nv, tri_rows, ws_r, ws_c, ws_A, ws_b, F.T @ F, x_idx, q_idx
+    )
 
 
 def workspace_faces_W(d: CogData) -> tuple[np.ndarray, np.ndarray]:
@@ -121,8 +133,9 @@ def _residual_base(d: CogData) -> np.ndarray:
     return f
 
 
-def cog_matrices(d: CogData, faces: int = 24,
-                 ws_W: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, ...]:
+def cog_matrices(
+    d: CogData, faces: int = 24, ws_W: tuple[np.ndarray, np.ndarray] | None = None
+) -> tuple[np.ndarray, ...]:
     """Dense (P, q, A, l, u) of the COG QP, keeping for each foot point the `faces` workspace
     facets with the least slack at a nominal body path; the pattern depends on K, n, faces.
     `ws_W`: `workspace_faces_W(d)` when already computed."""
@@ -133,13 +146,13 @@ def cog_matrices(d: CogData, faces: int = 24,
     H1, H2 = c2_matrices(d.knots)
     for dim in range(2):
         r = slice(dim * (K - 2), (dim + 1) * (K - 2))
-        A[r, dim * K:(dim + 1) * K] = -H2
-        A[r, (2 + dim) * K:(3 + dim) * K] = H1
-    lo[:2 * (K - 2)] = hi[:2 * (K - 2)] = 0.0
+        A[r, dim * K : (dim + 1) * K] = -H2
+        A[r, (2 + dim) * K : (3 + dim) * K] = H1
+    lo[: 2 * (K - 2)] = hi[: 2 * (K - 2)] = 0.0
     r0 = 2 * (K - 2)
     cols = np.array([0, K, 2 * K, 3 * K, 2, K + 2, K - 1, 2 * K - 1])
     A[r0 + np.arange(8), cols] = 1.0
-    lo[r0:r0 + 8] = hi[r0:r0 + 8] = np.concatenate([d.body0_xy, d.v0_xy, d.entry_xy, d.end_xy])
+    lo[r0 : r0 + 8] = hi[r0 : r0 + 8] = np.concatenate([d.body0_xy, d.v0_xy, d.entry_xy, d.end_xy])
     wp = np.arange(2, K - 1)
     A[L.tri_rows, wp[:, None]] = d.tri_n[wp, :, 0]
     A[L.tri_rows, K + wp[:, None]] = d.tri_n[wp, :, 1]
@@ -147,8 +160,12 @@ def cog_matrices(d: CogData, faces: int = 24,
     AW, bW = workspace_faces_W(d) if ws_W is None else ws_W
     f = _residual_base(d)
     if faces < AW.shape[1]:  # nominal body: 0 -> entry (waypoint 2) -> end, linear in index
-        nom = np.array([np.interp(np.arange(1, K), [0, 2, K - 1], c)
-                        for c in np.array([d.body0_xy, d.entry_xy, d.end_xy]).T]).T
+        nom = np.array(
+            [
+                np.interp(np.arange(1, K), [0, 2, K - 1], c)
+                for c in np.array([d.body0_xy, d.entry_xy, d.end_xy]).T
+            ]
+        ).T
         rel = f.copy()
         rel[:, :, :2] -= nom[:, None, :]
         slack = bW - np.einsum("pij,pj->pi", AW, rel.reshape(-1, 3))
@@ -170,7 +187,7 @@ def cog_matrices(d: CogData, faces: int = 24,
     P[np.arange(2 * K, 4 * K), np.arange(2 * K, 4 * K)] += 2.0
     q = np.zeros(L.nv)
     q[L.q_idx] = -2.0 * d.lambda_feas * f[:, :, :2].sum(axis=1).T.reshape(-1)
-    q[4 * K:] = -2.0 * d.lambda_feas * f.reshape(-1)
+    q[4 * K :] = -2.0 * d.lambda_feas * f.reshape(-1)
     return P, q, A, lo, hi
 
 
@@ -179,11 +196,22 @@ def _structure(K: int, n_half: int, faces: int, qp: QpSettings) -> StructuredQp:
     """The OSQP instance for K waypoints: its pattern from a generic (random) problem."""
     rng = np.random.default_rng(K)
     R = np.linalg.qr(rng.normal(size=(K, 3, 3)))[0]
-    d = CogData(np.cumsum(rng.uniform(0.1, 0.3, K)), rng.normal(size=2), rng.normal(size=2),
-                rng.normal(size=2), rng.normal(size=2), rng.normal(size=(K, 2)),
-                rng.normal(size=K), R, rng.normal(size=(K, 4, 3)),
-                rng.normal(size=(K, n_half, 2)), rng.normal(size=(K, n_half)),
-                np.zeros((2, 2)), 0.0, 1.0)
+    d = CogData(
+        np.cumsum(rng.uniform(0.1, 0.3, K)),
+        rng.normal(size=2),
+        rng.normal(size=2),
+        rng.normal(size=2),
+        rng.normal(size=2),
+        rng.normal(size=(K, 2)),
+        rng.normal(size=K),
+        R,
+        rng.normal(size=(K, 4, 3)),
+        rng.normal(size=(K, n_half, 2)),
+        rng.normal(size=(K, n_half)),
+        np.zeros((2, 2)),
+        0.0,
+        1.0,
+    )
     P, _, A, _, _ = cog_matrices(d, faces)
     return StructuredQp(P != 0, A != 0, qp)
 
@@ -199,7 +227,7 @@ def _solve(d: CogData, config: CogConfig):
         res = qp.solve(*cog_matrices(d, faces, (AW, bW)))
         if res.x is None or faces == AW.shape[1]:
             return res
-        w = res.x[4 * K:].reshape(-1, 3)
+        w = res.x[4 * K :].reshape(-1, 3)
         if (np.einsum("pij,pj->pi", AW, w) - bW).max() <= config.workspace_tol_m:
             return res
         faces = AW.shape[1]
@@ -210,15 +238,16 @@ def _plan_once(pb: CogProblem, config: CogConfig) -> CogPlan:
     n = len(pb.legs)
     d = cog_data(pb, config)
     if d is None:
-        return CogPlan(PlanStatus.INFEASIBLE, None, np.zeros(0), n, time.perf_counter() - t0,
-                       None, None)
+        return CogPlan(
+            PlanStatus.INFEASIBLE, None, np.zeros(0), n, time.perf_counter() - t0, None, None
+        )
     K = len(d.knots)
     res = _solve(d, config)
     spline, feas = None, None
     if res.x is not None:
         x = res.x
-        spline = CubicSpline(d.knots, x[:2 * K].reshape(2, K).T, x[2 * K:4 * K].reshape(2, K).T)
-        r = _residual_base(d) - x[4 * K:].reshape(K - 1, 4, 3)
+        spline = CubicSpline(d.knots, x[: 2 * K].reshape(2, K).T, x[2 * K : 4 * K].reshape(2, K).T)
+        r = _residual_base(d) - x[4 * K :].reshape(K - 1, 4, 3)
         r[:, :, :2] -= spline.x[1:, None, :]
         feas = (r * r).sum(axis=2)
     return CogPlan(res.status, spline, d.knots, n, time.perf_counter() - t0, feas, d)
@@ -235,5 +264,12 @@ def plan_cog(problem: CogProblem, *, config: CogConfig = CogConfig()) -> CogPlan
     return dataclasses.replace(single if single.status.usable else plan, solve_time_s=total)
 
 
-__all__ = ["CogConfig", "CogData", "CogPlan", "CogProblem", "cog_matrices", "plan_cog",
-           "workspace_faces_W"]
+__all__ = [
+    "CogConfig",
+    "CogData",
+    "CogPlan",
+    "CogProblem",
+    "cog_matrices",
+    "plan_cog",
+    "workspace_faces_W",
+]

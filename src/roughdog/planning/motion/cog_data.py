@@ -8,8 +8,13 @@ import functools
 import numpy as np
 
 from roughdog.conventions import LEGS, Leg
-from roughdog.planning.motion.polygon import (clip_polygon, nearest_in_polygon, polygon_area,
-                                              polygon_centroid, triangle_halfplanes)
+from roughdog.planning.motion.polygon import (
+    clip_polygon,
+    nearest_in_polygon,
+    polygon_area,
+    polygon_centroid,
+    triangle_halfplanes,
+)
 from roughdog.planning.motion.qp import QpSettings
 from roughdog.planning.splines import CubicSpline
 from roughdog.planning.stance import StanceConfig, body_pose_over
@@ -54,8 +59,13 @@ class CogProblem:
     z_body0_m: float | None = None
 
     def single_step(self) -> CogProblem:
-        return dataclasses.replace(self, legs=self.legs[:1], p_W_targets=self.p_W_targets[:1],
-                                   swing_s=self.swing_s[:1], swings=self.swings[:1])
+        return dataclasses.replace(
+            self,
+            legs=self.legs[:1],
+            p_W_targets=self.p_W_targets[:1],
+            swing_s=self.swing_s[:1],
+            swings=self.swings[:1],
+        )
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -122,8 +132,10 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         halves.append(triangle_halfplanes(stance[others], config.margin_m))
         stance[int(leg)] = pb.p_W_targets[j][:2]
     double = n == 2 and not pb.legs[0].is_front
-    entry_poly = clip_polygon(np.vstack([h[0] for h in halves[:1 + double]]),
-                              np.concatenate([h[1] for h in halves[:1 + double]]))
+    entry_poly = clip_polygon(
+        np.vstack([h[0] for h in halves[: 1 + double]]),
+        np.concatenate([h[1] for h in halves[: 1 + double]]),
+    )
     end_poly = entry_poly if double or n == 1 else clip_polygon(*halves[-1])
     if min(polygon_area(entry_poly), polygon_area(end_poly)) < config.min_region_m2:
         return None
@@ -148,8 +160,9 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         feet[tj >= T[j + 1], int(leg)] = pb.p_W_targets[j]
         feet[moving, int(leg)] = _foot_on_swing(pb, j, tj[moving], config.swing_lift_m)
         after[int(leg)] = pb.p_W_targets[j]
-    (p0, R0), (p1, R1) = (body_pose_over(f, pb.yaw_rad, config.stance) for f in (pb.p_W_feet,
-                                                                                     after))
+    (p0, R0), (p1, R1) = (
+        body_pose_over(f, pb.yaw_rad, config.stance) for f in (pb.p_W_feet, after)
+    )
     if pb.R_W_body0 is not None:
         R0 = np.asarray(pb.R_W_body0, dtype=float)
     z0 = float(p0[2]) if pb.z_body0_m is None else float(pb.z_body0_m)
@@ -161,13 +174,26 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
     tri_beta = np.full((K, 3 * n), -_INF)
     for j, (nj, bj) in enumerate(halves):
         first, last = (2, K - 2) if double or n == 1 else ((2, 5) if j == 0 else (5, K - 2))
-        tri_n[:, 3 * j:3 * j + 3] = nj
-        tri_beta[first:last + 1, 3 * j:3 * j + 3] = bj
+        tri_n[:, 3 * j : 3 * j + 3] = nj
+        tri_beta[first : last + 1, 3 * j : 3 * j + 3] = bj
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
     z_body = (1 - s) * z0 + s * p1[2]
-    return CogData(knots, np.asarray(pb.p_W_cog_xy) - off[0], np.asarray(pb.v_W_cog_xy, float),
-                   entry - off[2], end - off[-1], off, z_body, R, feet, tri_n, tri_beta, rp,
-                   float(pb.yaw_rad), config.lambda_feas)
+    return CogData(
+        knots,
+        np.asarray(pb.p_W_cog_xy) - off[0],
+        np.asarray(pb.v_W_cog_xy, float),
+        entry - off[2],
+        end - off[-1],
+        off,
+        z_body,
+        R,
+        feet,
+        tri_n,
+        tri_beta,
+        rp,
+        float(pb.yaw_rad),
+        config.lambda_feas,
+    )
 
 
 __all__ = ["CogConfig", "CogData", "CogProblem", "cog_B_home", "cog_data", "rotations"]

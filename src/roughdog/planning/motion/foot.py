@@ -33,8 +33,12 @@ import numpy as np
 
 from roughdog.planning.motion.ground import terrain_max_near
 from roughdog.planning.motion.qp import PlanStatus, QpSettings, StructuredQp
-from roughdog.planning.splines import (CubicSpline, c2_matrices, knot_acceleration_weights,
-                                       spline_weights)
+from roughdog.planning.splines import (
+    CubicSpline,
+    c2_matrices,
+    knot_acceleration_weights,
+    spline_weights,
+)
 from roughdog.robot.params import LITTLEDOG
 from roughdog.terrain.heightmap import HeightMap
 
@@ -93,9 +97,13 @@ class SwingPlan:
     problem: SwingProblem | None = None
 
 
-def swing_problem(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap,
-                  config: SwingConfig = SwingConfig(),
-                  duration_s: float | None = None) -> SwingProblem:
+def swing_problem(
+    p_start_W: np.ndarray,
+    p_target_W: np.ndarray,
+    course: HeightMap,
+    config: SwingConfig = SwingConfig(),
+    duration_s: float | None = None,
+) -> SwingProblem:
     """The initial trapezoid, its knot times, check points and caps."""
     c = config
     S, G = np.asarray(p_start_W, dtype=float), np.asarray(p_target_W, dtype=float)
@@ -109,8 +117,11 @@ def swing_problem(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightM
     per = _per_segment(c)  # check points per top segment
     s_chk = np.arange(m * per + 1) / (m * per)
     xy_chk = U_xy + s_chk[:, None] * (D_xy - U_xy)
-    z_min = (terrain_max_near(course, xy_chk, c.foot_radius_m + c.xy_slack_m)
-             + c.foot_radius_m + c.clearance_m)
+    z_min = (
+        terrain_max_near(course, xy_chk, c.foot_radius_m + c.xy_slack_m)
+        + c.foot_radius_m
+        + c.clearance_m
+    )
     z_high = max(float(z_min.max()), S[2], G[2])
     z_top = z_high + c.lift_m
     z_cap = min(z_high + c.max_excess_m, max(S[2], G[2]) + c.max_rise_m)
@@ -134,7 +145,7 @@ def _check_and_mid_times(knots: np.ndarray, per: int) -> tuple[np.ndarray, np.nd
     """Check times: `per` evenly spaced per top segment (knots 2..K-3), both corners
     included; and the midpoints of the four ramp segments."""
     K = len(knots)
-    top = knots[2:K - 2]
+    top = knots[2 : K - 2]
     frac = np.arange(per) / per
     t_chk = np.append((top[:-1, None] + frac * np.diff(top)[:, None]).reshape(-1), top[-1])
     t_mid = 0.5 * (knots[[0, 1, K - 3, K - 2]] + knots[[1, 2, K - 2, K - 1]])
@@ -145,8 +156,8 @@ def _rows(Wx: np.ndarray, Wv: np.ndarray, coef: np.ndarray) -> np.ndarray:
     """Dense rows (M, 6K) over [x (dim-major); v (dim-major)] for weights (M, K), coef (M, 3)."""
     M, K = Wx.shape
     out = np.empty((M, 6 * K))
-    out[:, :3 * K] = (coef[:, :, None] * Wx[:, None, :]).reshape(M, 3 * K)
-    out[:, 3 * K:] = (coef[:, :, None] * Wv[:, None, :]).reshape(M, 3 * K)
+    out[:, : 3 * K] = (coef[:, :, None] * Wx[:, None, :]).reshape(M, 3 * K)
+    out[:, 3 * K :] = (coef[:, :, None] * Wv[:, None, :]).reshape(M, 3 * K)
     return out
 
 
@@ -174,9 +185,19 @@ def _layout(K: int, per: int, sides: int, cone_m: float) -> _Layout:
     ends = eye[[0, K - 1]]
     ang = 2 * np.pi * np.arange(sides) / sides
     nrm = np.column_stack([np.cos(ang), np.sin(ang), 0 * ang])
-    names = [("c2", 3 * (K - 2)), ("ends", 12), ("acc_in", 2), ("acc_out", 2),
-             ("mono", K - 6), ("arch", K - 4), ("cone", 2 * sides), ("clear", n_chk),
-             ("s_chk", n_chk), ("n_chk", n_chk), ("cap", K)]
+    names = [
+        ("c2", 3 * (K - 2)),
+        ("ends", 12),
+        ("acc_in", 2),
+        ("acc_out", 2),
+        ("mono", K - 6),
+        ("arch", K - 4),
+        ("cone", 2 * sides),
+        ("clear", n_chk),
+        ("s_chk", n_chk),
+        ("n_chk", n_chk),
+        ("cap", K),
+    ]
     sl, at = {}, 0
     for name, n in names:
         sl[name], at = slice(at, at + n), at + n
@@ -193,11 +214,25 @@ def _layout(K: int, per: int, sides: int, cone_m: float) -> _Layout:
     hi[sl["cone"]] = cone_m * math.cos(math.pi / sides)
     rows = np.arange(at)
     along = np.concatenate([rows[sl[n]] for n in ("acc_in", "acc_out", "mono", "s_chk")])
-    cone_W = np.vstack([np.repeat(eye[2:3] - eye[0:1], sides, 0),
-                        np.repeat(eye[K - 3:K - 2] - eye[K - 1:K], sides, 0)])
-    return _Layout(K, n_chk, np.vstack([ends] * 3 + [0 * ends] * 3),
-                   np.vstack([0 * ends] * 3 + [ends] * 3), cone_W, coef, along,
-                   rows[sl["n_chk"]], lo, hi, sl)
+    cone_W = np.vstack(
+        [
+            np.repeat(eye[2:3] - eye[0:1], sides, 0),
+            np.repeat(eye[K - 3 : K - 2] - eye[K - 1 : K], sides, 0),
+        ]
+    )
+    return _Layout(
+        K,
+        n_chk,
+        np.vstack([ends] * 3 + [0 * ends] * 3),
+        np.vstack([0 * ends] * 3 + [ends] * 3),
+        cone_W,
+        coef,
+        along,
+        rows[sl["n_chk"]],
+        lo,
+        hi,
+        sl,
+    )
 
 
 def swing_matrices(pr: SwingProblem) -> tuple[np.ndarray, ...]:
@@ -209,10 +244,34 @@ def swing_matrices(pr: SwingProblem) -> tuple[np.ndarray, ...]:
     Ax, Av = knot_acceleration_weights(knots)
     Px, Pv = spline_weights(knots, pr.t_check, 0)
     acc = [0, 1, K - 2, K - 1]
-    Wx = np.vstack([np.tile(-H2, (3, 1)), L.end_Wx, Ax[acc], Ax[3:K - 3] - Ax[2:K - 4],
-                    Ax[2:K - 2], L.cone_W, Px, Px, Px, np.eye(K)])
-    Wv = np.vstack([np.tile(H1, (3, 1)), L.end_Wv, Av[acc], Av[3:K - 3] - Av[2:K - 4],
-                    Av[2:K - 2], np.zeros_like(L.cone_W), Pv, Pv, Pv, np.zeros((K, K))])
+    Wx = np.vstack(
+        [
+            np.tile(-H2, (3, 1)),
+            L.end_Wx,
+            Ax[acc],
+            Ax[3 : K - 3] - Ax[2 : K - 4],
+            Ax[2 : K - 2],
+            L.cone_W,
+            Px,
+            Px,
+            Px,
+            np.eye(K),
+        ]
+    )
+    Wv = np.vstack(
+        [
+            np.tile(H1, (3, 1)),
+            L.end_Wv,
+            Av[acc],
+            Av[3 : K - 3] - Av[2 : K - 4],
+            Av[2 : K - 2],
+            np.zeros_like(L.cone_W),
+            Pv,
+            Pv,
+            Pv,
+            np.zeros((K, K)),
+        ]
+    )
     ex, ey = pr.along_xy
     coef = L.coef.copy()
     coef[L.along] = (ex, ey, 0.0)
@@ -240,51 +299,98 @@ def swing_matrices(pr: SwingProblem) -> tuple[np.ndarray, ...]:
 def _structure(K: int, per: int, cone_sides: int, qp: QpSettings) -> StructuredQp:
     """The OSQP instance for K waypoints: its pattern from a generic (random) problem."""
     rng = np.random.default_rng(K)
-    config = SwingConfig(check_spacing_m=0.02 / per, top_spacing_m=0.02,
-                         cone_sides=cone_sides, qp=qp)
+    config = SwingConfig(
+        check_spacing_m=0.02 / per, top_spacing_m=0.02, cone_sides=cone_sides, qp=qp
+    )
     knots = np.cumsum(np.r_[0.0, rng.uniform(0.02, 0.1, K - 1)])
     t_chk, t_mid = _check_and_mid_times(knots, per)
     n, e = len(t_chk), rng.normal(size=2)
-    pr = SwingProblem(knots, rng.normal(size=3), rng.normal(size=3), e / np.linalg.norm(e),
-                      np.zeros((K, 3)), t_chk, rng.normal(size=(n, 2)), np.zeros(n), 1.0,
-                      t_mid, config)
+    pr = SwingProblem(
+        knots,
+        rng.normal(size=3),
+        rng.normal(size=3),
+        e / np.linalg.norm(e),
+        np.zeros((K, 3)),
+        t_chk,
+        rng.normal(size=(n, 2)),
+        np.zeros(n),
+        1.0,
+        t_mid,
+        config,
+    )
     P, _, A, _, _ = swing_matrices(pr)
     return StructuredQp(P != 0, A != 0, qp)
 
 
-def plan_swing(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap, *,
-               config: SwingConfig = SwingConfig(), duration_s: float | None = None) -> SwingPlan:
+def plan_swing(
+    p_start_W: np.ndarray,
+    p_target_W: np.ndarray,
+    course: HeightMap,
+    *,
+    config: SwingConfig = SwingConfig(),
+    duration_s: float | None = None,
+) -> SwingPlan:
     """Optimise one foot swing; an infeasible problem is a status, never an exception."""
     t0 = time.perf_counter()
     pr = swing_problem(p_start_W, p_target_W, course, config, duration_s)
     K = pr.n_waypoints
     spline = None
     if pr.z_check_min.max() > pr.z_cap:  # the clearance rows' own bounds cross
-        return SwingPlan(PlanStatus.INFEASIBLE, None, float(pr.knots[-1]),
-                         time.perf_counter() - t0, pr.t_check, pr.z_check_min, pr)
+        return SwingPlan(
+            PlanStatus.INFEASIBLE,
+            None,
+            float(pr.knots[-1]),
+            time.perf_counter() - t0,
+            pr.t_check,
+            pr.z_check_min,
+            pr,
+        )
     P, q, A, lo, hi = swing_matrices(pr)
     qp = _structure(K, _per_segment(config), config.cone_sides, config.qp)
     res = qp.solve(P, q, A, lo, hi)
     if res.x is not None:
-        x = res.x[:3 * K].reshape(3, K).T + pr.p_start_W
-        v = res.x[3 * K:].reshape(3, K).T
+        x = res.x[: 3 * K].reshape(3, K).T + pr.p_start_W
+        v = res.x[3 * K :].reshape(3, K).T
         spline = CubicSpline(pr.knots, x, v)
-    return SwingPlan(res.status, spline, float(pr.knots[-1]), time.perf_counter() - t0,
-                     pr.t_check, pr.z_check_min, pr)
+    return SwingPlan(
+        res.status,
+        spline,
+        float(pr.knots[-1]),
+        time.perf_counter() - t0,
+        pr.t_check,
+        pr.z_check_min,
+        pr,
+    )
 
 
-def plan_swing_with_fallback(p_start_W: np.ndarray, p_target_W: np.ndarray, course: HeightMap,
-                             *, config: SwingConfig = SwingConfig(),
-                             duration_s: float | None = None) -> SwingPlan:
+def plan_swing_with_fallback(
+    p_start_W: np.ndarray,
+    p_target_W: np.ndarray,
+    course: HeightMap,
+    *,
+    config: SwingConfig = SwingConfig(),
+    duration_s: float | None = None,
+) -> SwingPlan:
     """The nominal plan; if it fails, a higher arch (more lift, higher cap); else the failure."""
     plan = plan_swing(p_start_W, p_target_W, course, config=config, duration_s=duration_s)
     if plan.status.usable:
         return plan
-    high = dataclasses.replace(config, lift_m=config.lift_m + config.fallback_lift_m,
-                               max_excess_m=config.max_excess_m + config.fallback_lift_m)
+    high = dataclasses.replace(
+        config,
+        lift_m=config.lift_m + config.fallback_lift_m,
+        max_excess_m=config.max_excess_m + config.fallback_lift_m,
+    )
     second = plan_swing(p_start_W, p_target_W, course, config=high, duration_s=duration_s)
     return second if second.status.usable else plan
 
 
-__all__ = ["SwingConfig", "SwingPlan", "SwingProblem", "plan_swing", "plan_swing_with_fallback",
-           "swing_matrices", "swing_problem", "terrain_max_near"]
+__all__ = [
+    "SwingConfig",
+    "SwingPlan",
+    "SwingProblem",
+    "plan_swing",
+    "plan_swing_with_fallback",
+    "swing_matrices",
+    "swing_problem",
+    "terrain_max_near",
+]

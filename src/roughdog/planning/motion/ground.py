@@ -25,8 +25,9 @@ def terrain_max_near(course: HeightMap, xy_W: np.ndarray, radius_m: float) -> np
     i0, i1 = np.clip(ci, 0, nx - 1).astype(int), np.clip(ci + 1, 0, nx - 1).astype(int)
     j0, j1 = np.clip(cj, 0, ny - 1).astype(int), np.clip(cj + 1, 0, ny - 1).astype(int)
     col = np.maximum(H[j0[:, :, None], i0[:, None, :]], H[j0[:, :, None], i1[:, None, :]])
-    col = np.maximum(col, np.maximum(H[j1[:, :, None], i0[:, None, :]],
-                                     H[j1[:, :, None], i1[:, None, :]]))
+    col = np.maximum(
+        col, np.maximum(H[j1[:, :, None], i0[:, None, :]], H[j1[:, :, None], i1[:, None, :]])
+    )
     return np.where(touch, col, -np.inf).max(axis=(1, 2))
 
 

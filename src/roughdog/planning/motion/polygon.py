@@ -20,8 +20,9 @@ def clip_polygon(normals: np.ndarray, beta: np.ndarray, *, box_m: float = 100.0)
     """Vertices (k, 2), counter-clockwise, of {p : normals p >= beta} (k = 0 when empty).
     Sutherland-Hodgman on plain floats: the polygons here have a handful of vertices."""
     poly = [(-box_m, -box_m), (box_m, -box_m), (box_m, box_m), (-box_m, box_m)]
-    for (nx, ny), b in zip(np.asarray(normals, dtype=float).tolist(),
-                           np.asarray(beta, dtype=float).tolist()):
+    for (nx, ny), b in zip(
+        np.asarray(normals, dtype=float).tolist(), np.asarray(beta, dtype=float).tolist()
+    ):
         if not poly:
             break
         s = [nx * x + ny * y - b for x, y in poly]  # >= 0 inside
@@ -72,5 +73,10 @@ def nearest_in_polygon(p_xy: np.ndarray, verts: np.ndarray) -> np.ndarray:
     return np.array([px, py] if inside else best)
 
 
-__all__ = ["clip_polygon", "nearest_in_polygon", "polygon_area", "polygon_centroid",
-           "triangle_halfplanes"]
+__all__ = [
+    "clip_polygon",
+    "nearest_in_polygon",
+    "polygon_area",
+    "polygon_centroid",
+    "triangle_halfplanes",
+]

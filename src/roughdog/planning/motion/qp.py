@@ -32,8 +32,13 @@ class PlanStatus(enum.Enum):
         return self in (PlanStatus.SOLVED, PlanStatus.SOLVED_INACCURATE)
 
 
-_OSQP_STATUS = {1: PlanStatus.SOLVED, 2: PlanStatus.SOLVED_INACCURATE, 3: PlanStatus.INFEASIBLE,
-                4: PlanStatus.INFEASIBLE, 7: PlanStatus.MAX_ITER}
+_OSQP_STATUS = {
+    1: PlanStatus.SOLVED,
+    2: PlanStatus.SOLVED_INACCURATE,
+    3: PlanStatus.INFEASIBLE,
+    4: PlanStatus.INFEASIBLE,
+    7: PlanStatus.MAX_ITER,
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,8 +113,15 @@ class StructuredQp:
         """Drop the solver: the next solve sets it up afresh, as if it were the first."""
         self._solver, self._cold = None, False
 
-    def solve(self, P: np.ndarray, q: np.ndarray, A: np.ndarray, l: np.ndarray,
-              u: np.ndarray, x0: np.ndarray | None = None) -> QpResult:
+    def solve(
+        self,
+        P: np.ndarray,
+        q: np.ndarray,
+        A: np.ndarray,
+        l: np.ndarray,
+        u: np.ndarray,
+        x0: np.ndarray | None = None,
+    ) -> QpResult:
         """Solve with dense P (n, n), A (m, n); entries outside the pattern are ignored."""
         Pr, Pc, _ = self._P
         Ar, Ac, _ = self._A
@@ -122,14 +134,20 @@ class StructuredQp:
         if self._solver is None:
             m, n = self.shape
             self._solver = osqp.OSQP()
-            self._solver.setup(sp.csc_matrix((Px, Pr, self._P[2]), shape=(n, n)), q,
-                               sp.csc_matrix((Ax, Ar, self._A[2]), shape=(m, n)), l, u,
-                               **self._settings.as_kwargs())
+            self._solver.setup(
+                sp.csc_matrix((Px, Pr, self._P[2]), shape=(n, n)),
+                q,
+                sp.csc_matrix((Ax, Ar, self._A[2]), shape=(m, n)),
+                l,
+                u,
+                **self._settings.as_kwargs(),
+            )
         else:
             self._solver.update(q=q, l=l, u=u, Px=Px, Ax=Ax)
         if self._cold:
-            self._solver.warm_start(x=np.zeros(self.shape[1]) if x0 is None else x0,
-                                    y=np.zeros(self.shape[0]))
+            self._solver.warm_start(
+                x=np.zeros(self.shape[1]) if x0 is None else x0, y=np.zeros(self.shape[0])
+            )
         elif x0 is not None:
             self._solver.warm_start(x=x0)
         res = self._solver.solve(raise_error=False)
@@ -139,8 +157,9 @@ class StructuredQp:
             eps = self._settings.refine_eps
             self._solver.update_settings(eps_abs=eps, eps_rel=eps)
             res = self._solver.solve(raise_error=False)
-            self._solver.update_settings(eps_abs=self._settings.eps_abs,
-                                         eps_rel=self._settings.eps_rel)
+            self._solver.update_settings(
+                eps_abs=self._settings.eps_abs, eps_rel=self._settings.eps_rel
+            )
             status = _OSQP_STATUS.get(res.info.status_val, PlanStatus.FAILED)
             run_time, iters = run_time + res.info.run_time, iters + res.info.iter
         self._cold = not status.usable
