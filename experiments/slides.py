@@ -31,7 +31,7 @@ def one_board(args: tuple[float, int]) -> list[tuple[bool, float, float]]:
     from roughdog.terrain.features import feature_maps, foothold_slope
 
     course, run = walk(*args)
-    ro, planned = run.rollout, np.array(run.controller.footholds_W)[:, :2]
+    ro, planned = run.rollout, run.telemetry.footholds_planned_W[:, :2]
     end = ro.time_s if run.result.success else ro.time_s - 1.0
     local = foothold_slope(course, 0.005)
     fm = feature_maps(course)

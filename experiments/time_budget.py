@@ -34,7 +34,7 @@ def one_run(job) -> tuple[bool, float, dict[str, float]]:
 
     course, seed, config = job
     run = run_trial(load_course(course), seed=seed, config=config)
-    return run.result.success, run.result.speed_cm_s, dict(run.controller.time_s)
+    return run.result.success, run.result.speed_cm_s, dict(run.telemetry.time_by_phase_s)
 
 
 def main() -> None:

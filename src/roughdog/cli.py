@@ -207,7 +207,7 @@ def cmd_cross(args) -> int:
     config.validate()
     run = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
     if args.plot:
-        plot_crossing(course, run.rollout, run.controller, args.plot)
+        plot_crossing(course, run.rollout, run.telemetry, args.plot)
         print(f"wrote {args.plot}")
     return _finish_trial(args, run.result, run.rollout, course)
 
@@ -344,7 +344,7 @@ def cmd_demo(args) -> int:
         _write_atomic(out / f"{name}.json", r.to_json() + "\n")
         results.append(r)
         if behaviour == "walk":
-            plot_crossing(course, run.rollout, run.controller, out / "walk.png")
+            plot_crossing(course, run.rollout, run.telemetry, out / "walk.png")
             print(f"wrote {out / 'walk.png'}")
         try:
             n = render_rollout(course, run.rollout.qpos, out / f"{name}.mp4")

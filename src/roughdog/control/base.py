@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
+from roughdog.control.telemetry import Telemetry
 from roughdog.robot.state import JointCommand, StateEstimate
 
 
@@ -22,3 +23,7 @@ class Controller(Protocol):
     def reset(self, estimate: StateEstimate) -> None: ...
 
     def __call__(self, estimate: StateEstimate) -> JointCommand: ...
+
+    def telemetry(self) -> Telemetry:
+        """The run so far, as trials, plots and analyses read it."""
+        ...

@@ -47,7 +47,7 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
     unknown = sorted(set(options) - set(fields), key=str)
     if unknown:
         raise RoughdogError(
-            f"unknown option(s) {', '.join(map(str, unknown))} for behaviour "
+            f"unknown option(s) {', '.join(map(show_value, unknown[:5]))} for behaviour "
             f"{name!r}; known: {', '.join(fields)}"
         )
     cfg = cls()

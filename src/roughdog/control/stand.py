@@ -15,6 +15,7 @@ import numpy as np
 
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import incenter, min_jerk
+from roughdog.control.telemetry import Telemetry
 from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
@@ -62,6 +63,9 @@ class StandController:
         self.done = False
         self.recoveries = 0
         self.lifted_leg: int | None = None  # for tests and logs
+
+    def telemetry(self) -> Telemetry:
+        return Telemetry(recoveries=self.recoveries)
 
     def reset(self, estimate: StateEstimate) -> None:
         self.done = False

@@ -72,6 +72,12 @@ def _need(table: dict, key: str, where: str):
     return table[key]
 
 
+def _keys(keys) -> str:
+    """Unknown keys as a message lists them: quoted, at most five."""
+    keys = sorted(keys)
+    return ", ".join(map(show_value, keys[:5])) + (" ..." if len(keys) > 5 else "")
+
+
 def _integer(v) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
@@ -129,7 +135,7 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
         raise RoughdogError(f"{where}: expected a table, got {type(table).__name__}")
     unknown = set(table) - {"terrain", "height_cm", "board_seed", "board_seeds", "family"}
     if unknown:
-        raise RoughdogError(f"{where}: unknown key(s) {', '.join(sorted(unknown))}")
+        raise RoughdogError(f"{where}: unknown key(s) {_keys(unknown)}")
     if "board_seed" in table and "board_seeds" in table:
         raise RoughdogError(f"{where}: give 'board_seed' or 'board_seeds', not both")
     if "board_seeds" in table:
@@ -173,7 +179,7 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
         ) from None
     unknown = set(raw) - {"name", "seeds", "courses", "configs"}
     if unknown:
-        raise RoughdogError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
+        raise RoughdogError(f"{source}: unknown key(s) {_keys(unknown)}")
     name = raw.get("name", "campaign")
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
         raise RoughdogError(

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from roughdog.control.telemetry import Telemetry
 from roughdog.terrain import HeightMap
 
 
@@ -77,16 +78,13 @@ def plot_course(
     save_figure(fig, path)
 
 
-def plot_crossing(course: HeightMap, rollout, controller, path: str | Path) -> None:
+def plot_crossing(course: HeightMap, rollout, telemetry: Telemetry, path: str | Path) -> None:
     """Paper Fig. 14: height map with the route, planned and executed footholds and the
     body path."""
     fig, ax = _figure(course)
-    planner = getattr(controller, "planner", None)
-    route = getattr(planner, "route", None)
-    if route is not None:
-        ax.plot(*route.waypoints_xy.T, "--", color="white", lw=1.2, label="route (last)")
-    planned = np.array(getattr(controller, "footholds_W", []) or np.zeros((0, 3)))
-    executed = np.array(getattr(controller, "touchdowns_W", []) or np.zeros((0, 3)))
+    if telemetry.route_xy is not None:
+        ax.plot(*telemetry.route_xy.T, "--", color="white", lw=1.2, label="route (last)")
+    planned, executed = telemetry.footholds_planned_W, telemetry.footholds_executed_W
     if len(planned):
         ax.plot(
             planned[:, 0],

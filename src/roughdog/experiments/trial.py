@@ -12,6 +12,7 @@ import numpy as np
 
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.registry import get_behaviour, make_behaviour_config
+from roughdog.control.telemetry import Telemetry
 from roughdog.experiments.metrics import progress_m
 from roughdog.sim.profiles import Profile, get_profile, profile_variant
 from roughdog.sim.simulator import Outcome, Rollout, Simulator
@@ -161,7 +162,7 @@ _FIELD_KINDS = {
 class TrialRun(NamedTuple):
     result: TrialResult
     rollout: Rollout
-    controller: Any  # the behaviour's controller, for plots of its plans
+    telemetry: Telemetry  # the behaviour's account of the run, for plots and analyses
 
 
 def run_trial(
@@ -187,7 +188,8 @@ def run_trial(
         if crossed
         else progress_m(p0[:2], p1[:2], course.direction)
     )
-    err = getattr(controller, "foot_tracking_error_m", None)
+    telemetry = controller.telemetry()
+    err = telemetry.foot_tracking_error_m
     if err is not None and not np.isfinite(err):
         err = None
     result = TrialResult(
@@ -202,11 +204,11 @@ def run_trial(
         time_s=round(rollout.time_s, 3),
         distance_m=round(distance, 4),
         speed_cm_s=round(100.0 * distance / rollout.time_s, 3) if rollout.time_s > 0 else 0.0,
-        recoveries=int(controller.recoveries),
+        recoveries=int(telemetry.recoveries),
         foot_tracking_error_cm=None if err is None else round(100.0 * err, 3),
-        steps=int(getattr(controller, "steps", 0)),
+        steps=int(telemetry.steps),
         wall_s=round(rollout.wall_s, 3),
         realtime_factor=round(rollout.realtime_factor, 2),
         error=rollout.error,
     )
-    return TrialRun(result, rollout, controller)
+    return TrialRun(result, rollout, telemetry)

@@ -21,6 +21,7 @@ import numpy as np
 
 from roughdog.control.feedforward import gravity_torques, vertical_force_shares
 from roughdog.control.support import polygon_margin_m, project_into_polygon
+from roughdog.control.telemetry import Telemetry, points
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
@@ -81,6 +82,18 @@ class WalkController:
     @property
     def foot_tracking_error_m(self) -> float | None:
         return self._err_sum / self._err_n if self._err_n else None
+
+    def telemetry(self) -> Telemetry:
+        return Telemetry(
+            recoveries=self.recoveries,
+            steps=self.steps,
+            foot_tracking_error_m=self.foot_tracking_error_m,
+            footholds_planned_W=points(self.footholds_W),
+            footholds_executed_W=points(self.touchdowns_W),
+            route_xy=self.planner.route.waypoints_xy.copy(),
+            route_replans=self.planner.route_replans,
+            time_by_phase_s=dict(self.time_s),
+        )
 
     # ----- lifecycle -----
     def reset(self, estimate: StateEstimate) -> None:
