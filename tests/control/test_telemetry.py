@@ -43,3 +43,24 @@ def test_the_stand_reports_no_steps():
     )
     assert run.telemetry.steps == 0 and len(run.telemetry.footholds_planned_W) == 0
     assert run.result.success
+
+
+def test_a_reset_walk_starts_its_account_afresh():
+    from roughdog.control.walk.config import WalkConfig
+    from roughdog.control.walk.controller import WalkController
+    from roughdog.sim.simulator import Simulator
+
+    sim = Simulator(ROCKS, profile="ideal", seed=0)
+    ctrl = WalkController(WalkConfig(), ROCKS)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(400):
+        est = sim.cycle(ctrl(est))
+    before = ctrl.telemetry()
+    assert before.steps > 0 and sum(before.time_by_phase_s.values()) > 3.9
+    sim.reset()
+    ctrl.reset(sim.estimate())
+    after = ctrl.telemetry()
+    assert after.steps == after.recoveries == 0 and after.foot_tracking_error_m is None
+    assert len(after.footholds_executed_W) == 0 and sum(after.time_by_phase_s.values()) == 0
+    assert len(after.footholds_planned_W) == len(ctrl.plan.targets_W)  # the first plan's

@@ -16,6 +16,7 @@ drops the body onto feet that carried nothing.
 from __future__ import annotations
 
 import dataclasses
+import enum
 
 import numpy as np
 
@@ -34,20 +35,24 @@ from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
 from roughdog.terrain import HeightMap
 
-# Where a walk's time goes (`WalkController.time_s`): the plan clock running through a COG
-# shift, a swing, a recovery, a repair step or a hold; or standing still while a foot whose
-# swing is over is lowered to the ground, or while a support foot is not down, or while the
-# foot about to lift still carries load.
-PHASES = (
-    "shift",
-    "swing",
-    "recovery",
-    "repair",
-    "hold",
-    "late touchdown",
-    "waiting for support",
-    "waiting for unload",
-)
+
+class Phase(enum.Enum):
+    """What a control cycle of the walk is spent on (its telemetry's `time_by_phase_s`): the
+    plan clock running through a COG shift, a swing, a recovery, a repair step or a hold; or
+    standing still while a foot whose swing is over is lowered to the ground, while a support
+    foot is not down, or while the foot about to lift still carries load."""
+
+    SHIFT = "shift"
+    SWING = "swing"
+    RECOVERY = "recovery"
+    REPAIR = "repair"
+    HOLD = "hold"
+    LATE_TOUCHDOWN = "late touchdown"
+    WAITING_FOR_SUPPORT = "waiting for support"
+    WAITING_FOR_UNLOAD = "waiting for unload"
+
+
+PHASES = tuple(p.value for p in Phase)
 
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 
@@ -69,13 +74,16 @@ class WalkController:
         self.params = params
         self.planner = planner or WalkPlanner(course, config, params=params)
         self.done = False
+        self._clear_account()
+
+    def _clear_account(self) -> None:
+        """The run's account (its telemetry), empty: at construction and on every reset."""
         self.recoveries = 0
         self.steps = 0
         self._err_sum = 0.0
         self._err_n = 0
         self.footholds_W: list[np.ndarray] = []  # every planned foothold, for plots
         self.touchdowns_W: list[np.ndarray] = []  # where the feet actually came down
-        self.events: list[tuple[float, str]] = []
         self.time_s = dict.fromkeys(PHASES, 0.0)  # control time spent in each phase
 
     # ----- metrics -----
@@ -97,7 +105,7 @@ class WalkController:
 
     # ----- lifecycle -----
     def reset(self, estimate: StateEstimate) -> None:
-        self.t_s = 0.0
+        self._clear_account()
         self.stance_W = estimate.p_W_feet.copy()
         self._cycle_index = 0  # position in WALK_CYCLE of the next leg to move
         self._q_prev = estimate.q.copy()
@@ -107,7 +115,6 @@ class WalkController:
         self._settle_s = np.zeros(4)  # time left of each foot's hand-over after touchdown
         self._wait_s = 0.0
         self._held = False  # the plan clock stood still last cycle
-        self.time_s = dict.fromkeys(PHASES, 0.0)
         self._down_ticks = 0
         self._touched = set()
         self._roll_on = np.zeros(4, dtype=bool)  # rolling from the reference below
@@ -138,16 +145,19 @@ class WalkController:
         plan = self.planner.plan(
             self.stance_W, legs, p_WB=p_WB, R_WB=R_WB, v_body_xy=v_xy, q=estimate.q, horizon=horizon
         )
-        self._touched = set()
-        self._late_drop_m = 0.0
-        self.t_plan = 0.0
+        self._clear_plan_clock()
         if plan is None:  # no feasible step: stand still for a moment, then try again
-            self.events.append((estimate.t_s, "no feasible plan"))
             return self.planner.hold(self.stance_W, p_WB, R_WB)
         self.footholds_W.extend(plan.targets_W)
         if plan.kind == "walk":
             self.planner.prefetch(plan)  # plan the next steps in the background
         return plan
+
+    def _clear_plan_clock(self) -> None:
+        """A new plan starts: no foot of it down yet, no late lowering, its clock at 0."""
+        self._touched = set()
+        self._late_drop_m = 0.0
+        self.t_plan = 0.0
 
     # ----- the tick -----
     def __call__(self, est: StateEstimate) -> JointCommand:
@@ -236,7 +246,7 @@ class WalkController:
         self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
-        self.time_s[self._advance(est, plan, k, tau, moving)] += CONTROL_DT_S
+        self.time_s[self._advance(est, plan, k, tau, moving).value] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff)
 
     def _roll_stance_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
@@ -357,9 +367,9 @@ class WalkController:
 
     def _advance(
         self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float, moving: int | None
-    ) -> str:
-        """Touchdowns, then the plan clock moves on or stands still; the phase (`PHASES`)
-        this control cycle was spent in."""
+    ) -> Phase:
+        """Touchdowns, then the plan clock moves on or stands still; the phase this control
+        cycle was spent in."""
         cfg = self.config
         dt = CONTROL_DT_S
         self._held = True  # until the clock moves on below
@@ -374,22 +384,25 @@ class WalkController:
             elif ending:  # the swing ends without contact: keep lowering
                 if self._late_drop_m < cfg.late_touchdown_depth_m:
                     self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
-                    return "late touchdown"  # hold the plan clock until the foot is down
+                    return Phase.LATE_TOUCHDOWN  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
         lifting = self._starting_swing(plan)
         missing = self._unsupported(est, lifting)
         if missing:
             self._wait_s += dt
             if self._wait_s < cfg.max_wait_s:
-                return "waiting for support"  # hold the plan clock: a support foot is up
+                return Phase.WAITING_FOR_SUPPORT  # hold the plan clock: a support foot is up
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
-            return "waiting for support"
+            return Phase.WAITING_FOR_SUPPORT
         if self._still_loaded(est, lifting) and self._wait_s < cfg.max_wait_s:
             self._wait_s += dt
-            return "waiting for unload"  # hold the plan clock until the foot is unloaded
+            return Phase.WAITING_FOR_UNLOAD  # hold the plan clock until the foot is unloaded
         self._wait_s = 0.0
         self._held = False
-        phase = plan.kind if plan.kind != "walk" else "swing" if k is not None else "shift"
+        if plan.kind != "walk":
+            phase = Phase(plan.kind)
+        else:
+            phase = Phase.SWING if k is not None else Phase.SHIFT
         self.t_plan += dt
         if self.t_plan >= plan.duration_s - 1e-9:
             for leg in plan.legs:  # any foot not yet down is taken as planned
@@ -422,7 +435,6 @@ class WalkController:
     def _replace_foot(self, est: StateEstimate, leg: int) -> None:
         """A supporting foot found no ground (a shin on a rock, say): plan a new step for it
         before the walk goes on."""
-        self.events.append((est.t_s, f"re-placing {Leg(leg).name}"))
         self._wait_s = 0.0
         self._press_m[leg] = 0.0
         p_WB, R_WB = self.plan.body_pose(self.t_plan)
@@ -437,9 +449,7 @@ class WalkController:
             fresh=True,
             in_place=True,
         )
-        self._touched = set()
-        self._late_drop_m = 0.0
-        self.t_plan = 0.0
+        self._clear_plan_clock()
         self.plan = plan if plan is not None else self.planner.hold(self.stance_W, p_WB, R_WB)
         if plan is not None:
             self.plan = dataclasses.replace(plan, kind="repair")
@@ -451,7 +461,6 @@ class WalkController:
         past half way, else the one it left; straight down where it is only if neither can
         be reached in time."""
         self.recoveries += 1
-        self.events.append((est.t_s, "recovery"))
         if moving is None:  # all feet down already: replan the same steps from here
             self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
             self._restart_rolling(slice(None))
@@ -470,6 +479,4 @@ class WalkController:
         self.plan = self.planner.recovery(
             self.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned
         )
-        self._touched = set()
-        self._late_drop_m = 0.0
-        self.t_plan = 0.0
+        self._clear_plan_clock()

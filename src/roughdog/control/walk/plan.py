@@ -43,7 +43,7 @@ class StepPlan:
     swings: tuple[Trajectory, ...]  # each over [0, its duration], world frame
     body: BodyTrajectory
     duration_s: float
-    kind: str = "walk"  # "walk", "recovery" or "hold"
+    kind: str = "walk"  # "walk", "recovery", "repair" or "hold"
 
     def swing_at(self, t_s: float) -> tuple[int | None, float]:
         """(index of the swing under way or None, time into that swing)."""

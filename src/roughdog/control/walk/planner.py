@@ -87,7 +87,6 @@ class WalkPlanner:
             self.shift_s = config.shift_s
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
-        self.plan_times_s: list[float] = []
         self._route0 = self.route
 
     def reset(self) -> None:
@@ -97,7 +96,6 @@ class WalkPlanner:
         self._pending = None
         self.route = self.footsteps.route = self._route0
         self.route_replans = 0
-        self.plan_times_s = []
         reset_warm_starts()
 
     def _settle(self) -> None:
