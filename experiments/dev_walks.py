@@ -17,8 +17,8 @@ T = TypeVar("T")
 
 def walk(height_cm: float, board: int):
     """(course, trial run) of the default walk on family A board `board` at `height_cm`."""
-    from roughdog.experiments.courses import CourseSpec, load_course
     from roughdog.experiments.trial import TrialConfig, run_trial
+    from roughdog.terrain.courses import CourseSpec, load_course
 
     course = load_course(CourseSpec("rocks", height_cm, board, "A"))
     return course, run_trial(

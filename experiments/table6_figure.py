@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from roughdog.experiments.courses import CourseSpec, load_course
+from roughdog.control.walk.config import WalkConfig
 from roughdog.experiments.plots import plot_previews
-from roughdog.learning.hal import WALK_FOOTSTEPS
 from roughdog.planning.footstep_cost import load_weights
 from roughdog.planning.preview import preview_crossing
+from roughdog.terrain.courses import CourseSpec, load_course
 
 HERE = Path(__file__).resolve().parent
 COURSES = {
@@ -29,7 +29,7 @@ def main() -> None:
             course = load_course(spec)
             panels[(variant, name)] = (
                 course,
-                preview_crossing(course, weights, config=WALK_FOOTSTEPS),
+                preview_crossing(course, weights, config=WalkConfig().footstep_config()),
             )
     out = HERE / "reports" / "table6" / "routes.png"
     plot_previews(panels, out)

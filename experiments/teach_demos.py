@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.planning.footstep_cost import FOOTSTEP_FEATURES, CostWeights, save_weights
+from roughdog.terrain.courses import CourseSpec, load_course
 from roughdog.terrain.features import feature_maps
 
 HERE = Path(__file__).resolve().parent

@@ -29,8 +29,8 @@ CONFIGS = {
 
 def one_run(job) -> tuple[bool, float, dict[str, float]]:
     """(crossed, speed cm/s, seconds by phase) of one (course spec, seed, trial config)."""
-    from roughdog.experiments.courses import load_course
     from roughdog.experiments.trial import run_trial
+    from roughdog.terrain.courses import load_course
 
     course, seed, config = job
     run = run_trial(load_course(course), seed=seed, config=config)

@@ -103,7 +103,7 @@ def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
 
 
 def _course(args):
-    from roughdog.experiments.courses import CourseSpec, load_course
+    from roughdog.terrain.courses import CourseSpec, load_course
 
     if not args.terrain.endswith(".npz") and os.path.exists(args.terrain):
         raise RoughdogError(f"{args.terrain}: course files must end in .npz")
@@ -216,6 +216,7 @@ def cmd_cross(args) -> int:
 def cmd_learn_costs(args) -> int:
     import dataclasses
 
+    from roughdog.control.walk.config import WalkConfig
     from roughdog.files import check_output
     from roughdog.learning.demos import load_demonstrations
     from roughdog.learning.hal import learn_costs
@@ -227,7 +228,7 @@ def cmd_learn_costs(args) -> int:
         demos = dataclasses.replace(demos, route_advice=())
     elif args.only == "route":
         demos = dataclasses.replace(demos, footstep_advice=())
-    result = learn_costs(demos)
+    result = learn_costs(demos, footsteps=WalkConfig().footstep_config())
     if not result.ok:
         raise RoughdogError(f"the HAL problem was not solved (status {result.status})")
     out = Path(args.out)
@@ -250,6 +251,7 @@ def cmd_learn_costs(args) -> int:
 
 
 def cmd_teach(args) -> int:
+    from roughdog.control.walk.config import WalkConfig
     from roughdog.files import check_output
     from roughdog.planning.footstep_cost import CostWeights, load_weights
     from roughdog.teach.server import serve
@@ -258,7 +260,7 @@ def cmd_teach(args) -> int:
     check_output(args.out, what="-o", suffixes=(".json",))
     spec, _ = _course(args)
     weights = load_weights(args.costs) if args.costs else CostWeights()
-    session = TeachSession(spec, args.out, weights)
+    session = TeachSession(spec, args.out, weights, footsteps=WalkConfig().footstep_config())
     server = serve(session, port=args.port)
     url = f"http://127.0.0.1:{server.server_address[1]}/"
     print(
@@ -281,9 +283,9 @@ def cmd_teach(args) -> int:
 # ----- campaigns -----
 def cmd_campaign(args) -> int:
     from roughdog.experiments.campaign import load_spec, run_campaign, trial_key
-    from roughdog.experiments.courses import pool_labels
     from roughdog.experiments.report import campaign_report, summarize, text_table
     from roughdog.files import check_output
+    from roughdog.terrain.courses import pool_labels
 
     spec = load_spec(args.spec)
     out = check_output(
@@ -315,12 +317,12 @@ def cmd_campaign(args) -> int:
 
 # ----- demo -----
 def cmd_demo(args) -> int:
-    from roughdog.experiments.courses import CourseSpec, load_course
     from roughdog.experiments.plots import plot_course, plot_crossing
     from roughdog.experiments.report import markdown_table, summarize
     from roughdog.experiments.trial import TrialConfig, run_trial
     from roughdog.files import check_output
     from roughdog.sim.video import RenderUnavailable, render_rollout
+    from roughdog.terrain.courses import CourseSpec, load_course
 
     out = check_output(args.out, what="--out", directory=True)
     spec = CourseSpec(*DEFAULT_COURSE)

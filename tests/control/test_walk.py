@@ -265,7 +265,7 @@ def test_held_stance_feet_roll_with_their_balls():
 def _swing_end_heights(config: WalkConfig, t_s: float) -> tuple[np.ndarray, WalkController]:
     """How far above its planned foothold each moving foot really is as its swing's time is
     up (the foot not yet down), and the controller after `t_s`."""
-    from roughdog.experiments.courses import CourseSpec, load_course
+    from roughdog.terrain.courses import CourseSpec, load_course
 
     sim, ctrl, est = _walker(config, load_course(CourseSpec("rocks", 6.4, 0, "A")), "hw")
     heights, last = [], None

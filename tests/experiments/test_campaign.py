@@ -20,11 +20,11 @@ from roughdog.experiments.campaign import (
     read_results,
     run_campaign,
 )
-from roughdog.experiments.courses import pool_labels
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
 from roughdog.experiments.trial import TrialResult
 from roughdog.sim.profiles import PROFILES
+from roughdog.terrain.courses import pool_labels
 
 SPEC = """
 name = "t"

@@ -10,7 +10,6 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.conventions import Leg
-from roughdog.experiments.courses import CourseSpec
 from roughdog.learning.demos import (
     MAX_COURSES,
     MAX_FILE_BYTES,
@@ -24,6 +23,7 @@ from roughdog.learning.demos import (
     save_demonstrations,
 )
 from roughdog.terrain import make_course, save_npz
+from roughdog.terrain.courses import CourseSpec
 
 SPEC = CourseSpec("rocks", 8.0, 0, "A")
 

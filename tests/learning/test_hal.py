@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from roughdog import RoughdogError
+from roughdog.control.walk.config import WalkConfig
 from roughdog.conventions import WALK_CYCLE
-from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
 from roughdog.learning.hal import advised_course, expert_path, learn_costs
 from roughdog.planning.footstep_cost import CostWeights
@@ -17,7 +17,9 @@ from roughdog.planning.footsteps import FootstepPlanner
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RoutePlanner
 from roughdog.planning.stance import home_feet_W
+from roughdog.terrain.courses import CourseSpec, load_course
 
+WALK = WalkConfig().footstep_config()  # the walk being taught
 SPEC = CourseSpec("rocks", 8.0, 3, "A")
 TRUE_W = CostWeights.only(
     std_7_m=150.0,
@@ -54,14 +56,14 @@ def synthetic_demos(n_steps=20):
 @pytest.fixture(scope="module")
 def learned():
     demos = synthetic_demos()
-    return demos, learn_costs(demos)
+    return demos, learn_costs(demos, footsteps=WALK)
 
 
 def test_learned_weights_reproduce_the_advice(learned):
     demos, result = learned
     assert result.ok and result.converged
     w = result.weights.to_vector()
-    fp = advised_course(SPEC).footsteps
+    fp = advised_course(SPEC, WALK).footsteps
     for a in demos.footstep_advice:
         cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
         ok = np.flatnonzero(cand.feasible)
@@ -76,7 +78,7 @@ def test_learned_weights_reproduce_the_advice(learned):
 
 def test_every_constraint_is_accounted_for(learned):
     demos, result = learned
-    fp = advised_course(SPEC).footsteps
+    fp = advised_course(SPEC, WALK).footsteps
     for a, n in zip(demos.footstep_advice, result.footstep_constraints):
         cand = fp.evaluate(a.stance_W_m, a.leg, frame=(a.box_centre_xy_m, a.box_yaw_rad))
         assert n == cand.feasible.sum() - 1  # every other reachable candidate of the box
@@ -88,7 +90,7 @@ def test_every_constraint_is_accounted_for(learned):
 def test_uniform_weights_disagree_with_the_advice():
     """The check above can fail: weights that were not learned miss the advice."""
     demos = synthetic_demos(n_steps=8)
-    fp = advised_course(SPEC).footsteps
+    fp = advised_course(SPEC, WALK).footsteps
     w = CostWeights.only(const=1.0, dist_nominal_m=1.0).to_vector()
     misses = 0
     for a in demos.footstep_advice:
@@ -104,9 +106,9 @@ def test_one_kind_of_advice_alone_is_enough_to_run():
     demos = synthetic_demos(n_steps=4)
     steps_only = Demonstrations(demos.courses, (), demos.footstep_advice)
     route_only = Demonstrations(demos.courses, demos.route_advice, ())
-    assert learn_costs(steps_only).ok and learn_costs(route_only).ok
+    assert learn_costs(steps_only, footsteps=WALK).ok and learn_costs(route_only, footsteps=WALK).ok
     with pytest.raises(RoughdogError, match="no advice"):
-        learn_costs(Demonstrations(demos.courses))
+        learn_costs(Demonstrations(demos.courses), footsteps=WALK)
 
 
 def test_bad_advice_is_refused_by_name():
@@ -115,7 +117,10 @@ def test_bad_advice_is_refused_by_name():
 
     def refused(message, steps=(), routes=()):
         with pytest.raises(RoughdogError, match=message) as info:
-            learn_costs(dataclasses.replace(demos, route_advice=routes, footstep_advice=steps))
+            learn_costs(
+                dataclasses.replace(demos, route_advice=routes, footstep_advice=steps),
+                footsteps=WALK,
+            )
         assert str(info.value).startswith("d.json: ") and "\n" not in str(info.value)
 
     far = dataclasses.replace(a, foothold_xy_m=a.foothold_xy_m + 0.2)
@@ -123,7 +128,7 @@ def test_bad_advice_is_refused_by_name():
     short = RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [1.0, 0.0]]))
     refused(r"route_advice\[0\]: .*does not reach the goal", routes=(short,))
     cut = expert_path(
-        RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC)
+        RouteAdvice(SPEC.label, np.array([[0.3, 0.0], [2.1, 0.0]])), advised_course(SPEC, WALK)
     )
     assert cut[-1] == pytest.approx([load_course(SPEC).goal[0], 0.0])
 
@@ -154,7 +159,10 @@ def test_advice_off_the_map_is_refused_not_ignored():
             match=f"^d.json: {where}: .* m is off the map of course "
             f"'{SPEC.label}' \\(x 0.003 to 2.197 m",
         ):
-            learn_costs(dataclasses.replace(demos, route_advice=routes, footstep_advice=steps))
+            learn_costs(
+                dataclasses.replace(demos, route_advice=routes, footstep_advice=steps),
+                footsteps=WALK,
+            )
 
 
 def test_advice_with_nothing_to_beat_is_refused():
@@ -168,14 +176,17 @@ def test_advice_with_nothing_to_beat_is_refused():
         match=r"footstep_advice\[0\]: .*no other foothold of that "
         r"step's search box is reachable",
     ):
-        learn_costs(dataclasses.replace(demos, route_advice=(), footstep_advice=(floating,)))
+        learn_costs(
+            dataclasses.replace(demos, route_advice=(), footstep_advice=(floating,)),
+            footsteps=WALK,
+        )
 
 
 def test_a_missing_course_file_is_refused_by_its_label(tmp_path):
     board = CourseSpec(str(tmp_path / "board.npz"))
     route = RouteAdvice("board", np.array([[0.3, 0.0], [2.0, 0.0]]))
     with pytest.raises(RoughdogError, match="^demonstrations: courses.board: .*no such terrain"):
-        learn_costs(Demonstrations({"board": board}, (route,)))
+        learn_costs(Demonstrations({"board": board}, (route,)), footsteps=WALK)
 
 
 def test_the_shipped_footstep_weights_are_what_the_shipped_demonstrations_teach():
@@ -191,7 +202,7 @@ def test_the_shipped_footstep_weights_are_what_the_shipped_demonstrations_teach(
 
     root = pathlib.Path(__file__).resolve().parents[2] / "experiments"
     demos = load_demonstrations(root / "demos" / "train-rocks-A0-8cm.json")
-    result = learn_costs(dataclasses.replace(demos, route_advice=()))
+    result = learn_costs(dataclasses.replace(demos, route_advice=()), footsteps=WALK)
     assert result.ok
     shipped = load_weights(root / "costs" / "footstep-only.json").to_vector()
     learned = result.weights.to_vector()
@@ -211,7 +222,7 @@ def test_the_shipped_route_advice_is_learned_to_convergence():
 
     root = pathlib.Path(__file__).resolve().parents[2] / "experiments"
     demos = load_demonstrations(root / "demos" / "train-rocks-A0-8cm.json")
-    result = learn_costs(dataclasses.replace(demos, footstep_advice=()))
+    result = learn_costs(dataclasses.replace(demos, footstep_advice=()), footsteps=WALK)
     assert result.ok and result.converged
     shipped = load_weights(root / "costs" / "route-only.json").to_vector()
     learned = result.weights.to_vector()

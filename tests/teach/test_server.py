@@ -18,9 +18,10 @@ import urllib.request
 import numpy as np
 import pytest
 
-from roughdog.experiments.courses import CourseSpec
+from roughdog.control.walk.config import WalkConfig
 from roughdog.teach.server import MAX_BODY_BYTES, TOKEN_HEADER, serve
 from roughdog.teach.session import TeachSession
+from roughdog.terrain.courses import CourseSpec
 
 TIMEOUT_S = 1.0  # the handler's socket timeout in these tests (the CLI's is 5 s)
 
@@ -34,7 +35,11 @@ class Served:
 
 @pytest.fixture(scope="module")
 def served(tmp_path_factory):
-    session = TeachSession(CourseSpec("flat", 5.0), tmp_path_factory.mktemp("s") / "d.json")
+    session = TeachSession(
+        CourseSpec("flat", 5.0),
+        tmp_path_factory.mktemp("s") / "d.json",
+        footsteps=WalkConfig().footstep_config(),
+    )
     server = serve(session, timeout_s=TIMEOUT_S)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     yield Served(session, server)

@@ -10,9 +10,9 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.control.walk.config import WalkConfig
-from roughdog.experiments.courses import CourseSpec
 from roughdog.planning.footstep_cost import CostWeights
 from roughdog.teach.session import TeachSession
+from roughdog.terrain.courses import CourseSpec
 
 SPEC = CourseSpec("rocks", 8.0, 0, "A")
 
@@ -20,7 +20,12 @@ SPEC = CourseSpec("rocks", 8.0, 0, "A")
 @pytest.fixture(scope="module")
 def session(tmp_path_factory):
     uniform = CostWeights(tuple(1.0 for _ in CostWeights().values))
-    return TeachSession(SPEC, tmp_path_factory.mktemp("teach") / "demos.json", uniform)
+    return TeachSession(
+        SPEC,
+        tmp_path_factory.mktemp("teach") / "demos.json",
+        uniform,
+        footsteps=WalkConfig().footstep_config(),
+    )
 
 
 def test_the_plan_is_drawn_from_start_to_goal(session):

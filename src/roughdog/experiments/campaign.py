@@ -31,7 +31,6 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from roughdog import RoughdogError, is_finite_number, show_value
-from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.experiments.trial import (
     TrialConfig,
     TrialResult,
@@ -41,6 +40,7 @@ from roughdog.experiments.trial import (
 )
 from roughdog.files import write_text_atomic
 from roughdog.sim.start import check_start
+from roughdog.terrain.courses import CourseSpec, load_course
 
 TRIALS_FILE = "trials.jsonl"
 IDENTITIES_FILE = "identities.json"  # each configuration and course as its trials ran

@@ -47,8 +47,8 @@ import numpy as np
 
 from roughdog import RoughdogError, show_value
 from roughdog.conventions import Leg
-from roughdog.experiments.courses import CourseSpec
 from roughdog.files import read_json, write_text_atomic
+from roughdog.terrain.courses import CourseSpec
 from roughdog.terrain.generators import FAMILIES, MAX_HEIGHT_M, TERRAIN_CLASSES
 
 FORMAT = "roughdog-demos/1"

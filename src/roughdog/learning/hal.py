@@ -29,19 +29,14 @@ import cvxpy as cp
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.control.walk.config import WalkConfig
-from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
 from roughdog.planning.footstep_cost import N_FOOTSTEP_FEATURES, CostWeights
-from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.route import Route
 from roughdog.planning.route_costs import RouteFeatures, route_features
 from roughdog.planning.route_planner import RoutePlanner
 from roughdog.terrain import HeightMap
-
-# The footstep planner as the walk configures it: advice is weighed against the candidates the
-# walk would have, and the teaching page previews the steps the walk would take.
-WALK_FOOTSTEPS = WalkConfig().footstep_config()
+from roughdog.terrain.courses import CourseSpec, load_course
 
 
 @dataclasses.dataclass(frozen=True)
@@ -82,18 +77,20 @@ class HalResult:
 
 # ----------------------------------------------------------------------------- per course
 class AdvisedCourse:
-    """A course's planners and route features, computed once."""
+    """A course's planners and route features, computed once. `footsteps` is the footstep
+    planner's configuration of the walk being taught: advice is weighed against exactly the
+    candidates that walk would have."""
 
-    def __init__(self, course: HeightMap):
+    def __init__(self, course: HeightMap, footsteps: FootstepConfig):
         self.course = course
-        self.footsteps = FootstepPlanner(course, Route.straight(course), config=WALK_FOOTSTEPS)
+        self.footsteps = FootstepPlanner(course, Route.straight(course), config=footsteps)
         self.features: RouteFeatures = route_features(course)
 
 
 @functools.lru_cache(maxsize=8)
-def advised_course(spec: CourseSpec) -> AdvisedCourse:
+def advised_course(spec: CourseSpec, footsteps: FootstepConfig) -> AdvisedCourse:
     """The planners and route features of the course a spec names (cached)."""
-    return AdvisedCourse(load_course(spec))
+    return AdvisedCourse(load_course(spec), footsteps)
 
 
 def footstep_rows(
@@ -189,15 +186,18 @@ def _hausdorff_m(a: np.ndarray, b: np.ndarray) -> float:
 
 
 # ----------------------------------------------------------------------------- the QP
-def learn_costs(demos: Demonstrations, config: HalConfig = HalConfig()) -> HalResult:
-    """Weights from the demonstrations' footstep and route advice (either may be empty).
+def learn_costs(
+    demos: Demonstrations, *, footsteps: FootstepConfig, config: HalConfig = HalConfig()
+) -> HalResult:
+    """Weights from the demonstrations' footstep and route advice (either may be empty),
+    weighed against the candidates of the walk whose footstep configuration is `footsteps`.
     Every advice is checked before solving and refused by its place in the file if it could
     not contribute its constraints (off the map, outside its search box, nothing to beat)."""
     if not demos.footstep_advice and not demos.route_advice:
         raise RoughdogError(f"{demos.source}: no advice to learn from")
     used = {a.course for a in demos.footstep_advice} | {a.course for a in demos.route_advice}
     courses = {
-        name: _named(demos, f"courses.{name}", advised_course, spec)
+        name: _named(demos, f"courses.{name}", advised_course, spec, footsteps)
         for name, spec in demos.courses.items()
         if name in used
     }

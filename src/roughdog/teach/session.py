@@ -12,7 +12,6 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.conventions import Leg
-from roughdog.experiments.courses import CourseSpec, load_course
 from roughdog.learning.demos import (
     Demonstrations,
     FootstepAdvice,
@@ -21,7 +20,6 @@ from roughdog.learning.demos import (
     save_demonstrations,
 )
 from roughdog.learning.hal import (
-    WALK_FOOTSTEPS,
     advised_course,
     expert_path,
     footstep_rows,
@@ -29,8 +27,10 @@ from roughdog.learning.hal import (
     route_counts,
 )
 from roughdog.planning.footstep_cost import CostWeights
+from roughdog.planning.footsteps import FootstepConfig
 from roughdog.planning.preview import PlannedStep, preview_crossing
 from roughdog.planning.stance import home_offsets_B
+from roughdog.terrain.courses import CourseSpec, load_course
 
 MAX_ROUTE_POINTS = 1000  # a drawn route has tens; this bounds one request's work
 
@@ -55,9 +55,17 @@ class TeachSession:
     """One course, one demonstrations file. Thread-safe: the web server calls it per request."""
 
     def __init__(
-        self, spec: CourseSpec, demos_path: str | Path, weights: CostWeights = CostWeights()
+        self,
+        spec: CourseSpec,
+        demos_path: str | Path,
+        weights: CostWeights = CostWeights(),
+        *,
+        footsteps: FootstepConfig,
     ):
+        """`footsteps`: the footstep configuration of the walk being taught, whose steps the
+        page previews and against whose candidates advice is weighed."""
         self.spec, self.path = spec, Path(demos_path)
+        self.footsteps = footsteps
         self.course = load_course(spec)
         self.label = spec.label
         if not self.path.parent.is_dir():
@@ -75,8 +83,8 @@ class TeachSession:
         preview = preview_crossing(
             self.course,
             self.weights,
-            config=WALK_FOOTSTEPS,
-            features=advised_course(self.spec).features,
+            config=self.footsteps,
+            features=advised_course(self.spec, self.footsteps).features,
         )
         self.route, self.steps, self._box_half = preview.route, preview.steps, preview.box_half_m
 
@@ -144,7 +152,7 @@ class TeachSession:
         if len(p) > MAX_ROUTE_POINTS:
             raise RoughdogError(f"a route has at most {MAX_ROUTE_POINTS} points, got {len(p)}")
         advice = RouteAdvice(self.label, p)
-        course = advised_course(self.spec)
+        course = advised_course(self.spec, self.footsteps)
         cut = expert_path(advice, course)  # raises unless it reaches the goal line
         try:
             route_counts(advice, course, cut)
@@ -168,7 +176,7 @@ class TeachSession:
             float(s.box_yaw_rad),
             xy,
         )
-        footstep_rows(advice, advised_course(self.spec))  # inside the search box?
+        footstep_rows(advice, advised_course(self.spec, self.footsteps))  # inside the search box?
         self._keep(self.demos.add(advice))
         return f"footstep advice saved ({Leg(s.leg).name} of step {index})"
 
@@ -197,7 +205,7 @@ class TeachSession:
         self.demos = demos
 
     def retrain(self) -> str:
-        result = learn_costs(self.demos)
+        result = learn_costs(self.demos, footsteps=self.footsteps)
         if not result.ok:
             raise RoughdogError(f"HAL was not solved (status {result.status})")
         self.weights = result.weights
