@@ -293,7 +293,11 @@ def cmd_campaign(args) -> int:
     )
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
     wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
-    mine = [r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted]
+    rank = {trial_key(c.label, s, k.name): i for i, (c, s, k) in enumerate(spec.trials())}
+    mine = sorted(
+        (r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted),
+        key=lambda r: rank[trial_key(r.terrain, r.seed, r.config)],
+    )
     pool = pool_labels(spec.courses)
     order: dict = {}
     for c in spec.courses:
@@ -309,6 +313,7 @@ def cmd_campaign(args) -> int:
             command=f"roughdog campaign {args.spec} --out {out}",
             results=mine,
             pool=pool,
+            analyses=spec.analyses,
         ),
     )
     print(f"wrote {out / 'report.md'}")

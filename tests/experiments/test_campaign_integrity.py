@@ -131,3 +131,17 @@ def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
     assert numbers == set(cls.RANGES)
     for name, (lo, hi) in cls.RANGES.items():
         assert lo <= getattr(cls(), name) <= hi, name
+
+
+def test_a_line_from_before_the_later_fields_still_reads(tmp_path):
+    good = TrialResult(
+        "flat", "flat", 0.0, 0, "a", True, False, False, 1.0, 1.0, 1.0, 0, None, 0, 1.0, 1.0
+    )
+    old = {
+        k: v
+        for k, v in dataclasses.asdict(good).items()
+        if k not in ("error", "identity", "analyses")
+    }
+    path = tmp_path / TRIALS_FILE
+    path.write_text(json.dumps(old) + "\n")
+    assert read_results(path) == [good]

@@ -31,6 +31,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from roughdog import RoughdogError, is_finite_number, show_value
+from roughdog.experiments.analyses import get_analysis
 from roughdog.experiments.trial import (
     TrialConfig,
     TrialResult,
@@ -59,6 +60,7 @@ class CampaignSpec:
     courses: tuple[CourseSpec, ...]
     seeds: tuple[int, ...]
     configs: tuple[TrialConfig, ...]
+    analyses: tuple[str, ...] = ()  # per-trial analyses kept in each line and reported
 
     def trials(self) -> list[tuple[CourseSpec, int, TrialConfig]]:
         """Seed-major, so a campaign stopped part way leaves every (course, config) cell with
@@ -177,7 +179,7 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
         raise RoughdogError(
             f"{source}: not valid TOML ({str(exc).splitlines()[0][:200]})"
         ) from None
-    unknown = set(raw) - {"name", "seeds", "courses", "configs"}
+    unknown = set(raw) - {"name", "seeds", "courses", "configs", "analyses"}
     if unknown:
         raise RoughdogError(f"{source}: unknown key(s) {_keys(unknown)}")
     name = raw.get("name", "campaign")
@@ -215,7 +217,15 @@ def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None)
     configs = tuple(
         TrialConfig.from_dict(n, t, where=f"{source} configs.{n}") for n, t in configs_raw.items()
     )
-    return CampaignSpec(name, tuple(courses), seeds, configs)
+    analyses = raw.get("analyses", [])
+    if not isinstance(analyses, list) or len(set(map(show_value, analyses))) < len(analyses):
+        raise RoughdogError(f"{source}: 'analyses' must be a list of distinct names")
+    for a in analyses:
+        try:
+            get_analysis(a)
+        except RoughdogError as exc:
+            raise RoughdogError(f"{source}: 'analyses': {exc}") from None
+    return CampaignSpec(name, tuple(courses), seeds, configs, tuple(analyses))
 
 
 def load_spec(path: str | Path) -> CampaignSpec:
@@ -348,12 +358,12 @@ def _append_line(fd: int, line: str) -> None:
     os.fsync(fd)
 
 
-def _run_one(job: tuple[CourseSpec, int, TrialConfig, str]) -> str:
-    course_spec, seed, config, identity = job
-    result, _, _ = run_trial(
-        load_course(course_spec), seed=seed, config=config, terrain_label=course_spec.label
-    )
-    return dataclasses.replace(result, identity=identity).to_json()
+def _run_one(job: tuple[CourseSpec, int, TrialConfig, str, tuple[str, ...]]) -> str:
+    course_spec, seed, config, identity, analyses = job
+    course = load_course(course_spec)
+    run = run_trial(course, seed=seed, config=config, terrain_label=course_spec.label)
+    docs = {} if run.result.error else {a: get_analysis(a).per_trial(course, run) for a in analyses}
+    return dataclasses.replace(run.result, identity=identity, analyses=docs).to_json()
 
 
 def run_campaign(
@@ -371,7 +381,7 @@ def run_campaign(
         _check_resume(out, done, spec, hashes, courses, configs)
         have = {trial_key(r.terrain, r.seed, r.config) for r in done}
         todo = [
-            (c, s, k, hashes[(c.label, k.name)])
+            (c, s, k, hashes[(c.label, k.name)], spec.analyses)
             for c, s, k in spec.trials()
             if trial_key(c.label, s, k.name) not in have
         ]

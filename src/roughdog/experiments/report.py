@@ -207,6 +207,7 @@ def campaign_report(
     command: str,
     results: Sequence[TrialResult] = (),
     pool: dict[str, str] | None = None,
+    analyses: Sequence[str] = (),
 ) -> str:
     text = (
         f"# Campaign: {name}\n\nRegenerate with `{command}`. Speed and time are over "
@@ -229,7 +230,20 @@ def campaign_report(
             "above: family A boards are for development and training, B for "
             "evaluation).\n\n" + beside + "\n"
         )
+    for name in analyses:
+        text += analysis_section(name, results, pool or {})
     return text
+
+
+def analysis_section(name: str, results: Sequence[TrialResult], pool: dict[str, str]) -> str:
+    """A named per-trial analysis over the trials that carry it (a trial run before the spec
+    named the analysis does not)."""
+    from roughdog.experiments.analyses import get_analysis
+
+    analysis = get_analysis(name)
+    rows = [(r, r.analyses[name]) for r in results if name in r.analyses]
+    note = "" if len(rows) == len(results) else f" ({len(rows)} of {len(results)} trials)"
+    return f"\n## {analysis.title}{note}\n\n" + "\n".join(analysis.report(rows, pool)) + "\n"
 
 
 def _height_of(results: Sequence[TrialResult], terrain: str) -> float:

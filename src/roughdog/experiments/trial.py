@@ -125,6 +125,8 @@ class TrialResult:
     realtime_factor: float
     error: str = ""  # not a result: the simulation blew up (NaN, Inf, a MuJoCo warning)
     identity: str = ""  # `trial_identity` of its course and configuration
+    analyses: dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> summary of
+    # the per-trial analyses its campaign named (`experiments.analyses`)
 
     @property
     def outcome(self) -> str:
@@ -140,7 +142,10 @@ class TrialResult:
         """From a parsed line; every field's type checked (TypeError or KeyError if wrong)."""
         values = {}
         for f in dataclasses.fields(cls):
-            if f.name not in d and f.default is not dataclasses.MISSING:
+            has_default = (
+                f.default is not dataclasses.MISSING or f.default_factory is not dataclasses.MISSING
+            )
+            if f.name not in d and has_default:
                 continue
             v = d[f.name]
             kinds = _FIELD_KINDS.get(str(f.type), (str,))
@@ -156,6 +161,7 @@ _FIELD_KINDS = {
     "int": (int,),
     "float": (int, float),
     "float | None": (int, float, type(None)),
+    "dict[str, Any]": (dict,),
 }
 
 
