@@ -35,10 +35,10 @@ def main() -> None:
         cmd = ctrl(est)
         ticks.append(time.perf_counter() - t0)
         if n % 50 == 25:
-            p_WB, R_WB = ctrl.plan.body_pose(ctrl.t_plan)
+            p_WB, R_WB = ctrl.state.plan.body_pose(ctrl.state.t_plan)
             t0 = time.perf_counter()
             ctrl.planner.plan(
-                ctrl.stance_W,
+                ctrl.state.stance_W,
                 ctrl._next_legs(),
                 p_WB=p_WB,
                 R_WB=R_WB,
@@ -50,7 +50,7 @@ def main() -> None:
             replans.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             ctrl.planner.plan(
-                ctrl.stance_W,
+                ctrl.state.stance_W,
                 ctrl._next_legs()[:1],
                 p_WB=p_WB,
                 R_WB=R_WB,

@@ -63,4 +63,4 @@ def test_a_reset_walk_starts_its_account_afresh():
     after = ctrl.telemetry()
     assert after.steps == after.recoveries == 0 and after.foot_tracking_error_m is None
     assert len(after.footholds_executed_W) == 0 and sum(after.time_by_phase_s.values()) == 0
-    assert len(after.footholds_planned_W) == len(ctrl.plan.targets_W)  # the first plan's
+    assert len(after.footholds_planned_W) == len(ctrl.state.plan.targets_W)  # the first plan's

@@ -31,23 +31,23 @@ def flat_crossing():
 def test_crosses_flat_ground_under_the_hw_profile(flat_crossing):
     ctrl, r = flat_crossing
     assert r.outcome is Outcome.CROSSED
-    assert ctrl.recoveries == 0
+    assert ctrl.state.recoveries == 0
     # Every control cycle is counted in one phase, and the plan clock ran for most of them.
-    assert sum(ctrl.time_s.values()) == pytest.approx(r.time_s, abs=0.011)
-    assert ctrl.time_s["recovery"] == 0.0
-    assert ctrl.time_s["shift"] + ctrl.time_s["swing"] > 0.75 * r.time_s
-    assert ctrl.steps > 20
+    assert sum(ctrl.state.time_s.values()) == pytest.approx(r.time_s, abs=0.011)
+    assert ctrl.state.time_s["recovery"] == 0.0
+    assert ctrl.state.time_s["shift"] + ctrl.state.time_s["swing"] > 0.75 * r.time_s
+    assert ctrl.state.steps > 20
     # Loose enough for the servos' lag (kd/kp = 43 ms, about 2 cm on a 0.25 s swing) even
     # without the swing lead that makes up for it.
-    assert ctrl.foot_tracking_error_m < 0.025
+    assert ctrl.telemetry().foot_tracking_error_m < 0.025
 
 
 def test_footholds_lie_on_the_terrain_and_the_cog_stays_supported(flat_crossing):
     ctrl, r = flat_crossing
-    planned = np.array(ctrl.footholds_W)
+    planned = np.array(ctrl.state.footholds_W)
     ground = FLAT.height(planned[:, 0], planned[:, 1]) + LITTLEDOG.foot_radius_m
     np.testing.assert_allclose(planned[:, 2], ground, atol=1e-9)
-    done = np.array(ctrl.touchdowns_W)
+    done = np.array(ctrl.state.touchdowns_W)
     assert (
         np.abs(done[:, 2] - (FLAT.height(done[:, 0], done[:, 1]) + LITTLEDOG.foot_radius_m)).max()
         < 0.005
@@ -93,13 +93,13 @@ def _in_swing(config: WalkConfig, phase: tuple[float, float] = (0.2, 1.0)):
     within `phase` (fractions of its duration)."""
     sim, ctrl, est = _walker(config)
     for _ in range(300):
-        t_before = ctrl.t_plan
+        t_before = ctrl.state.t_plan
         est = sim.cycle(ctrl(est))
-        k, tau = ctrl.plan.swing_at(ctrl.t_plan)
+        k, tau = ctrl.state.plan.swing_at(ctrl.state.t_plan)
         if (
             k is not None
-            and ctrl.t_plan > t_before
-            and phase[0] < tau / ctrl.plan.swings[k].duration < phase[1]
+            and ctrl.state.t_plan > t_before
+            and phase[0] < tau / ctrl.state.plan.swings[k].duration < phase[1]
         ):
             return ctrl, est
     pytest.fail("no running swing in the first 3 s")
@@ -107,27 +107,27 @@ def _in_swing(config: WalkConfig, phase: tuple[float, float] = (0.2, 1.0)):
 
 def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
     ctrl, est = _in_swing(WalkConfig())
-    k, _ = ctrl.plan.swing_at(ctrl.t_plan)
-    moving = ctrl.plan.legs[k]
+    k, _ = ctrl.state.plan.swing_at(ctrl.state.t_plan)
+    moving = ctrl.state.plan.legs[k]
     # Pretend the body slid 8 cm away from the swinging foot's side: outside the triangle.
     away = -np.sign(est.p_W_feet[moving, :2] - est.p_WB[:2])
     tilted = est.R_WB @ Rx(0.2)  # ... and rolled by 11 degrees
     slid = dataclasses.replace(est, p_WB=est.p_WB + np.r_[0.08 * away, 0.0], R_WB=tilted)
-    _, R_planned = ctrl.plan.body_pose(ctrl.t_plan)
-    before = ctrl.recoveries
+    _, R_planned = ctrl.state.plan.body_pose(ctrl.state.t_plan)
+    before = ctrl.state.recoveries
     ctrl(slid)
-    assert ctrl.recoveries == before + 1
-    assert ctrl.plan.kind == "recovery"
+    assert ctrl.state.recoveries == before + 1
+    assert ctrl.state.plan.kind == "recovery"
     # The recovery turns the body from where it is back to the planned attitude.
-    _, R_start = ctrl.plan.body_pose(0.0)
-    _, R_mid = ctrl.plan.body_pose(0.5 * ctrl.plan.duration_s)
-    _, R_end = ctrl.plan.body_pose(ctrl.plan.duration_s)
+    _, R_start = ctrl.state.plan.body_pose(0.0)
+    _, R_mid = ctrl.state.plan.body_pose(0.5 * ctrl.state.plan.duration_s)
+    _, R_end = ctrl.state.plan.body_pose(ctrl.state.plan.duration_s)
     np.testing.assert_allclose(R_end, R_planned, atol=1e-9)
     assert np.linalg.norm(R_start - R_planned) > 0.05
     np.testing.assert_allclose(R_mid @ R_mid.T, np.eye(3), atol=1e-12)
     without, est2 = _in_swing(WalkConfig(recovery=False))
     without(dataclasses.replace(est2, p_WB=est2.p_WB + np.r_[0.08 * away, 0.0]))
-    assert without.recoveries == 0
+    assert without.state.recoveries == 0
 
 
 def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
@@ -140,11 +140,11 @@ def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
         "none": WalkConfig(stabilization=False, foot_feedback=False),
     }.items():
         ctrl, est = _started(cfg, 0.9)
-        ctrl._pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
+        ctrl.state.pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
         base = ctrl._tick(ctrl._filtered(est), check_stability=False).q_des
         ctrl2, est2 = _started(cfg, 0.9)
         est2 = pushed(est2)
-        ctrl2._pose_filter.reset(est2.p_WB, est2.R_WB)
+        ctrl2.state.pose_filter.reset(est2.p_WB, est2.R_WB)
         moved = ctrl2._tick(ctrl2._filtered(est2), check_stability=False).q_des
         cmds[name] = moved - base
     assert np.abs(cmds["none"]).max() < 1e-9  # open loop: the estimate does not matter
@@ -186,8 +186,10 @@ def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
     for _ in range(int(t_s / 0.01)):
         before = est
         est = sim.cycle(ctrl(est))
-        k, _ = ctrl.plan.swing_at(ctrl.t_plan)
-        moving = ctrl.plan.legs[k] if k is not None and ctrl.plan.kind == "walk" else None
+        k, _ = ctrl.state.plan.swing_at(ctrl.state.t_plan)
+        moving = (
+            ctrl.state.plan.legs[k] if k is not None and ctrl.state.plan.kind == "walk" else None
+        )
         if moving is not None and moving != was:
             loads.append(float(before.f_W_feet[moving, 2]))
         was = moving
@@ -210,19 +212,23 @@ def test_a_foot_lifts_once_its_load_is_handed_over():
 
 def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     ctrl, est = _started(WalkConfig(), 0.2)  # in the first shift, all four feet down
-    assert ctrl.plan.swing_at(ctrl.t_plan)[0] is None
+    assert ctrl.state.plan.swing_at(ctrl.state.t_plan)[0] is None
     f = np.zeros((4, 3))
     f[[0, 3], 2] = 14.5  # FL and BR carry everything
     diagonal = dataclasses.replace(est, f_W_feet=f)
     four = np.ones(4, dtype=bool)
-    cog = cog_B(ctrl._q_prev)
+    cog = cog_B(ctrl.state.q_prev)
     for _ in range(200):
-        ctrl._balance_loads(diagonal, ctrl.plan, four, ctrl._load_weights(ctrl.plan, four), cog)
+        ctrl._balance_loads(
+            diagonal, ctrl.state.plan, four, ctrl._load_weights(ctrl.state.plan, four), cog
+        )
     cap = ctrl.config.load_level_max_m
-    np.testing.assert_allclose(ctrl._level_m, [-cap, cap, cap, -cap])  # FR, BL down
+    np.testing.assert_allclose(ctrl.state.level_m, [-cap, cap, cap, -cap])  # FR, BL down
     three = np.array([True, False, True, True])
-    ctrl._balance_loads(diagonal, ctrl.plan, three, ctrl._load_weights(ctrl.plan, three), cog)
-    assert ctrl._level_m[1] == 0.0  # a lifted foot keeps no offset
+    ctrl._balance_loads(
+        diagonal, ctrl.state.plan, three, ctrl._load_weights(ctrl.state.plan, three), cog
+    )
+    assert ctrl.state.level_m[1] == 0.0  # a lifted foot keeps no offset
 
 
 def test_the_body_pose_settings_reach_both_planners():
@@ -241,13 +247,13 @@ def _held_errors(config: WalkConfig, t_s: float) -> tuple[np.ndarray, np.ndarray
     down_at: dict[int, np.ndarray] = {}
     for _ in range(int(t_s / 0.01)):
         est = sim.cycle(ctrl(est))
-        k, _ = ctrl.plan.swing_at(ctrl.t_plan)
-        moving = ctrl.plan.legs[k] if k is not None else None
+        k, _ = ctrl.state.plan.swing_at(ctrl.state.t_plan)
+        moving = ctrl.state.plan.legs[k] if k is not None else None
         feet = sim.physics.foot_positions_W()
         for leg in range(4):
             if leg != moving and est.contact[leg]:
-                down_at.setdefault(leg, ctrl.stance_W[leg].copy())
-                rolling.append(np.linalg.norm((feet[leg] - ctrl.stance_W[leg])[:2]))
+                down_at.setdefault(leg, ctrl.state.stance_W[leg].copy())
+                rolling.append(np.linalg.norm((feet[leg] - ctrl.state.stance_W[leg])[:2]))
                 fixed.append(np.linalg.norm((feet[leg] - down_at[leg])[:2]))
             else:
                 down_at.pop(leg, None)
@@ -270,11 +276,11 @@ def _swing_end_heights(config: WalkConfig, t_s: float) -> tuple[np.ndarray, Walk
     sim, ctrl, est = _walker(config, load_course(CourseSpec("rocks", 6.4, 0, "A")), "hw")
     heights, last = [], None
     for _ in range(int(t_s / 0.01)):
-        plan, (k, tau) = ctrl.plan, ctrl.plan.swing_at(ctrl.t_plan)
+        plan, (k, tau) = ctrl.state.plan, ctrl.state.plan.swing_at(ctrl.state.t_plan)
         if (
             k is not None
             and plan.kind == "walk"
-            and plan.legs[k] not in ctrl._touched
+            and plan.legs[k] not in ctrl.state.touched
             and tau + 0.01 >= plan.swings[k].duration
             and last != (id(plan), k)
         ):
@@ -296,24 +302,24 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
     # The controller's own account of its time agrees: without the lead, more of it goes on
     # lowering feet whose swing is over.
     for ctrl in (plain_ctrl, led_ctrl):
-        assert sum(ctrl.time_s.values()) == pytest.approx(14.0, abs=0.011)
+        assert sum(ctrl.state.time_s.values()) == pytest.approx(14.0, abs=0.011)
     late = "late touchdown"
-    assert plain_ctrl.time_s[late] > 1.5 * led_ctrl.time_s[late] > 0.0
+    assert plain_ctrl.state.time_s[late] > 1.5 * led_ctrl.state.time_s[late] > 0.0
 
 
 def _touch(ctrl, est, offset_W: np.ndarray, ticks: int = 2):
     """Feed `ticks` estimates with the swinging foot pressed on the ground at its foothold
     plus `offset_W`; the number of touchdowns the controller counted meanwhile."""
-    k, _ = ctrl.plan.swing_at(ctrl.t_plan)
-    leg = ctrl.plan.legs[k]
+    k, _ = ctrl.state.plan.swing_at(ctrl.state.t_plan)
+    leg = ctrl.state.plan.legs[k]
     feet, contact, f = est.p_W_feet.copy(), est.contact.copy(), est.f_W_feet.copy()
-    feet[leg] = ctrl.plan.targets_W[k] + offset_W
+    feet[leg] = ctrl.state.plan.targets_W[k] + offset_W
     contact[leg] = True
     f[leg] = (0.0, 0.0, 5.0)
-    before = ctrl.steps
+    before = ctrl.state.steps
     for _ in range(ticks):
         ctrl(dataclasses.replace(est, p_W_feet=feet, contact=contact, f_W_feet=f))
-    return ctrl.steps - before
+    return ctrl.state.steps - before
 
 
 def test_contact_late_in_a_swing_ends_it_wherever_the_foot_is():
@@ -332,9 +338,9 @@ def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
     # spot under the feet's present centre, not a stride ahead as in the walk.
     ctrl, est = _started(WalkConfig(), t_s=2.0)
     ctrl._replace_foot(est, 2)  # BL
-    assert ctrl.plan.kind == "repair" and ctrl.plan.legs == (2,)
-    target = ctrl.plan.targets_W[0]
-    centre_x = ctrl.stance_W[:, 0].mean()
+    assert ctrl.state.plan.kind == "repair" and ctrl.state.plan.legs == (2,)
+    target = ctrl.state.plan.targets_W[0]
+    centre_x = ctrl.state.stance_W[:, 0].mean()
     home_x = home_offsets_B()[2, 0]  # BL's place relative to the feet's centre (yaw ~ 0)
     assert abs(target[0] - (centre_x + home_x)) < 0.045  # within the search box, not a
     # stride (8 cm) ahead

@@ -1,29 +1,36 @@
-"""The controller interface the simulator drives at 100 Hz."""
+"""The behaviour interface every gait and maneuver shares.
+
+A behaviour is a frozen config plus explicit state: `start` makes a state from a statically
+stable four-foot stance (whichever behaviour left it), `step` takes one control cycle
+(state, estimate) -> (state, joint set-points), `can_hand_over` says, given the estimate the
+next step would take, whether another behaviour may take over here (at a step boundary, on
+four feet), and `telemetry_of` reports a state's run
+(`control.telemetry`). The simulator drives a `robot.state.Controller`; a behaviour is one,
+through `reset` / `__call__`, which keep the state for it.
+"""
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 from roughdog.control.telemetry import Telemetry
-from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.robot.state import Controller, JointCommand, StateEstimate
 
 
-class Controller(Protocol):
-    """Maps each cycle's state estimate to joint set-points.
+class Behaviour(Controller, Protocol):
+    state: Any  # the run's state, kept by reset / __call__ for the simulator
 
-    `done` tells the simulator the behaviour has finished (a stand sequence, say); walking
-    controllers stay not-done and the referee ends the run at the goal line. `recoveries`
-    counts stability-recovery triggers for the trial metrics. A controller that plans swings may
-    also expose `foot_tracking_error_m` (mean distance of the moving foot from its plan).
-    """
+    def start(self, estimate: StateEstimate) -> Any: ...
 
-    done: bool
-    recoveries: int
+    def step(self, state: Any, estimate: StateEstimate) -> tuple[Any, JointCommand]: ...
 
-    def reset(self, estimate: StateEstimate) -> None: ...
+    def can_hand_over(self, state: Any, estimate: StateEstimate) -> bool: ...
 
-    def __call__(self, estimate: StateEstimate) -> JointCommand: ...
+    def telemetry_of(self, state: Any) -> Telemetry: ...
 
     def telemetry(self) -> Telemetry:
         """The run so far, as trials, plots and analyses read it."""
         ...
+
+
+__all__ = ["Behaviour", "Controller"]

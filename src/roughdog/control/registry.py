@@ -10,32 +10,34 @@ from collections.abc import Callable
 from typing import Any, NamedTuple
 
 from roughdog import RoughdogError, is_finite_number, show_value
-from roughdog.control.base import Controller
+from roughdog.control.base import Behaviour
 from roughdog.control.stand import StandConfig, StandController
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.terrain import HeightMap
 
 
-class Behaviour(NamedTuple):
+class Registered(NamedTuple):
     config_cls: type
-    make: Callable[[Any, HeightMap], Controller]  # (config, course) -> controller
+    make: Callable[[Any, HeightMap], Behaviour]  # (config, course) -> behaviour
     crosses: bool  # success is crossing the goal line (else: finishing without a fall)
 
 
-BEHAVIOURS: dict[str, Behaviour] = {
-    "stand": Behaviour(StandConfig, lambda config, course: StandController(config), crosses=False),
-    "walk": Behaviour(
+BEHAVIOURS: dict[str, Registered] = {
+    "stand": Registered(StandConfig, lambda config, course: StandController(config), crosses=False),
+    "walk": Registered(
         WalkConfig, lambda config, course: WalkController(config, course), crosses=True
     ),
 }
 
 
-def get_behaviour(name: str) -> Behaviour:
+def get_behaviour(name: str) -> Registered:
     try:
         return BEHAVIOURS[name]
-    except KeyError:
-        raise RoughdogError(f"unknown behaviour {name!r}; known: {', '.join(BEHAVIOURS)}") from None
+    except (KeyError, TypeError):
+        raise RoughdogError(
+            f"unknown behaviour {show_value(name)}; known: {', '.join(BEHAVIOURS)}"
+        ) from None
 
 
 def make_behaviour_config(name: str, options: dict[str, Any]):

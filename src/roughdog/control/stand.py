@@ -54,43 +54,95 @@ class _Phase:
     lift_to_m: float = 0.0
 
 
+@dataclasses.dataclass(eq=False)
+class StandState:
+    """A stand sequence's state: where the feet stand, the scripted phases, the clock."""
+
+    p_W_feet0: np.ndarray  # (4, 3) the four fixed footholds
+    R_WB: np.ndarray  # the body's heading (yaw only), held throughout
+    body_z: float  # the body's height, held throughout
+    phases: list  # the scripted `_Phase`s
+    t_s: float = 0.0
+    lifted_leg: int | None = None  # the free leg this cycle (for tests and logs)
+    done: bool = False
+
+
 class StandController:
     """Scripted COG shifts and foot lifts on four fixed footholds."""
 
     def __init__(self, config: StandConfig = StandConfig(), params: LittleDogParams = LITTLEDOG):
         self.config = config
         self.params = params
-        self.done = False
-        self.recoveries = 0
-        self.lifted_leg: int | None = None  # for tests and logs
+        self.state: StandState | None = None
 
-    def telemetry(self) -> Telemetry:
-        return Telemetry(recoveries=self.recoveries)
+    # ----- the behaviour interface -----
+    def start(self, estimate: StateEstimate) -> StandState:
+        p_W_feet0 = estimate.p_W_feet.copy()
+        R_WB = Rz(float(estimate.rpy[2]))
+        offset_xy = (R_WB @ cog_B(self.params.q_home_all))[:2]  # COG from the body origin
+        phases = self._plan(p_W_feet0, p_W_feet0[:, :2].mean(axis=0), offset_xy)
+        return StandState(p_W_feet0, R_WB, float(estimate.p_WB[2]), phases)
+
+    def step(self, state: StandState, estimate: StateEstimate) -> tuple[StandState, JointCommand]:
+        ph, s = self._phase_at(state.phases, state.t_s)
+        state.t_s += CONTROL_DT_S
+        if ph is None:
+            state.done = True
+            ph, s = state.phases[-1], 1.0
+        blend = min_jerk(s)
+        body_xy = ph.body_from_xy + blend * (ph.body_to_xy - ph.body_from_xy)
+        p_WB = np.array([body_xy[0], body_xy[1], state.body_z])
+        feet = state.p_W_feet0.copy()
+        stance = np.ones(4, dtype=bool)
+        state.lifted_leg = ph.leg
+        if ph.leg is not None:
+            feet[ph.leg, 2] += ph.lift_from_m + blend * (ph.lift_to_m - ph.lift_from_m)
+            stance[ph.leg] = False
+        q, _ = feet_ik_W(p_WB, state.R_WB, feet)
+        tau = None
+        if self.config.feedforward:
+            cog_W = p_WB + state.R_WB @ cog_B(q)
+            tau = gravity_torques(q, state.R_WB, feet, stance, cog_W, self.params)
+        return state, JointCommand(q_des=q, tau_ff=tau)
+
+    def can_hand_over(self, state: StandState, estimate: StateEstimate) -> bool:
+        """Between the scripted lifts, every foot in contact."""
+        ph, _ = self._phase_at(state.phases, state.t_s)
+        return (ph is None or ph.leg is None) and bool(np.all(estimate.contact))
+
+    def telemetry_of(self, state: StandState) -> Telemetry:
+        return Telemetry()
+
+    # ----- the Controller protocol the simulator drives: the state kept here -----
+    @property
+    def done(self) -> bool:
+        return self.state is not None and self.state.done
+
+    @property
+    def lifted_leg(self) -> int | None:
+        return None if self.state is None else self.state.lifted_leg
 
     def reset(self, estimate: StateEstimate) -> None:
-        self.done = False
-        self._t = 0.0
-        self.p_W_feet0 = estimate.p_W_feet.copy()
-        yaw = float(estimate.rpy[2])
-        self.R_WB = Rz(yaw)
-        self.body_z = float(estimate.p_WB[2])
-        centre = self.p_W_feet0[:, :2].mean(axis=0)
-        self._cog_offset_xy = self._cog_offset(self.params.q_home_all)
-        self.phases = self._plan(centre)
+        self.state = self.start(estimate)
 
-    def _cog_offset(self, q: np.ndarray) -> np.ndarray:
-        """Horizontal offset of the whole-robot COG from the body origin, in W."""
-        return (self.R_WB @ cog_B(q))[:2]
+    def __call__(self, estimate: StateEstimate) -> JointCommand:
+        self.state, command = self.step(self.state, estimate)
+        return command
 
-    def _plan(self, centre_xy: np.ndarray) -> list[_Phase]:
+    def telemetry(self) -> Telemetry:
+        return Telemetry()
+
+    # ----- the script -----
+    def _plan(
+        self, p_W_feet0: np.ndarray, centre_xy: np.ndarray, cog_offset_xy: np.ndarray
+    ) -> list[_Phase]:
         c = self.config
         body0 = centre_xy.copy()
         phases = [_Phase(c.settle_s, body0, body0)]
         here = body0
         for leg in WALK_CYCLE:
             others = [i for i in range(4) if i != leg]
-            target_cog = incenter(self.p_W_feet0[others, :2])
-            there = target_cog - self._cog_offset_xy
+            there = incenter(p_W_feet0[others, :2]) - cog_offset_xy
             phases += [
                 _Phase(c.shift_s, here, there),
                 _Phase(c.lift_s, there, there, int(leg), 0.0, c.lift_height_m),
@@ -101,31 +153,10 @@ class StandController:
         phases.append(_Phase(c.shift_s, here, body0))
         return phases
 
-    def _phase_at(self, t: float) -> tuple[_Phase | None, float]:
-        for ph in self.phases:
+    @staticmethod
+    def _phase_at(phases: list[_Phase], t: float) -> tuple[_Phase | None, float]:
+        for ph in phases:
             if t < ph.duration_s:
                 return ph, t / ph.duration_s
             t -= ph.duration_s
         return None, 1.0
-
-    def __call__(self, estimate: StateEstimate) -> JointCommand:
-        ph, s = self._phase_at(self._t)
-        self._t += CONTROL_DT_S
-        if ph is None:
-            self.done = True
-            ph, s = self.phases[-1], 1.0
-        blend = min_jerk(s)
-        body_xy = ph.body_from_xy + blend * (ph.body_to_xy - ph.body_from_xy)
-        p_WB = np.array([body_xy[0], body_xy[1], self.body_z])
-        feet = self.p_W_feet0.copy()
-        stance = np.ones(4, dtype=bool)
-        self.lifted_leg = ph.leg
-        if ph.leg is not None:
-            feet[ph.leg, 2] += ph.lift_from_m + blend * (ph.lift_to_m - ph.lift_from_m)
-            stance[ph.leg] = False
-        q, _ = feet_ik_W(p_WB, self.R_WB, feet)
-        tau = None
-        if self.config.feedforward:
-            cog_W = p_WB + self.R_WB @ cog_B(q)
-            tau = gravity_torques(q, self.R_WB, feet, stance, cog_W, self.params)
-        return JointCommand(q_des=q, tau_ff=tau)

@@ -7,6 +7,7 @@ leg order FL, FR, BL, BR.
 from __future__ import annotations
 
 import dataclasses
+from typing import Protocol
 
 import numpy as np
 
@@ -48,3 +49,15 @@ class JointCommand:
     q_des: np.ndarray  # (4, 3) rad
     tau_ff: np.ndarray | None = None  # (4, 3) Nm feed-forward torque, added to the PD torque
     qd_des: np.ndarray | None = None  # (4, 3) rad/s desired joint velocities (None: zero)
+
+
+class Controller(Protocol):
+    """What the simulator drives at 100 Hz: each cycle's state estimate in, joint set-points
+    out. `done` says the behaviour has finished by itself (a stand sequence, say); walking
+    controllers stay not-done and the referee ends the run at the goal line."""
+
+    done: bool
+
+    def reset(self, estimate: StateEstimate) -> None: ...
+
+    def __call__(self, estimate: StateEstimate) -> JointCommand: ...

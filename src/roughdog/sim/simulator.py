@@ -14,10 +14,9 @@ import time
 
 import numpy as np
 
-from roughdog.control.base import Controller
 from roughdog.conventions import CONTROL_DT_S, PHYSICS_STEPS_PER_CONTROL
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.robot.state import Controller, JointCommand, StateEstimate
 from roughdog.robot.transforms import R_to_quat_wxyz
 from roughdog.sim.estimator import estimate_state
 from roughdog.sim.physics import Physics

@@ -16,7 +16,6 @@ drops the body onto feet that carried nothing.
 from __future__ import annotations
 
 import dataclasses
-import enum
 
 import numpy as np
 
@@ -27,6 +26,7 @@ from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
+from roughdog.control.walk.state import Phase, WalkState
 from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, lower_leg_rotations_B
@@ -34,25 +34,6 @@ from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
 from roughdog.terrain import HeightMap
-
-
-class Phase(enum.Enum):
-    """What a control cycle of the walk is spent on (its telemetry's `time_by_phase_s`): the
-    plan clock running through a COG shift, a swing, a recovery, a repair step or a hold; or
-    standing still while a foot whose swing is over is lowered to the ground, while a support
-    foot is not down, or while the foot about to lift still carries load."""
-
-    SHIFT = "shift"
-    SWING = "swing"
-    RECOVERY = "recovery"
-    REPAIR = "repair"
-    HOLD = "hold"
-    LATE_TOUCHDOWN = "late touchdown"
-    WAITING_FOR_SUPPORT = "waiting for support"
-    WAITING_FOR_UNLOAD = "waiting for unload"
-
-
-PHASES = tuple(p.value for p in Phase)
 
 _TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 
@@ -74,62 +55,68 @@ class WalkController:
         self.params = params
         self.planner = planner or WalkPlanner(course, config, params=params)
         self.done = False
-        self._clear_account()
+        self.state: WalkState | None = None  # the run's state, from `start` (or `reset`)
 
-    def _clear_account(self) -> None:
-        """The run's account (its telemetry), empty: at construction and on every reset."""
-        self.recoveries = 0
-        self.steps = 0
-        self._err_sum = 0.0
-        self._err_n = 0
-        self.footholds_W: list[np.ndarray] = []  # every planned foothold, for plots
-        self.touchdowns_W: list[np.ndarray] = []  # where the feet actually came down
-        self.time_s = dict.fromkeys(PHASES, 0.0)  # control time spent in each phase
-
-    # ----- metrics -----
-    @property
-    def foot_tracking_error_m(self) -> float | None:
-        return self._err_sum / self._err_n if self._err_n else None
-
-    def telemetry(self) -> Telemetry:
-        return Telemetry(
-            recoveries=self.recoveries,
-            steps=self.steps,
-            foot_tracking_error_m=self.foot_tracking_error_m,
-            footholds_planned_W=points(self.footholds_W),
-            footholds_executed_W=points(self.touchdowns_W),
-            route_xy=self.planner.route.waypoints_xy.copy(),
-            route_replans=self.planner.route_replans,
-            time_by_phase_s=dict(self.time_s),
+    # ----- a behaviour: a state started from an estimate, stepped each cycle -----
+    def start(self, estimate: StateEstimate) -> WalkState:
+        """A new walk's state from a standing estimate: the feet held where they are, the
+        first plan made from there."""
+        pose_filter = PoseFilter(self.config.pose_filter_s)
+        pose_filter.reset(estimate.p_WB, estimate.R_WB)
+        self._s = WalkState(
+            stance_W=estimate.p_W_feet.copy(),
+            q_prev=estimate.q.copy(),
+            pose_filter=pose_filter,
         )
-
-    # ----- lifecycle -----
-    def reset(self, estimate: StateEstimate) -> None:
-        self._clear_account()
-        self.stance_W = estimate.p_W_feet.copy()
-        self._cycle_index = 0  # position in WALK_CYCLE of the next leg to move
-        self._q_prev = estimate.q.copy()
-        self._late_drop_m = 0.0
-        self._press_m = np.zeros(4)
-        self._level_m = np.zeros(4)  # load balancing: each foot this far below its foothold
-        self._settle_s = np.zeros(4)  # time left of each foot's hand-over after touchdown
-        self._wait_s = 0.0
-        self._held = False  # the plan clock stood still last cycle
-        self._down_ticks = 0
-        self._touched = set()
-        self._roll_on = np.zeros(4, dtype=bool)  # rolling from the reference below
-        self._roll_p0, self._roll_n = np.zeros((4, 3)), np.zeros((4, 3))
-        self._roll_R0 = np.zeros((4, 3, 3))
-        self._pose_filter = PoseFilter(self.config.pose_filter_s)
-        self._pose_filter.reset(estimate.p_WB, estimate.R_WB)
         self.planner.reset()
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
-        self.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
+        self._s.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
+        return self._s
+
+    def step(self, state: WalkState, estimate: StateEstimate) -> tuple[WalkState, JointCommand]:
+        """One control cycle: `state` updated in place (and returned) and the set-points."""
+        self._s = state
+        est = self._filtered(estimate)
+        command = self._tick(est, check_stability=self.config.recovery)
+        return state, command
+
+    def can_hand_over(self, state: WalkState, estimate: StateEstimate) -> bool:
+        """At a step boundary on four feet: a plan just begun, no foot of it lifted yet, and
+        every foot in contact in `estimate` (the one the next step would take)."""
+        return (
+            state.t_plan == 0.0
+            and not state.touched
+            and not state.held
+            and bool(np.all(estimate.contact))
+        )
+
+    def telemetry_of(self, state: WalkState) -> Telemetry:
+        return Telemetry(
+            recoveries=state.recoveries,
+            steps=state.steps,
+            foot_tracking_error_m=state.err_sum / state.err_n if state.err_n else None,
+            footholds_planned_W=points(state.footholds_W),
+            footholds_executed_W=points(state.touchdowns_W),
+            route_xy=self.planner.route.waypoints_xy.copy(),
+            route_replans=self.planner.route_replans,
+            time_by_phase_s=dict(state.time_s),
+        )
+
+    # ----- the Controller protocol the simulator drives: the state kept here -----
+    def reset(self, estimate: StateEstimate) -> None:
+        self.state = self.start(estimate)
+
+    def __call__(self, est: StateEstimate) -> JointCommand:
+        self.state, command = self.step(self.state, est)
+        return command
+
+    def telemetry(self) -> Telemetry:
+        return self.telemetry_of(self.state) if self.state is not None else Telemetry()
 
     def _next_legs(self) -> tuple[int, ...]:
         """The next one or two legs: a back leg and the front leg after it, else one."""
-        a = WALK_CYCLE[self._cycle_index % 4]
-        b = WALK_CYCLE[(self._cycle_index + 1) % 4]
+        a = WALK_CYCLE[self._s.cycle_index % 4]
+        b = WALK_CYCLE[(self._s.cycle_index + 1) % 4]
         return (int(a), int(b)) if not Leg(a).is_front else (int(a),)
 
     def _new_plan(
@@ -143,38 +130,41 @@ class WalkController:
     ) -> StepPlan:
         legs = self._next_legs()
         plan = self.planner.plan(
-            self.stance_W, legs, p_WB=p_WB, R_WB=R_WB, v_body_xy=v_xy, q=estimate.q, horizon=horizon
+            self._s.stance_W,
+            legs,
+            p_WB=p_WB,
+            R_WB=R_WB,
+            v_body_xy=v_xy,
+            q=estimate.q,
+            horizon=horizon,
         )
         self._clear_plan_clock()
         if plan is None:  # no feasible step: stand still for a moment, then try again
-            return self.planner.hold(self.stance_W, p_WB, R_WB)
-        self.footholds_W.extend(plan.targets_W)
+            return self.planner.hold(self._s.stance_W, p_WB, R_WB)
+        self._s.footholds_W.extend(plan.targets_W)
         if plan.kind == "walk":
             self.planner.prefetch(plan)  # plan the next steps in the background
         return plan
 
     def _clear_plan_clock(self) -> None:
         """A new plan starts: no foot of it down yet, no late lowering, its clock at 0."""
-        self._touched = set()
-        self._late_drop_m = 0.0
-        self.t_plan = 0.0
+        self._s.touched = set()
+        self._s.late_drop_m = 0.0
+        self._s.t_plan = 0.0
 
     # ----- the tick -----
-    def __call__(self, est: StateEstimate) -> JointCommand:
-        est = self._filtered(est)
-        return self._tick(est, check_stability=self.config.recovery)
 
     def _filtered(self, est: StateEstimate) -> StateEstimate:
         """The estimate with a smoothed body pose, and feet from that pose."""
-        p, R = self._pose_filter.update(est.p_WB, est.R_WB)
+        p, R = self._s.pose_filter.update(est.p_WB, est.R_WB)
         feet = transform_points(p, R, inverse_transform_points(est.p_WB, est.R_WB, est.p_W_feet))
         return dataclasses.replace(est, p_WB=p, R_WB=R, p_W_feet=feet)
 
     def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
         cfg = self.config
-        plan = self.plan
-        k, tau = plan.swing_at(self.t_plan)
-        moving = plan.legs[k] if k is not None and plan.legs[k] not in self._touched else None
+        plan = self._s.plan
+        k, tau = plan.swing_at(self._s.t_plan)
+        moving = plan.legs[k] if k is not None and plan.legs[k] not in self._s.touched else None
         stance = np.ones(4, dtype=bool)
         if moving is not None:
             stance[moving] = False
@@ -182,7 +172,7 @@ class WalkController:
         self._roll_stance_feet(est, stance)
         self._press_unloaded_feet(est, stance)
         load_w = self._load_weights(plan, stance)
-        cog_prev_B = cog_B(self._q_prev, self.params)  # the COG of the last command, in B
+        cog_prev_B = cog_B(self._s.q_prev, self.params)  # the COG of the last command, in B
         if cfg.load_gain_m_s_per_n > 0:
             self._balance_loads(est, plan, stance, load_w, cog_prev_B)
 
@@ -195,15 +185,17 @@ class WalkController:
                 return self._tick(est, check_stability=False)
 
         # 2. Desired body pose; stabilisation projects it into the support polygon.
-        p_des, R_des = plan.body_pose(self.t_plan)
+        p_des, R_des = plan.body_pose(self._s.t_plan)
         if cfg.stabilization:
             cog_des = p_des + R_des @ cog_prev_B
-            support = self.stance_W[stance, :2]
+            support = self._s.stance_W[stance, :2]
             shifted = project_into_polygon(cog_des[:2], support, inset_m=0.005)
             p_des = p_des + np.r_[shifted - cog_des[:2], 0.0]
 
         # 3. Stance feet in the body frame, blended toward T_des^-1 T_cur (paper eq. 2).
-        stance_cmd_W = self.stance_W - np.outer(self._press_m + self._level_m, [0.0, 0.0, 1.0])
+        stance_cmd_W = self._s.stance_W - np.outer(
+            self._s.press_m + self._s.level_m, [0.0, 0.0, 1.0]
+        )
         feet_B = inverse_transform_points(p_des, R_des, stance_cmd_W)
         if cfg.stabilization:
             moved = inverse_transform_points(
@@ -214,8 +206,8 @@ class WalkController:
         # A foot that has just come down bears little weight yet: handed at once to the
         # desired-pose command it would be dragged by the body's pose error and slide off a
         # rock top, so its command starts from the current body pose and moves over.
-        if cfg.foot_feedback and self._settle_s.any():
-            w = (self._settle_s / cfg.settle_s)[stance, None]
+        if cfg.foot_feedback and self._s.settle_s.any():
+            w = (self._s.settle_s / cfg.settle_s)[stance, None]
             held = inverse_transform_points(est.p_WB, est.R_WB, stance_cmd_W)
             feet_B[stance] = w * held[stance] + (1.0 - w) * feet_B[stance]
 
@@ -223,13 +215,13 @@ class WalkController:
         if moving is not None:
             swing = plan.swings[k]
             t_cmd = min(tau + cfg.swing_lead_s, swing.duration)  # ahead of the servo lag
-            drop = np.array([0.0, 0.0, self._late_drop_m])
+            drop = np.array([0.0, 0.0, self._s.late_drop_m])
             p_plan = np.asarray(swing.position(tau), dtype=float) - drop
             p_swing = np.asarray(swing.position(t_cmd), dtype=float) - drop
             pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
             feet_B[moving] = inverse_transform_points(*pose, p_swing)
-            self._err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_plan))
-            self._err_n += 1
+            self._s.err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_plan))
+            self._s.err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
@@ -242,11 +234,11 @@ class WalkController:
                 p_des + R_des @ cog_B(q, self.params),
                 self.params,
             )
-        self._q_prev = q
-        self._settle_s = np.maximum(self._settle_s - CONTROL_DT_S, 0.0)
+        self._s.q_prev = q
+        self._s.settle_s = np.maximum(self._s.settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
-        self.time_s[self._advance(est, plan, k, tau, moving).value] += CONTROL_DT_S
+        self._s.time_s[self._advance(est, plan, k, tau, moving).value] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff)
 
     def _roll_stance_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
@@ -254,23 +246,23 @@ class WalkController:
         rolls without slipping moves by r (dphi x n) when it turns by dphi. Over a stance the
         lower leg turns by up to a radian, and a centre held where it came down would be out
         by a centimetre, which the servos fight and the support triangle misplaces."""
-        self._roll_on &= stance
-        start = stance & est.contact & ~self._roll_on
-        rolling = self._roll_on & est.contact
+        self._s.roll_on &= stance
+        start = stance & est.contact & ~self._s.roll_on
+        rolling = self._s.roll_on & est.contact
         if not (start.any() or rolling.any()):
             return
         R_W_lower = est.R_WB @ lower_leg_rotations_B(est.q)
         if start.any():  # the first cycle on the ground: roll on from here
-            self._roll_p0[start] = self.stance_W[start]
-            self._roll_R0[start] = R_W_lower[start]
-            self._roll_n[start] = self.course.normal(
-                self.stance_W[start, 0], self.stance_W[start, 1]
+            self._s.roll_p0[start] = self._s.stance_W[start]
+            self._s.roll_R0[start] = R_W_lower[start]
+            self._s.roll_n[start] = self.course.normal(
+                self._s.stance_W[start, 0], self._s.stance_W[start, 1]
             )
-            self._roll_on |= start
+            self._s.roll_on |= start
         if rolling.any():
-            M = R_W_lower[rolling] @ self._roll_R0[rolling].transpose(0, 2, 1)
+            M = R_W_lower[rolling] @ self._s.roll_R0[rolling].transpose(0, 2, 1)
             dphi = log_so3_batch(M)
-            n = self._roll_n[rolling]
+            n = self._s.roll_n[rolling]
             r_x_n = np.column_stack(
                 [
                     dphi[:, 1] * n[:, 2] - dphi[:, 2] * n[:, 1],
@@ -278,11 +270,11 @@ class WalkController:
                     dphi[:, 0] * n[:, 1] - dphi[:, 1] * n[:, 0],
                 ]
             )
-            self.stance_W[rolling] = self._roll_p0[rolling] + self.params.foot_radius_m * r_x_n
+            self._s.stance_W[rolling] = self._s.roll_p0[rolling] + self.params.foot_radius_m * r_x_n
 
     def _restart_rolling(self, leg: int | slice) -> None:
         """The held position of `leg` was set anew: roll on from there."""
-        self._roll_on[leg] = False
+        self._s.roll_on[leg] = False
 
     def _load_weights(self, plan: StepPlan, stance: np.ndarray) -> np.ndarray:
         """Per-foot weights of the feed-forward's load shares: a foot about to lift hands its
@@ -291,11 +283,11 @@ class WalkController:
         cfg = self.config
         w = stance.astype(float)
         if cfg.settle_s > 0:
-            w *= 1.0 - self._settle_s / cfg.settle_s
+            w *= 1.0 - self._s.settle_s / cfg.settle_s
         if cfg.unload_s > 0:
             for leg, t0 in zip(plan.legs, plan.swing_start_s):
-                if t0 > self.t_plan and stance[leg] and leg not in self._touched:
-                    w[leg] *= min((t0 - self.t_plan) / cfg.unload_s, 1.0)
+                if t0 > self._s.t_plan and stance[leg] and leg not in self._s.touched:
+                    w[leg] *= min((t0 - self._s.t_plan) / cfg.unload_s, 1.0)
                     break  # only the next swing's foot
         return np.clip(w, 0.05, 1.0) * stance
 
@@ -314,15 +306,15 @@ class WalkController:
         that lifting a foot drops the body onto feet that carried nothing."""
         cfg = self.config
         if not stance.all():
-            self._level_m[~stance] = 0.0
+            self._s.level_m[~stance] = 0.0
             return
-        p_des, R_des = plan.body_pose(self.t_plan)
+        p_des, R_des = plan.body_pose(self._s.t_plan)
         cog_xy = (p_des + R_des @ cog_prev_B)[:2]
         weight = self.params.total_mass_kg * GRAVITY_M_S2
-        share = vertical_force_shares(self.stance_W[:, :2], load_w, cog_xy, weight)
+        share = vertical_force_shares(self._s.stance_W[:, :2], load_w, cog_xy, weight)
         twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
-        self._level_m = np.clip(
-            self._level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S * twist * _TWIST,
+        self._s.level_m = np.clip(
+            self._s.level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S * twist * _TWIST,
             -cfg.load_level_max_m,
             cfg.load_level_max_m,
         )
@@ -332,13 +324,13 @@ class WalkController:
         cfg = self.config
         for leg in np.flatnonzero(stance):
             if est.contact[leg]:
-                if self._press_m[leg] > 0:  # found the ground again: stand where it is
-                    self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
+                if self._s.press_m[leg] > 0:  # found the ground again: stand where it is
+                    self._s.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
                     self._restart_rolling(leg)
-                    self._press_m[leg] = 0.0
+                    self._s.press_m[leg] = 0.0
             else:
-                self._press_m[leg] = min(
-                    self._press_m[leg] + cfg.late_touchdown_speed_m_s * CONTROL_DT_S,
+                self._s.press_m[leg] = min(
+                    self._s.press_m[leg] + cfg.late_touchdown_speed_m_s * CONTROL_DT_S,
                     cfg.late_touchdown_depth_m,
                 )
 
@@ -350,7 +342,7 @@ class WalkController:
 
     def _starting_swing(self, plan: StepPlan) -> int | None:
         """The leg whose swing starts with the next cycle, if one does."""
-        k, tau = plan.swing_at(self.t_plan + CONTROL_DT_S)
+        k, tau = plan.swing_at(self._s.t_plan + CONTROL_DT_S)
         return None if k is None or tau >= CONTROL_DT_S - 1e-9 else plan.legs[k]
 
     def _unsupported(self, est: StateEstimate, lifting: int | None) -> list[int]:
@@ -372,74 +364,74 @@ class WalkController:
         cycle was spent in."""
         cfg = self.config
         dt = CONTROL_DT_S
-        self._held = True  # until the clock moves on below
+        self._s.held = True  # until the clock moves on below
         if moving is not None:
             swing = plan.swings[k]
             force = float(est.f_W_feet[moving, 2])
             down = est.contact[moving] and force > cfg.touchdown_force_n
-            self._down_ticks = self._down_ticks + 1 if down else 0
+            self._s.down_ticks = self._s.down_ticks + 1 if down else 0
             ending = tau + dt >= swing.duration
-            if self._down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
+            if self._s.down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
                 self._touchdown(est, moving)
             elif ending:  # the swing ends without contact: keep lowering
-                if self._late_drop_m < cfg.late_touchdown_depth_m:
-                    self._late_drop_m += cfg.late_touchdown_speed_m_s * dt
+                if self._s.late_drop_m < cfg.late_touchdown_depth_m:
+                    self._s.late_drop_m += cfg.late_touchdown_speed_m_s * dt
                     return Phase.LATE_TOUCHDOWN  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
         lifting = self._starting_swing(plan)
         missing = self._unsupported(est, lifting)
         if missing:
-            self._wait_s += dt
-            if self._wait_s < cfg.max_wait_s:
+            self._s.wait_s += dt
+            if self._s.wait_s < cfg.max_wait_s:
                 return Phase.WAITING_FOR_SUPPORT  # hold the plan clock: a support foot is up
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
             return Phase.WAITING_FOR_SUPPORT
-        if self._still_loaded(est, lifting) and self._wait_s < cfg.max_wait_s:
-            self._wait_s += dt
+        if self._still_loaded(est, lifting) and self._s.wait_s < cfg.max_wait_s:
+            self._s.wait_s += dt
             return Phase.WAITING_FOR_UNLOAD  # hold the plan clock until the foot is unloaded
-        self._wait_s = 0.0
-        self._held = False
+        self._s.wait_s = 0.0
+        self._s.held = False
         if plan.kind != "walk":
             phase = Phase(plan.kind)
         else:
             phase = Phase.SWING if k is not None else Phase.SHIFT
-        self.t_plan += dt
-        if self.t_plan >= plan.duration_s - 1e-9:
+        self._s.t_plan += dt
+        if self._s.t_plan >= plan.duration_s - 1e-9:
             for leg in plan.legs:  # any foot not yet down is taken as planned
-                if leg not in self._touched:
+                if leg not in self._s.touched:
                     self._touchdown(est, leg)
             self._finish_plan(est)
         return phase
 
     def _touchdown(self, est: StateEstimate, leg: int) -> None:
-        self._touched.add(leg)
-        self._late_drop_m = 0.0
-        self._down_ticks = 0
+        self._s.touched.add(leg)
+        self._s.late_drop_m = 0.0
+        self._s.down_ticks = 0
         if est.contact[leg]:
-            self.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
-        elif leg in self.plan.legs:  # never touched: take the plan's foothold
-            self.stance_W[leg] = self.plan.targets_W[self.plan.legs.index(leg)]
+            self._s.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
+        elif leg in self._s.plan.legs:  # never touched: take the plan's foothold
+            self._s.stance_W[leg] = self._s.plan.targets_W[self._s.plan.legs.index(leg)]
         self._restart_rolling(leg)
-        self.touchdowns_W.append(self.stance_W[leg].copy())
-        self._settle_s[leg] = self.config.settle_s
-        if self.plan.kind in ("walk", "repair"):
-            self.steps += 1
-        if self.plan.kind == "walk":
-            self._cycle_index += 1
+        self._s.touchdowns_W.append(self._s.stance_W[leg].copy())
+        self._s.settle_s[leg] = self.config.settle_s
+        if self._s.plan.kind in ("walk", "repair"):
+            self._s.steps += 1
+        if self._s.plan.kind == "walk":
+            self._s.cycle_index += 1
 
     def _finish_plan(self, est: StateEstimate) -> None:
-        p_WB, R_WB = self.plan.body_pose(self.plan.duration_s)
-        v_xy = self.plan.body.velocity_xy(self.plan.duration_s)
-        self.plan = self._new_plan(est, p_WB, R_WB, v_xy, horizon=None)
+        p_WB, R_WB = self._s.plan.body_pose(self._s.plan.duration_s)
+        v_xy = self._s.plan.body.velocity_xy(self._s.plan.duration_s)
+        self._s.plan = self._new_plan(est, p_WB, R_WB, v_xy, horizon=None)
 
     def _replace_foot(self, est: StateEstimate, leg: int) -> None:
         """A supporting foot found no ground (a shin on a rock, say): plan a new step for it
         before the walk goes on."""
-        self._wait_s = 0.0
-        self._press_m[leg] = 0.0
-        p_WB, R_WB = self.plan.body_pose(self.t_plan)
+        self._s.wait_s = 0.0
+        self._s.press_m[leg] = 0.0
+        p_WB, R_WB = self._s.plan.body_pose(self._s.t_plan)
         plan = self.planner.plan(
-            self.stance_W,
+            self._s.stance_W,
             (leg,),
             p_WB=p_WB,
             R_WB=R_WB,
@@ -450,9 +442,9 @@ class WalkController:
             in_place=True,
         )
         self._clear_plan_clock()
-        self.plan = plan if plan is not None else self.planner.hold(self.stance_W, p_WB, R_WB)
+        self._s.plan = plan if plan is not None else self.planner.hold(self._s.stance_W, p_WB, R_WB)
         if plan is not None:
-            self.plan = dataclasses.replace(plan, kind="repair")
+            self._s.plan = dataclasses.replace(plan, kind="repair")
 
     def _recover(self, est: StateEstimate, moving: int | None) -> None:
         """Put the swinging foot down, then re-shift the COG (paper section 4.1).
@@ -460,23 +452,23 @@ class WalkController:
         The foot goes to a foothold already known to be good: the planned one if the swing is
         past half way, else the one it left; straight down where it is only if neither can
         be reached in time."""
-        self.recoveries += 1
+        self._s.recoveries += 1
         if moving is None:  # all feet down already: replan the same steps from here
-            self.stance_W = np.where(est.contact[:, None], est.p_W_feet, self.stance_W)
+            self._s.stance_W = np.where(est.contact[:, None], est.p_W_feet, self._s.stance_W)
             self._restart_rolling(slice(None))
-            self.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
+            self._s.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
             return
-        plan = self.plan
-        k, tau = plan.swing_at(self.t_plan)
+        plan = self._s.plan
+        k, tau = plan.swing_at(self._s.t_plan)
         p_now = est.p_W_feet[moving].copy()
         if k is not None and tau > 0.5 * plan.swings[k].duration:
             spot = plan.targets_W[k].copy()
         else:
-            spot = self.stance_W[moving].copy()  # the foothold it lifted from
+            spot = self._s.stance_W[moving].copy()  # the foothold it lifted from
         spot[2] -= self.config.preload_m
         lower = self.planner.put_down(p_now, spot, self.config.recovery_lower_s)
-        _, R_planned = plan.body_pose(self.t_plan)
-        self.plan = self.planner.recovery(
-            self.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned
+        _, R_planned = plan.body_pose(self._s.t_plan)
+        self._s.plan = self.planner.recovery(
+            self._s.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned
         )
         self._clear_plan_clock()
