@@ -14,6 +14,7 @@ FORBIDDEN = {
     "terrain": ("control", "sim", "experiments", "learning", "planning", "teach"),
     "robot": ("control", "sim", "experiments", "learning", "planning", "teach"),
     "control": ("sim", "experiments", "learning", "teach"),
+    "sim": ("control", "planning", "experiments", "learning", "teach"),
 }
 
 

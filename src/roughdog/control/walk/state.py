@@ -1,6 +1,7 @@
-"""The walk's run state: everything that changes while it walks, as data apart from the
-controller (which holds only its config, course, robot and planner, as MuJoCo's MjModel is
-apart from its MjData). The controller updates a state in place each control cycle."""
+"""The walk's run state: what changes while it walks, as data apart from the controller
+(its config, course, robot and planner), as MuJoCo's MjData is apart from its MjModel. The
+controller updates a state in place each control cycle. The planner still keeps the route
+it follows and its background footstep search: one planner serves one walk at a time."""
 
 from __future__ import annotations
 
