@@ -8,6 +8,7 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.control.support import polygon_margin_m
+from roughdog.control.walk import loads
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.planning.stance import home_offsets_B
@@ -218,16 +219,16 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     diagonal = dataclasses.replace(est, f_W_feet=f)
     four = np.ones(4, dtype=bool)
     cog = cog_B(ctrl.state.q_prev)
+    cfg, s = ctrl.config, ctrl.state
+    weight_n = LITTLEDOG.total_mass_kg * 9.81
     for _ in range(200):
-        ctrl._balance_loads(
-            diagonal, ctrl.state.plan, four, ctrl._load_weights(ctrl.state.plan, four), cog
-        )
+        w = loads.load_weights(s, s.plan, four, cfg)
+        loads.balance_loads(s, diagonal, s.plan, four, w, cog, cfg, weight_n)
     cap = ctrl.config.load_level_max_m
     np.testing.assert_allclose(ctrl.state.level_m, [-cap, cap, cap, -cap])  # FR, BL down
     three = np.array([True, False, True, True])
-    ctrl._balance_loads(
-        diagonal, ctrl.state.plan, three, ctrl._load_weights(ctrl.state.plan, three), cog
-    )
+    w = loads.load_weights(s, s.plan, three, cfg)
+    loads.balance_loads(s, diagonal, s.plan, three, w, cog, cfg, weight_n)
     assert ctrl.state.level_m[1] == 0.0  # a lifted foot keeps no offset
 
 

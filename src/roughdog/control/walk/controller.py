@@ -1,16 +1,11 @@
-"""The walking controller's 100 Hz tick (paper section 4).
+"""The walking controller's 100 Hz tick (paper section 4), on the walk's state (`state.py`).
 
 Each cycle: check stability (COG over the support polygon of the estimated feet) and recover
 by replanning if it has left; take the desired body pose from the plan; stabilise the body by
 blending the stance feet toward T_des^-1 T_cur; place the moving foot by IK from the current
-body pose; solve IK for all legs; handle touchdowns; advance the plan.
-
-Beyond the paper, the load is handed from foot to foot rather than switched: the
-feed-forward takes a foot's share off it before its swing, the swing waits until the foot
-has actually unloaded, on four feet the stance is twisted until each foot carries its share,
-and a foot just down is held from the current body pose while it takes load. Without this
-the stiff, position-controlled stance rests on a diagonal pair on uneven ground, and a lift
-drops the body onto feet that carried nothing.
+body pose; solve IK for all legs; handle touchdowns; advance the plan. Beyond the paper the
+load is handed from foot to foot (`loads.py`): the swing also waits until its foot has
+unloaded, and a foot just down is held from the current body pose while it takes load.
 """
 
 from __future__ import annotations
@@ -19,9 +14,10 @@ import dataclasses
 
 import numpy as np
 
-from roughdog.control.feedforward import gravity_torques, vertical_force_shares
+from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.telemetry import Telemetry, points
+from roughdog.control.walk import loads
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
@@ -29,13 +25,11 @@ from roughdog.control.walk.planner import WalkPlanner
 from roughdog.control.walk.state import Phase, WalkState
 from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
-from roughdog.robot.kinematics import feet_ik_B, lower_leg_rotations_B
+from roughdog.robot.kinematics import feet_ik_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
-from roughdog.robot.transforms import inverse_transform_points, log_so3_batch, transform_points
+from roughdog.robot.transforms import inverse_transform_points, transform_points
 from roughdog.terrain import HeightMap
-
-_TWIST = np.array([1.0, -1.0, -1.0, 1.0])  # FL, FR, BL, BR: the stance's one free load mode
 
 
 class WalkController:
@@ -169,12 +163,13 @@ class WalkController:
         if moving is not None:
             stance[moving] = False
 
-        self._roll_stance_feet(est, stance)
-        self._press_unloaded_feet(est, stance)
-        load_w = self._load_weights(plan, stance)
+        loads.roll_stance_feet(self._s, est, stance, self.course, self.params.foot_radius_m)
+        loads.press_unloaded_feet(self._s, est, stance, cfg, self._on_ground)
+        load_w = loads.load_weights(self._s, plan, stance, cfg)
         cog_prev_B = cog_B(self._s.q_prev, self.params)  # the COG of the last command, in B
         if cfg.load_gain_m_s_per_n > 0:
-            self._balance_loads(est, plan, stance, load_w, cog_prev_B)
+            weight_n = self.params.total_mass_kg * GRAVITY_M_S2
+            loads.balance_loads(self._s, est, plan, stance, load_w, cog_prev_B, cfg, weight_n)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
@@ -240,99 +235,6 @@ class WalkController:
         # 5. Touchdowns, then advance the plan clock.
         self._s.time_s[self._advance(est, plan, k, tau, moving).value] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff)
-
-    def _roll_stance_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
-        """Move each stance foot's held position as its ball rolls: the centre of a ball that
-        rolls without slipping moves by r (dphi x n) when it turns by dphi. Over a stance the
-        lower leg turns by up to a radian, and a centre held where it came down would be out
-        by a centimetre, which the servos fight and the support triangle misplaces."""
-        self._s.roll_on &= stance
-        start = stance & est.contact & ~self._s.roll_on
-        rolling = self._s.roll_on & est.contact
-        if not (start.any() or rolling.any()):
-            return
-        R_W_lower = est.R_WB @ lower_leg_rotations_B(est.q)
-        if start.any():  # the first cycle on the ground: roll on from here
-            self._s.roll_p0[start] = self._s.stance_W[start]
-            self._s.roll_R0[start] = R_W_lower[start]
-            self._s.roll_n[start] = self.course.normal(
-                self._s.stance_W[start, 0], self._s.stance_W[start, 1]
-            )
-            self._s.roll_on |= start
-        if rolling.any():
-            M = R_W_lower[rolling] @ self._s.roll_R0[rolling].transpose(0, 2, 1)
-            dphi = log_so3_batch(M)
-            n = self._s.roll_n[rolling]
-            r_x_n = np.column_stack(
-                [
-                    dphi[:, 1] * n[:, 2] - dphi[:, 2] * n[:, 1],
-                    dphi[:, 2] * n[:, 0] - dphi[:, 0] * n[:, 2],
-                    dphi[:, 0] * n[:, 1] - dphi[:, 1] * n[:, 0],
-                ]
-            )
-            self._s.stance_W[rolling] = self._s.roll_p0[rolling] + self.params.foot_radius_m * r_x_n
-
-    def _restart_rolling(self, leg: int | slice) -> None:
-        """The held position of `leg` was set anew: roll on from there."""
-        self._s.roll_on[leg] = False
-
-    def _load_weights(self, plan: StepPlan, stance: np.ndarray) -> np.ndarray:
-        """Per-foot weights of the feed-forward's load shares: a foot about to lift hands its
-        load over in the last `unload_s` before its swing, a foot just down takes it back
-        over `settle_s`; a step in the torques would jolt the body at each lift-off."""
-        cfg = self.config
-        w = stance.astype(float)
-        if cfg.settle_s > 0:
-            w *= 1.0 - self._s.settle_s / cfg.settle_s
-        if cfg.unload_s > 0:
-            for leg, t0 in zip(plan.legs, plan.swing_start_s):
-                if t0 > self._s.t_plan and stance[leg] and leg not in self._s.touched:
-                    w[leg] *= min((t0 - self._s.t_plan) / cfg.unload_s, 1.0)
-                    break  # only the next swing's foot
-        return np.clip(w, 0.05, 1.0) * stance
-
-    def _balance_loads(
-        self,
-        est: StateEstimate,
-        plan: StepPlan,
-        stance: np.ndarray,
-        load_w: np.ndarray,
-        cog_prev_B: np.ndarray,
-    ) -> None:
-        """On four feet, twist the stance (one diagonal pair down, the other up) until the
-        feet carry their planned shares of the weight. Statics fix every other part of
-        the load distribution; this one is set by millimetres of height-map and servo
-        error, and a stiff stance on uneven ground otherwise rests on a diagonal pair, so
-        that lifting a foot drops the body onto feet that carried nothing."""
-        cfg = self.config
-        if not stance.all():
-            self._s.level_m[~stance] = 0.0
-            return
-        p_des, R_des = plan.body_pose(self._s.t_plan)
-        cog_xy = (p_des + R_des @ cog_prev_B)[:2]
-        weight = self.params.total_mass_kg * GRAVITY_M_S2
-        share = vertical_force_shares(self._s.stance_W[:, :2], load_w, cog_xy, weight)
-        twist = _TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
-        self._s.level_m = np.clip(
-            self._s.level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S * twist * _TWIST,
-            -cfg.load_level_max_m,
-            cfg.load_level_max_m,
-        )
-
-    def _press_unloaded_feet(self, est: StateEstimate, stance: np.ndarray) -> None:
-        """A stance foot that lost the ground is pressed down until it finds it again."""
-        cfg = self.config
-        for leg in np.flatnonzero(stance):
-            if est.contact[leg]:
-                if self._s.press_m[leg] > 0:  # found the ground again: stand where it is
-                    self._s.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
-                    self._restart_rolling(leg)
-                    self._s.press_m[leg] = 0.0
-            else:
-                self._s.press_m[leg] = min(
-                    self._s.press_m[leg] + cfg.late_touchdown_speed_m_s * CONTROL_DT_S,
-                    cfg.late_touchdown_depth_m,
-                )
 
     def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
         """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
@@ -411,7 +313,7 @@ class WalkController:
             self._s.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
         elif leg in self._s.plan.legs:  # never touched: take the plan's foothold
             self._s.stance_W[leg] = self._s.plan.targets_W[self._s.plan.legs.index(leg)]
-        self._restart_rolling(leg)
+        loads.restart_rolling(self._s, leg)
         self._s.touchdowns_W.append(self._s.stance_W[leg].copy())
         self._s.settle_s[leg] = self.config.settle_s
         if self._s.plan.kind in ("walk", "repair"):
@@ -455,7 +357,7 @@ class WalkController:
         self._s.recoveries += 1
         if moving is None:  # all feet down already: replan the same steps from here
             self._s.stance_W = np.where(est.contact[:, None], est.p_W_feet, self._s.stance_W)
-            self._restart_rolling(slice(None))
+            loads.restart_rolling(self._s, slice(None))
             self._s.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
             return
         plan = self._s.plan
