@@ -178,7 +178,8 @@ def cmd_stand(args) -> int:
     spec, course = _course(args)
     config = TrialConfig(name="stand", behaviour="stand", profile=args.profile)
     config.validate()
-    result, rollout, _ = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
+    run = run_trial(course, seed=args.seed, config=config, terrain_label=spec.label)
+    result, rollout = run.result, run.rollout
     return _finish_trial(args, result, rollout, course)
 
 

@@ -64,3 +64,22 @@ def test_a_reset_walk_starts_its_account_afresh():
     assert after.steps == after.recoveries == 0 and after.foot_tracking_error_m is None
     assert len(after.footholds_executed_W) == 0 and sum(after.time_by_phase_s.values()) == 0
     assert len(after.footholds_planned_W) == len(ctrl.state.plan.targets_W)  # the first plan's
+
+
+def test_a_trial_keeps_a_record_of_every_cycle_when_asked():
+    run = run_trial(
+        ROCKS, seed=0, config=TrialConfig("w", "walk", "ideal", 4.0), record_cycles=True
+    )
+    cycles = run.cycles
+    assert len(cycles) == len(run.rollout.t_s) == 400
+    phases = [c.phase for c in cycles]
+    # The record adds up to the telemetry's account, phase by phase.
+    for phase, seconds in run.telemetry.time_by_phase_s.items():
+        assert phases.count(phase) * 0.01 == pytest.approx(seconds, abs=1e-6)
+    # No leg moves in a COG shift, and some do in swings; the plan clock stands still while
+    # the walk waits.
+    assert all(c.moving_leg is None for c in cycles if c.phase == "shift")
+    assert {c.moving_leg for c in cycles if c.phase == "swing"} >= {0, 1, 2, 3}
+    waits = [i for i, c in enumerate(cycles) if c.phase.startswith("waiting") and i > 0]
+    assert all(cycles[i].plan_clock_s == cycles[i - 1].plan_clock_s for i in waits)
+    assert run_trial(ROCKS, seed=0, config=TrialConfig("w", "walk", "ideal", 0.5)).cycles == ()

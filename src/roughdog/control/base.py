@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
-from roughdog.control.telemetry import Telemetry
+from roughdog.control.telemetry import CycleRecord, Telemetry
 from roughdog.robot.state import Controller, JointCommand, StateEstimate
 
 
@@ -27,6 +27,10 @@ class Behaviour(Controller, Protocol):
     def can_hand_over(self, state: Any, estimate: StateEstimate) -> bool: ...
 
     def telemetry_of(self, state: Any) -> Telemetry: ...
+
+    def cycle_record(self, state: Any) -> CycleRecord:
+        """The cycle just stepped, as a trial keeps it when asked."""
+        ...
 
     def telemetry(self) -> Telemetry:
         """The run so far, as trials, plots and analyses read it."""

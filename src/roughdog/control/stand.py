@@ -15,7 +15,7 @@ import numpy as np
 
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import incenter, min_jerk
-from roughdog.control.telemetry import Telemetry
+from roughdog.control.telemetry import CycleRecord, Telemetry
 from roughdog.conventions import CONTROL_DT_S, WALK_CYCLE
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
@@ -112,6 +112,10 @@ class StandController:
 
     def telemetry_of(self, state: StandState) -> Telemetry:
         return Telemetry()
+
+    def cycle_record(self, state: StandState) -> CycleRecord:
+        lifted = state.lifted_leg
+        return CycleRecord("hold" if lifted is None else "swing", state.t_s, lifted, 0)
 
     # ----- the Controller protocol the simulator drives: the state kept here -----
     @property

@@ -27,9 +27,19 @@ class Telemetry:
     # time spent in each phase (they add up to the run's time)
 
 
+@dataclasses.dataclass(frozen=True)
+class CycleRecord:
+    """One control cycle of a behaviour, as a trial keeps it when asked (`record_cycles`)."""
+
+    phase: str  # what the cycle was spent on (the walk's `Phase` values)
+    plan_clock_s: float  # the plan's clock after the cycle
+    moving_leg: int | None  # the leg in swing, if any (0..3, FL FR BL BR)
+    recoveries: int  # so far
+
+
 def points(rows) -> np.ndarray:
     """A list of 3-vectors as an (N, 3) array, (0, 3) when empty."""
     return np.array(rows, dtype=float).reshape(-1, 3)
 
 
-__all__ = ["Telemetry", "points"]
+__all__ = ["CycleRecord", "Telemetry", "points"]

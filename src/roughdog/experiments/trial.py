@@ -12,7 +12,7 @@ import numpy as np
 
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.registry import get_behaviour, make_behaviour_config
-from roughdog.control.telemetry import Telemetry
+from roughdog.control.telemetry import CycleRecord, Telemetry
 from roughdog.experiments.metrics import progress_m
 from roughdog.sim.profiles import Profile, get_profile, profile_variant
 from roughdog.sim.simulator import Outcome, Rollout, Simulator
@@ -169,13 +169,39 @@ class TrialRun(NamedTuple):
     result: TrialResult
     rollout: Rollout
     telemetry: Telemetry  # the behaviour's account of the run, for plots and analyses
+    cycles: tuple[CycleRecord, ...] = ()  # one per control cycle, when asked for
+
+
+class _Recording:
+    """A behaviour, as the simulator drives it, keeping each cycle's record."""
+
+    def __init__(self, behaviour):
+        self.behaviour, self.cycles = behaviour, []
+
+    @property
+    def done(self) -> bool:
+        return self.behaviour.done
+
+    def reset(self, estimate) -> None:
+        self.behaviour.reset(estimate)
+
+    def __call__(self, estimate):
+        command = self.behaviour(estimate)
+        self.cycles.append(self.behaviour.cycle_record(self.behaviour.state))
+        return command
 
 
 def run_trial(
-    course: HeightMap, *, seed: int, config: TrialConfig, terrain_label: str | None = None
+    course: HeightMap,
+    *,
+    seed: int,
+    config: TrialConfig,
+    terrain_label: str | None = None,
+    record_cycles: bool = False,
 ) -> TrialRun:
     """Run one crossing (or behaviour) and measure it; a start the robot cannot stand on is
-    refused (RoughdogError) before anything runs."""
+    refused (RoughdogError) before anything runs. `record_cycles` keeps a record of every
+    control cycle (phase, plan clock, moving leg) in the run."""
     check_start(course)
     behaviour = get_behaviour(config.behaviour)
     controller = behaviour.make(
@@ -183,7 +209,8 @@ def run_trial(
     )
     sim = Simulator(course, profile=config.profile, seed=seed)
     p0 = sim.physics.body_position()
-    rollout = sim.run(controller, time_limit_s=config.time_limit_s, stop_at_goal=behaviour.crosses)
+    driven = _Recording(controller) if record_cycles else controller
+    rollout = sim.run(driven, time_limit_s=config.time_limit_s, stop_at_goal=behaviour.crosses)
     p1 = sim.physics.body_position()
     crossed = rollout.outcome is Outcome.CROSSED
     if rollout.outcome is Outcome.ERROR:
@@ -217,4 +244,4 @@ def run_trial(
         realtime_factor=round(rollout.realtime_factor, 2),
         error=rollout.error,
     )
-    return TrialRun(result, rollout, telemetry)
+    return TrialRun(result, rollout, telemetry, tuple(driven.cycles) if record_cycles else ())

@@ -16,7 +16,7 @@ import numpy as np
 
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
-from roughdog.control.telemetry import Telemetry, points
+from roughdog.control.telemetry import CycleRecord, Telemetry, points
 from roughdog.control.walk import loads
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
@@ -95,6 +95,9 @@ class WalkController:
             route_replans=self.planner.route_replans,
             time_by_phase_s=dict(state.time_s),
         )
+
+    def cycle_record(self, state: WalkState) -> CycleRecord:
+        return CycleRecord(state.phase.value, state.t_plan, state.moving_leg, state.recoveries)
 
     # ----- the Controller protocol the simulator drives: the state kept here -----
     def reset(self, estimate: StateEstimate) -> None:
@@ -233,7 +236,9 @@ class WalkController:
         self._s.settle_s = np.maximum(self._s.settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
-        self._s.time_s[self._advance(est, plan, k, tau, moving).value] += CONTROL_DT_S
+        self._s.phase = self._advance(est, plan, k, tau, moving)
+        self._s.moving_leg = moving
+        self._s.time_s[self._s.phase.value] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff)
 
     def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:

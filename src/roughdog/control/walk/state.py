@@ -47,6 +47,8 @@ class WalkState:
     late_drop_m: float = 0.0  # how far a foot whose swing is over has been lowered since
     down_ticks: int = 0  # cycles the moving foot has been in contact
     held: bool = False  # the plan clock stood still last cycle
+    phase: Phase = Phase.SHIFT  # what the last cycle was spent on
+    moving_leg: int | None = None  # the leg in swing in the last cycle
     wait_s: float = 0.0  # time waited for support or unloading before the next swing
     # The load hand-over, per foot: pressed in while unloaded, levelled to share the load,
     # and the time left of a touched-down foot's move to the desired pose.
