@@ -126,7 +126,7 @@ def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
     np.testing.assert_allclose(R_end, R_planned, atol=1e-9)
     assert np.linalg.norm(R_start - R_planned) > 0.05
     np.testing.assert_allclose(R_mid @ R_mid.T, np.eye(3), atol=1e-12)
-    without, est2 = _in_swing(WalkConfig(recovery=False))
+    without, est2 = _in_swing(WalkConfig.of(recovery=False))
     without(dataclasses.replace(est2, p_WB=est2.p_WB + np.r_[0.08 * away, 0.0]))
     assert without.state.recoveries == 0
 
@@ -136,9 +136,9 @@ def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
     cmds = {}
     for name, cfg in {
         "all": WalkConfig(),
-        "no_stab": WalkConfig(stabilization=False),
-        "no_clf": WalkConfig(foot_feedback=False),
-        "none": WalkConfig(stabilization=False, foot_feedback=False),
+        "no_stab": WalkConfig.of(stabilization=False),
+        "no_clf": WalkConfig.of(foot_feedback=False),
+        "none": WalkConfig.of(stabilization=False, foot_feedback=False),
     }.items():
         ctrl, est = _started(cfg, 0.9)
         ctrl.state.pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
@@ -169,15 +169,15 @@ def test_same_seed_same_walk():
 
 def test_bad_walk_configs_are_refused():
     with pytest.raises(RoughdogError, match="motion_planner"):
-        WalkConfig(motion_planner="teleport").validate()
+        WalkConfig.of(motion_planner="teleport").validate()
     with pytest.raises(RoughdogError, match="alpha"):
-        WalkConfig(alpha=2.0).validate()
+        WalkConfig.of(alpha=2.0).validate()
     with pytest.raises(RoughdogError, match="max_foothold_slope_deg"):
-        WalkConfig(max_foothold_slope_deg=0.0).validate()
+        WalkConfig.of(max_foothold_slope_deg=0.0).validate()
     with pytest.raises(RoughdogError, match="swing_ramp_cone_m"):
-        WalkConfig(swing_ramp_cone_m=-0.01).validate()
+        WalkConfig.of(swing_ramp_cone_m=-0.01).validate()
     with pytest.raises(RoughdogError, match="trunk_clearance_radius_m"):
-        WalkConfig(trunk_clearance_radius_m=-0.01).validate()
+        WalkConfig.of(trunk_clearance_radius_m=-0.01).validate()
 
 
 def _lift_off_loads(config: WalkConfig, t_s: float = 8.0) -> list[float]:
@@ -201,13 +201,11 @@ def test_a_foot_lifts_once_its_load_is_handed_over():
     cfg = WalkConfig()
     handed = np.array(_lift_off_loads(cfg))
     abrupt = np.array(
-        _lift_off_loads(
-            dataclasses.replace(cfg, unload_s=0.0, liftoff_max_n=0.0, load_gain_m_s_per_n=0.0)
-        )
+        _lift_off_loads(cfg.replaced(unload_s=0.0, liftoff_max_n=0.0, load_gain_m_s_per_n=0.0))
     )
     assert len(handed) >= 8 and len(abrupt) >= 8
     # Each foot lifts carrying less than the limit, unless the wait for it ran out.
-    assert np.mean(handed <= cfg.liftoff_max_n + 0.5) > 0.8
+    assert np.mean(handed <= cfg.execution.liftoff_max_n + 0.5) > 0.8
     assert np.median(handed) < 0.5 * np.median(abrupt)
 
 
@@ -224,7 +222,7 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     for _ in range(200):
         w = loads.load_weights(s, s.plan, four, cfg)
         loads.balance_loads(s, diagonal, s.plan, four, w, cog, cfg, weight_n)
-    cap = ctrl.config.load_level_max_m
+    cap = ctrl.config.execution.load_level_max_m
     np.testing.assert_allclose(ctrl.state.level_m, [-cap, cap, cap, -cap])  # FR, BL down
     three = np.array([True, False, True, True])
     w = loads.load_weights(s, s.plan, three, cfg)
@@ -233,7 +231,7 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
 
 
 def test_the_body_pose_settings_reach_both_planners():
-    cfg = WalkConfig(body_height_m=0.145, tilt_gain=0.5, shift_speed_m_s=0.07, route="straight")
+    cfg = WalkConfig.of(body_height_m=0.145, tilt_gain=0.5, shift_speed_m_s=0.07, route="straight")
     planner = WalkController(cfg, FLAT).planner
     for stance in (planner.footsteps.config.stance, planner.cog_config.stance):
         assert (stance.body_height_m, stance.tilt_gain) == (0.145, 0.5)
@@ -295,8 +293,8 @@ def test_a_swing_lead_makes_up_for_the_servo_lag():
     """The hw servos lag a swing's descent onto a rock, so a foot commanded along its plan is
     still well above its foothold when the swing's time is up, and the plan waits while it is
     lowered; commanded ahead of the plan, it is nearly there."""
-    plain, plain_ctrl = _swing_end_heights(WalkConfig(swing_lead_s=0.0), 14.0)
-    led, led_ctrl = _swing_end_heights(WalkConfig(swing_lead_s=0.08), 14.0)
+    plain, plain_ctrl = _swing_end_heights(WalkConfig.of(swing_lead_s=0.0), 14.0)
+    led, led_ctrl = _swing_end_heights(WalkConfig.of(swing_lead_s=0.08), 14.0)
     assert len(plain) > 10 and len(led) > 10
     assert np.median(plain) > 0.01
     assert np.median(led) < 0.4 * np.median(plain)

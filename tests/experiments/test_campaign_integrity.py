@@ -122,15 +122,15 @@ def test_a_simulator_blow_up_is_an_error_never_a_result():
 
 @pytest.mark.parametrize("behaviour", ["stand", "walk"])
 def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
-    from roughdog.control.registry import get_behaviour
+    from roughdog.control.registry import _options, get_behaviour
 
-    cls = get_behaviour(behaviour).config_cls
-    numbers = {
-        f.name for f in dataclasses.fields(cls) if type(getattr(cls(), f.name)) in (int, float)
-    }
-    assert numbers == set(cls.RANGES)
-    for name, (lo, hi) in cls.RANGES.items():
-        assert lo <= getattr(cls(), name) <= hi, name
+    options = _options(get_behaviour(behaviour).config_cls)
+    for name, (default, span) in options.items():
+        if type(default) in (int, float):
+            assert span is not None, name
+            assert span[0] <= default <= span[1], name
+        else:
+            assert span is None, name
 
 
 def test_a_line_from_before_the_later_fields_still_reads(tmp_path):

@@ -170,7 +170,7 @@ def test_walker_descends_anew_after_drifting():
     from roughdog.control.walk.planner import WalkPlanner
 
     course = make_course("flat", height_m=0.05, seed=0)  # a straight route along y = 0
-    wp = WalkPlanner(course, WalkConfig(route_replan_m=0.04))
+    wp = WalkPlanner(course, WalkConfig.of(route_replan_m=0.04))
     try:
         assert wp.route_planner is not None
         stance = home_feet_W(np.array([0.3, 0.0]), 0.01, 0.0)

@@ -42,7 +42,7 @@ def test_the_plan_is_drawn_from_start_to_goal(session):
 def test_the_page_previews_the_steps_the_walk_takes(session):
     # Each search box is framed where the walk frames it: its centre the walk's target
     # distance ahead of the feet's centre along the route (the advice corrects the walk's step).
-    d_walk = WalkConfig().d_body_m
+    d_walk = WalkConfig().footsteps.d_body_m
     for step in session.steps[:8]:
         s0, _ = session.route.nearest(step.stance_W[:, :2].mean(axis=0))
         s1, point = session.route.nearest(step.box_centre_xy)

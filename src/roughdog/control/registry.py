@@ -40,23 +40,29 @@ def get_behaviour(name: str) -> Registered:
         ) from None
 
 
+def _options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
+    """A behaviour config's options: name -> (default, range or None)."""
+    if hasattr(cls, "options"):
+        return cls.options()
+    ranges = getattr(cls, "RANGES", {})
+    return {f.name: (getattr(cls(), f.name), ranges.get(f.name)) for f in dataclasses.fields(cls)}
+
+
 def make_behaviour_config(name: str, options: dict[str, Any]):
-    """The behaviour's frozen config with `options` replacing defaults. Unknown keys, wrong
-    types (a bool for a number, 1.7 for an integer), non-finite numbers and numbers outside the
-    config's `RANGES` are refused, naming the option."""
+    """The behaviour's frozen config with `options` (flat names) replacing defaults. Unknown
+    keys, wrong types (a bool for a number, 1.7 for an integer), non-finite numbers and
+    numbers outside the config's ranges are refused, naming the option."""
     cls = get_behaviour(name).config_cls
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(options) - set(fields), key=str)
+    known = _options(cls)
+    unknown = sorted(set(options) - set(known), key=str)
     if unknown:
         raise RoughdogError(
             f"unknown option(s) {', '.join(map(show_value, unknown[:5]))} for behaviour "
-            f"{name!r}; known: {', '.join(fields)}"
+            f"{name!r}; known: {', '.join(known)}"
         )
-    cfg = cls()
-    ranges = getattr(cls, "RANGES", {})
     values = {}
     for key, value in options.items():
-        default = getattr(cfg, key)
+        default, span = known[key]
         where = f"option {key!r} of {name!r}"
         if isinstance(default, bool):
             if not isinstance(value, bool):
@@ -66,7 +72,7 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
             if isinstance(value, bool) or not isinstance(value, kinds):
                 kind = "an integer" if kinds == (int,) else "a number"
                 raise RoughdogError(f"{where} must be {kind}, got {show_value(value)}")
-            lo, hi = ranges[key]  # every number has a range (tested)
+            lo, hi = span  # every number has a range (tested)
             if not (is_finite_number(value) and lo <= value <= hi):
                 raise RoughdogError(f"{where} must be in [{lo:g}, {hi:g}], got {show_value(value)}")
             value = type(default)(value)
@@ -75,7 +81,7 @@ def make_behaviour_config(name: str, options: dict[str, Any]):
                 f"{where} must be {type(default).__name__}, got {show_value(value)}"
             )
         values[key] = value
-    cfg = dataclasses.replace(cfg, **values)
+    cfg = cls.of(**values) if hasattr(cls, "of") else dataclasses.replace(cls(), **values)
     if hasattr(cfg, "validate"):
         cfg.validate()
     return cfg

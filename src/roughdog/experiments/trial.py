@@ -72,9 +72,10 @@ class TrialConfig:
         the behaviour's whole config, the whole profile, the time limit (and the contents of
         a costs file it names)."""
         behaviour = make_behaviour_config(self.behaviour, dict(self.options))
+        flat = behaviour.flat() if hasattr(behaviour, "flat") else dataclasses.asdict(behaviour)
         doc = {
             "behaviour": self.behaviour,
-            "config": dataclasses.asdict(behaviour),
+            "config": flat,
             "profile": dataclasses.asdict(get_profile(self.profile)),
             "time_limit_s": self.time_limit_s,
         }

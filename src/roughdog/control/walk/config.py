@@ -1,10 +1,13 @@
-"""Configuration of the static walk: one frozen dataclass, variants by `dataclasses.replace`."""
+"""Configuration of the static walk: frozen per-part configs composed into one `WalkConfig`,
+each quantity defined once. Campaign specs and the CLI name options flat (`d_body_m`,
+`recovery`, ...); `WalkConfig.of` and `replaced` route each name to its part."""
 
 from __future__ import annotations
 
 import dataclasses
-from typing import ClassVar
+from typing import Any, ClassVar
 
+from roughdog import RoughdogError
 from roughdog.planning.feasibility import CollisionSpec
 from roughdog.planning.footsteps import FootstepConfig
 from roughdog.planning.stance import StanceConfig
@@ -14,28 +17,18 @@ ROUTES = ("value", "straight")
 
 
 @dataclasses.dataclass(frozen=True)
-class WalkConfig:
-    """Switches and gains of the walking controller (paper section 4) and its planners."""
+class FootstepSettings:
+    """The route and the footstep search (paper secs. 3.1, 3.3.1)."""
 
-    # The three closed-loop elements of the paper, each can be switched off for ablations.
-    recovery: bool = True  # stability detection and recovery
-    stabilization: bool = True  # body stabilisation, alpha-blended T_des^-1 T_cur
-    foot_feedback: bool = True  # closed-loop foot placement (IK from the current body pose)
-    alpha: float = 0.1  # body stabilisation blend
-    pose_filter_s: float = 0.03  # low-pass time constant of the body pose used for feedback
-    motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
-    feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
     # Route: "value": greedy descent on the value function of the body cost map (paper
     # sec. 3.1), descended anew when the feet's centre drifts `route_replan_m` off it;
     # "straight": the line from start to goal.
     route: str = "value"
     route_replan_m: float = 0.04
-    # Footstep planning.
     horizon: int = 3
     branching: int = 3
     d_body_m: float = 0.08  # target centre this far ahead: a stride of about 13 cm
     # (experiments/stride.toml and stride_fresh.toml measure it against 9 cm)
-    cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
     foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
@@ -45,9 +38,41 @@ class WalkConfig:
     trunk_clearance_radius_m: float = CollisionSpec.body_radius_m  # the default-pose
     # collision check: the trunk's bottom clears the highest terrain within this radius of
     # its points (0: the terrain under them)
-    # Timing.
+    costs: str = ""  # a JSON file of footstep cost weights; empty: the hand-set defaults
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {  # inclusive, checked on options
+        "route_replan_m": (0.001, 1.0),
+        "horizon": (1, 6),
+        "branching": (1, 10),
+        "d_body_m": (0.01, 0.2),
+        "max_foothold_slope_deg": (1.0, 90.0),
+        "foothold_slope_radius_m": (0.001, 0.05),
+        "body_height_m": (0.05, 0.3),
+        "tilt_gain": (0.0, 1.0),
+        "trunk_clearance_radius_m": (0.0, 0.1),
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class BodySettings:
+    """The body (COG) motion between steps (paper eqs. 30-36)."""
+
+    motion_planner: str = "cso"  # "cso": cubic spline optimisation; "box": the older box steps
+    cog_margin_m: float = 0.015  # COG waypoints this far inside the support triangles
     shift_s: float = 0.3  # COG shift into the (double) support triangle before a swing pair
     shift_speed_m_s: float = 0.0  # ... lasting at least its distance / this (0: fixed)
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "cog_margin_m": (0.0, 0.05),
+        "shift_s": (0.01, 5.0),
+        "shift_speed_m_s": (0.0, 1.0),
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class SwingSettings:
+    """The swings and their touchdowns."""
+
     swing_lead_s: float = 0.06  # command a swinging foot where its plan will be this much
     # later, so the lagging servos put it where the plan is now (0: no lead). Without it a
     # foot descending onto a rock is about 2 cm high when its swing's time is up, and the
@@ -56,14 +81,36 @@ class WalkConfig:
     # horizontally to its foothold (start): the descent's steepness
     swing_speed_m_s: float = 1.0  # nominal foot speed along a swing's path (most swings
     # then take the swing planner's minimum of 0.25 s)
-    # The load handed from foot to foot (the three settings below marked *); False switches
-    # all three off: the ablation of Table 2's `no_load_handover`.
-    load_handover: bool = True
-    # Touchdown.
     touchdown_force_n: float = 1.0  # contact force that counts as touchdown
     early_touchdown_after: float = 0.6  # fraction of a swing after which contact ends it
     late_touchdown_speed_m_s: float = 0.08  # keep lowering a foot that has not touched down
     late_touchdown_depth_m: float = 0.04  # ... by at most this much below its target
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "swing_lead_s": (0.0, 0.5),
+        "swing_ramp_cone_m": (0.001, 0.1),
+        "swing_speed_m_s": (0.01, 5.0),
+        "touchdown_force_n": (0.0, 50.0),
+        "early_touchdown_after": (0.0, 1.0),
+        "late_touchdown_speed_m_s": (0.0, 1.0),
+        "late_touchdown_depth_m": (0.0, 0.1),
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class ExecutionSettings:
+    """The closed loop (paper sec. 4) and the load hand-over."""
+
+    # The three closed-loop elements of the paper, each can be switched off for ablations.
+    recovery: bool = True  # stability detection and recovery
+    stabilization: bool = True  # body stabilisation, alpha-blended T_des^-1 T_cur
+    foot_feedback: bool = True  # closed-loop foot placement (IK from the current body pose)
+    alpha: float = 0.1  # body stabilisation blend
+    pose_filter_s: float = 0.03  # low-pass time constant of the body pose used for feedback
+    feedforward: bool = True  # gravity torques on stance legs (the simulated servos sag)
+    # The load handed from foot to foot (the three settings below marked *); False switches
+    # all three off: the ablation of Table 2's `no_load_handover`.
+    load_handover: bool = True
     settle_s: float = 0.4  # a touched-down foot's command moves from the current body pose
     # to the desired one over this long (0: at once)
     unload_s: float = 0.2  # * the feed-forward moves a foot's load off it this long before its
@@ -76,36 +123,14 @@ class WalkConfig:
     liftoff_max_n: float = 3.0  # * a swing waits (up to max_wait_s) for its foot's load to
     # fall below this (0: lifts on time)
     max_wait_s: float = 0.6  # before a swing, wait at most this long for the others to be down
-    # Recovery.
     recovery_margin_m: float = 0.02  # COG this far outside its support triangle triggers
     # recovery: noise and the static model make smaller excursions common and harmless
     recovery_lower_s: float = 0.3  # time to put a swinging foot down
     replan_tolerance_m: float = 0.015  # a background plan is reused if feet are within this
-    costs: str = ""  # a JSON file of footstep cost weights; empty: the hand-set defaults
 
-    # Each number's allowed range (inclusive), checked wherever a config is made from options.
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "alpha": (0.0, 1.0),
         "pose_filter_s": (0.0, 1.0),
-        "route_replan_m": (0.001, 1.0),
-        "horizon": (1, 6),
-        "branching": (1, 10),
-        "d_body_m": (0.01, 0.2),
-        "cog_margin_m": (0.0, 0.05),
-        "max_foothold_slope_deg": (1.0, 90.0),
-        "foothold_slope_radius_m": (0.001, 0.05),
-        "body_height_m": (0.05, 0.3),
-        "tilt_gain": (0.0, 1.0),
-        "trunk_clearance_radius_m": (0.0, 0.1),
-        "shift_s": (0.01, 5.0),
-        "shift_speed_m_s": (0.0, 1.0),
-        "swing_lead_s": (0.0, 0.5),
-        "swing_ramp_cone_m": (0.001, 0.1),
-        "swing_speed_m_s": (0.01, 5.0),
-        "touchdown_force_n": (0.0, 50.0),
-        "early_touchdown_after": (0.0, 1.0),
-        "late_touchdown_speed_m_s": (0.0, 1.0),
-        "late_touchdown_depth_m": (0.0, 0.1),
         "settle_s": (0.0, 5.0),
         "unload_s": (0.0, 2.0),
         "load_gain_m_s_per_n": (0.0, 0.1),
@@ -118,53 +143,109 @@ class WalkConfig:
         "replan_tolerance_m": (0.0, 0.1),
     }
 
+
+@dataclasses.dataclass(frozen=True)
+class WalkConfig:
+    """The static walk (paper section 4) and its planners, part by part."""
+
+    footsteps: FootstepSettings = FootstepSettings()
+    body: BodySettings = BodySettings()
+    swing: SwingSettings = SwingSettings()
+    execution: ExecutionSettings = ExecutionSettings()
+
+    PARTS: ClassVar[tuple[str, ...]] = ("footsteps", "body", "swing", "execution")
+
+    # ----- flat option names, as specs and the CLI give them -----
+    @classmethod
+    def part_of(cls, name: str) -> str | None:
+        """The part that holds option `name`, or None."""
+        walk = cls()
+        for part in cls.PARTS:
+            if name in {f.name for f in dataclasses.fields(getattr(walk, part))}:
+                return part
+        return None
+
+    @classmethod
+    def options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
+        """Every flat option: name -> (default, range or None)."""
+        out = {}
+        for part in cls.PARTS:
+            settings = getattr(cls(), part)
+            for f in dataclasses.fields(settings):
+                out[f.name] = (getattr(settings, f.name), settings.RANGES.get(f.name))
+        return out
+
+    @classmethod
+    def of(cls, **options: Any) -> WalkConfig:
+        """The default walk with `options` (flat names) replaced."""
+        return cls().replaced(**options)
+
+    def replaced(self, **options: Any) -> WalkConfig:
+        """This walk with `options` (flat names) replaced; unknown names fail."""
+        by_part: dict[str, dict[str, Any]] = {}
+        for name, value in options.items():
+            part = self.part_of(name)
+            if part is None:
+                raise RoughdogError(f"unknown walk option {name!r}")
+            by_part.setdefault(part, {})[name] = value
+        return dataclasses.replace(
+            self, **{p: dataclasses.replace(getattr(self, p), **v) for p, v in by_part.items()}
+        )
+
+    def flat(self) -> dict[str, Any]:
+        """Every option by its flat name: what identifies a walk in a campaign's trials."""
+        return {k: v for p in self.PARTS for k, v in dataclasses.asdict(getattr(self, p)).items()}
+
+    # ----- derived configurations -----
     def effective(self) -> WalkConfig:
         """The settings the controller runs: `load_handover = False` zeroes its three."""
-        if self.load_handover:
+        if self.execution.load_handover:
             return self
-        return dataclasses.replace(self, unload_s=0.0, load_gain_m_s_per_n=0.0, liftoff_max_n=0.0)
+        return self.replaced(unload_s=0.0, load_gain_m_s_per_n=0.0, liftoff_max_n=0.0)
 
     def footstep_config(self) -> FootstepConfig:
         """The footstep planner's configuration for this walk: what the walk plans, and so
         what a preview of it (the teaching page, the Table 6 figure) and HAL must use."""
-        stance = StanceConfig(body_height_m=self.body_height_m, tilt_gain=self.tilt_gain)
+        f = self.footsteps
+        stance = StanceConfig(body_height_m=f.body_height_m, tilt_gain=f.tilt_gain)
         return dataclasses.replace(
             FootstepConfig(),
-            d_body_m=self.d_body_m,
-            horizon=self.horizon,
-            branching=self.branching,
-            max_slope_deg=self.max_foothold_slope_deg,
-            slope_radius_m=self.foothold_slope_radius_m,
+            d_body_m=f.d_body_m,
+            horizon=f.horizon,
+            branching=f.branching,
+            max_slope_deg=f.max_foothold_slope_deg,
+            slope_radius_m=f.foothold_slope_radius_m,
             stance=stance,
-            collision=CollisionSpec(body_radius_m=self.trunk_clearance_radius_m),
+            collision=CollisionSpec(body_radius_m=f.trunk_clearance_radius_m),
         )
 
     def validate(self) -> None:
-        from roughdog import RoughdogError
-
-        if self.motion_planner not in MOTION_PLANNERS:
+        f, b, s, e = self.footsteps, self.body, self.swing, self.execution
+        if b.motion_planner not in MOTION_PLANNERS:
             raise RoughdogError(
-                f"motion_planner {self.motion_planner!r} unknown; "
-                f"known: {', '.join(MOTION_PLANNERS)}"
+                f"motion_planner {b.motion_planner!r} unknown; known: {', '.join(MOTION_PLANNERS)}"
             )
-        if self.route not in ROUTES:
-            raise RoughdogError(f"route {self.route!r} unknown; known: {', '.join(ROUTES)}")
-        if not 0.0 <= self.alpha <= 1.0:
-            raise RoughdogError(f"alpha must be in [0, 1], got {self.alpha}")
-        if self.horizon < 1 or self.branching < 1:
+        if f.route not in ROUTES:
+            raise RoughdogError(f"route {f.route!r} unknown; known: {', '.join(ROUTES)}")
+        if not 0.0 <= e.alpha <= 1.0:
+            raise RoughdogError(f"alpha must be in [0, 1], got {e.alpha}")
+        if f.horizon < 1 or f.branching < 1:
             raise RoughdogError("horizon and branching must be at least 1")
-        if not 0.0 < self.max_foothold_slope_deg <= 90.0:
+        if not 0.0 < f.max_foothold_slope_deg <= 90.0:
             raise RoughdogError(
-                f"max_foothold_slope_deg must be in (0, 90], got {self.max_foothold_slope_deg}"
+                f"max_foothold_slope_deg must be in (0, 90], got {f.max_foothold_slope_deg}"
             )
-        for name in ("foothold_slope_radius_m", "swing_ramp_cone_m"):
-            if not getattr(self, name) > 0.0:
-                raise RoughdogError(f"{name} must be positive, got {getattr(self, name)}")
-        if self.costs:
+        for name, value in (
+            ("foothold_slope_radius_m", f.foothold_slope_radius_m),
+            ("swing_ramp_cone_m", s.swing_ramp_cone_m),
+        ):
+            if not value > 0.0:
+                raise RoughdogError(f"{name} must be positive, got {value}")
+        if f.costs:
             from roughdog.planning.footstep_cost import load_weights
 
-            load_weights(self.costs)  # refused now, not in the first trial
-        if self.trunk_clearance_radius_m < 0.0:
+            load_weights(f.costs)  # refused now, not in the first trial
+        if f.trunk_clearance_radius_m < 0.0:
             raise RoughdogError(
-                f"trunk_clearance_radius_m must be at least 0, got {self.trunk_clearance_radius_m}"
+                f"trunk_clearance_radius_m must be at least 0, got {f.trunk_clearance_radius_m}"
             )

@@ -55,7 +55,7 @@ class WalkController:
     def start(self, estimate: StateEstimate) -> WalkState:
         """A new walk's state from a standing estimate: the feet held where they are, the
         first plan made from there."""
-        pose_filter = PoseFilter(self.config.pose_filter_s)
+        pose_filter = PoseFilter(self.config.execution.pose_filter_s)
         pose_filter.reset(estimate.p_WB, estimate.R_WB)
         self._s = WalkState(
             stance_W=estimate.p_W_feet.copy(),
@@ -71,7 +71,7 @@ class WalkController:
         """One control cycle: `state` updated in place (and returned) and the set-points."""
         self._s = state
         est = self._filtered(estimate)
-        command = self._tick(est, check_stability=self.config.recovery)
+        command = self._tick(est, check_stability=self.config.execution.recovery)
         return state, command
 
     def can_hand_over(self, state: WalkState, estimate: StateEstimate) -> bool:
@@ -170,7 +170,7 @@ class WalkController:
         loads.press_unloaded_feet(self._s, est, stance, cfg, self._on_ground)
         load_w = loads.load_weights(self._s, plan, stance, cfg)
         cog_prev_B = cog_B(self._s.q_prev, self.params)  # the COG of the last command, in B
-        if cfg.load_gain_m_s_per_n > 0:
+        if cfg.execution.load_gain_m_s_per_n > 0:
             weight_n = self.params.total_mass_kg * GRAVITY_M_S2
             loads.balance_loads(self._s, est, plan, stance, load_w, cog_prev_B, cfg, weight_n)
 
@@ -178,13 +178,13 @@ class WalkController:
         cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
         if check_stability and plan.kind in ("walk", "repair") and moving is not None:
             support = est.p_W_feet[stance, :2]
-            if polygon_margin_m(cog_W[:2], support) < -cfg.recovery_margin_m:
+            if polygon_margin_m(cog_W[:2], support) < -cfg.execution.recovery_margin_m:
                 self._recover(est, moving)
                 return self._tick(est, check_stability=False)
 
         # 2. Desired body pose; stabilisation projects it into the support polygon.
         p_des, R_des = plan.body_pose(self._s.t_plan)
-        if cfg.stabilization:
+        if cfg.execution.stabilization:
             cog_des = p_des + R_des @ cog_prev_B
             support = self._s.stance_W[stance, :2]
             shifted = project_into_polygon(cog_des[:2], support, inset_m=0.005)
@@ -195,35 +195,35 @@ class WalkController:
             self._s.press_m + self._s.level_m, [0.0, 0.0, 1.0]
         )
         feet_B = inverse_transform_points(p_des, R_des, stance_cmd_W)
-        if cfg.stabilization:
+        if cfg.execution.stabilization:
             moved = inverse_transform_points(
                 p_des, R_des, transform_points(est.p_WB, est.R_WB, feet_B)
             )
-            feet_B = (1.0 - cfg.alpha) * feet_B + cfg.alpha * moved
+            feet_B = (1.0 - cfg.execution.alpha) * feet_B + cfg.execution.alpha * moved
 
         # A foot that has just come down bears little weight yet: handed at once to the
         # desired-pose command it would be dragged by the body's pose error and slide off a
         # rock top, so its command starts from the current body pose and moves over.
-        if cfg.foot_feedback and self._s.settle_s.any():
-            w = (self._s.settle_s / cfg.settle_s)[stance, None]
+        if cfg.execution.foot_feedback and self._s.settle_s.any():
+            w = (self._s.settle_s / cfg.execution.settle_s)[stance, None]
             held = inverse_transform_points(est.p_WB, est.R_WB, stance_cmd_W)
             feet_B[stance] = w * held[stance] + (1.0 - w) * feet_B[stance]
 
         # 4. The moving foot, by IK from the current (closed loop) or desired body pose.
         if moving is not None:
             swing = plan.swings[k]
-            t_cmd = min(tau + cfg.swing_lead_s, swing.duration)  # ahead of the servo lag
+            t_cmd = min(tau + cfg.swing.swing_lead_s, swing.duration)  # ahead of the servo lag
             drop = np.array([0.0, 0.0, self._s.late_drop_m])
             p_plan = np.asarray(swing.position(tau), dtype=float) - drop
             p_swing = np.asarray(swing.position(t_cmd), dtype=float) - drop
-            pose = (est.p_WB, est.R_WB) if cfg.foot_feedback else (p_des, R_des)
+            pose = (est.p_WB, est.R_WB) if cfg.execution.foot_feedback else (p_des, R_des)
             feet_B[moving] = inverse_transform_points(*pose, p_swing)
             self._s.err_sum += float(np.linalg.norm(est.p_W_feet[moving] - p_plan))
             self._s.err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
         tau_ff = None
-        if cfg.feedforward:
+        if cfg.execution.feedforward:
             tau_ff = gravity_torques(
                 q,
                 R_des,
@@ -244,7 +244,7 @@ class WalkController:
     def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
         """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
         x, y = float(p_W_foot[0]), float(p_W_foot[1])
-        z = float(self.planner.footsteps.foot_centre_z(x, y)) - self.config.preload_m
+        z = float(self.planner.footsteps.foot_centre_z(x, y)) - self.config.execution.preload_m
         return np.array([x, y, min(z, float(p_W_foot[2]))])
 
     def _starting_swing(self, plan: StepPlan) -> int | None:
@@ -260,9 +260,9 @@ class WalkController:
 
     def _still_loaded(self, est: StateEstimate, lifting: int | None) -> bool:
         """Before a swing starts: its foot still carries weight the others have not taken."""
-        if lifting is None or self.config.liftoff_max_n <= 0:
+        if lifting is None or self.config.execution.liftoff_max_n <= 0:
             return False
-        return float(est.f_W_feet[lifting, 2]) > self.config.liftoff_max_n
+        return float(est.f_W_feet[lifting, 2]) > self.config.execution.liftoff_max_n
 
     def _advance(
         self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float, moving: int | None
@@ -275,25 +275,25 @@ class WalkController:
         if moving is not None:
             swing = plan.swings[k]
             force = float(est.f_W_feet[moving, 2])
-            down = est.contact[moving] and force > cfg.touchdown_force_n
+            down = est.contact[moving] and force > cfg.swing.touchdown_force_n
             self._s.down_ticks = self._s.down_ticks + 1 if down else 0
             ending = tau + dt >= swing.duration
-            if self._s.down_ticks >= 2 and tau >= cfg.early_touchdown_after * swing.duration:
+            if self._s.down_ticks >= 2 and tau >= cfg.swing.early_touchdown_after * swing.duration:
                 self._touchdown(est, moving)
             elif ending:  # the swing ends without contact: keep lowering
-                if self._s.late_drop_m < cfg.late_touchdown_depth_m:
-                    self._s.late_drop_m += cfg.late_touchdown_speed_m_s * dt
+                if self._s.late_drop_m < cfg.swing.late_touchdown_depth_m:
+                    self._s.late_drop_m += cfg.swing.late_touchdown_speed_m_s * dt
                     return Phase.LATE_TOUCHDOWN  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
         lifting = self._starting_swing(plan)
         missing = self._unsupported(est, lifting)
         if missing:
             self._s.wait_s += dt
-            if self._s.wait_s < cfg.max_wait_s:
+            if self._s.wait_s < cfg.execution.max_wait_s:
                 return Phase.WAITING_FOR_SUPPORT  # hold the plan clock: a support foot is up
             self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
             return Phase.WAITING_FOR_SUPPORT
-        if self._still_loaded(est, lifting) and self._s.wait_s < cfg.max_wait_s:
+        if self._still_loaded(est, lifting) and self._s.wait_s < cfg.execution.max_wait_s:
             self._s.wait_s += dt
             return Phase.WAITING_FOR_UNLOAD  # hold the plan clock until the foot is unloaded
         self._s.wait_s = 0.0
@@ -320,7 +320,7 @@ class WalkController:
             self._s.stance_W[leg] = self._s.plan.targets_W[self._s.plan.legs.index(leg)]
         loads.restart_rolling(self._s, leg)
         self._s.touchdowns_W.append(self._s.stance_W[leg].copy())
-        self._s.settle_s[leg] = self.config.settle_s
+        self._s.settle_s[leg] = self.config.execution.settle_s
         if self._s.plan.kind in ("walk", "repair"):
             self._s.steps += 1
         if self._s.plan.kind == "walk":
@@ -372,8 +372,8 @@ class WalkController:
             spot = plan.targets_W[k].copy()
         else:
             spot = self._s.stance_W[moving].copy()  # the foothold it lifted from
-        spot[2] -= self.config.preload_m
-        lower = self.planner.put_down(p_now, spot, self.config.recovery_lower_s)
+        spot[2] -= self.config.execution.preload_m
+        lower = self.planner.put_down(p_now, spot, self.config.execution.recovery_lower_s)
         _, R_planned = plan.body_pose(self._s.t_plan)
         self._s.plan = self.planner.recovery(
             self._s.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned

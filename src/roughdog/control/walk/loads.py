@@ -67,12 +67,12 @@ def load_weights(s: WalkState, plan: StepPlan, stance: np.ndarray, cfg: WalkConf
     load over in the last `unload_s` before its swing, a foot just down takes it back
     over `settle_s`; a step in the torques would jolt the body at each lift-off."""
     w = stance.astype(float)
-    if cfg.settle_s > 0:
-        w *= 1.0 - s.settle_s / cfg.settle_s
-    if cfg.unload_s > 0:
+    if cfg.execution.settle_s > 0:
+        w *= 1.0 - s.settle_s / cfg.execution.settle_s
+    if cfg.execution.unload_s > 0:
         for leg, t0 in zip(plan.legs, plan.swing_start_s):
             if t0 > s.t_plan and stance[leg] and leg not in s.touched:
-                w[leg] *= min((t0 - s.t_plan) / cfg.unload_s, 1.0)
+                w[leg] *= min((t0 - s.t_plan) / cfg.execution.unload_s, 1.0)
                 break  # only the next swing's foot
     return np.clip(w, 0.05, 1.0) * stance
 
@@ -100,9 +100,9 @@ def balance_loads(
     share = vertical_force_shares(s.stance_W[:, :2], load_w, cog_xy, weight_n)
     twist = TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
     s.level_m = np.clip(
-        s.level_m + cfg.load_gain_m_s_per_n * CONTROL_DT_S * twist * TWIST,
-        -cfg.load_level_max_m,
-        cfg.load_level_max_m,
+        s.level_m + cfg.execution.load_gain_m_s_per_n * CONTROL_DT_S * twist * TWIST,
+        -cfg.execution.load_level_max_m,
+        cfg.execution.load_level_max_m,
     )
 
 
@@ -118,6 +118,6 @@ def press_unloaded_feet(
                 s.press_m[leg] = 0.0
         else:
             s.press_m[leg] = min(
-                s.press_m[leg] + cfg.late_touchdown_speed_m_s * CONTROL_DT_S,
-                cfg.late_touchdown_depth_m,
+                s.press_m[leg] + cfg.swing.late_touchdown_speed_m_s * CONTROL_DT_S,
+                cfg.swing.late_touchdown_depth_m,
             )

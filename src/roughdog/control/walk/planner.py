@@ -53,11 +53,13 @@ class WalkPlanner:
         self.config = config
         self.params = params
         if weights is None:
-            weights = load_weights(config.costs) if config.costs else CostWeights()
+            weights = (
+                load_weights(config.footsteps.costs) if config.footsteps.costs else CostWeights()
+            )
         self.route_planner: RoutePlanner | None = None
-        if route is None and config.route == "value":
+        if route is None and config.footsteps.route == "value":
             self.route_planner = RoutePlanner(
-                course, weights, config=RouteConfig(replan_drift_m=config.route_replan_m)
+                course, weights, config=RouteConfig(replan_drift_m=config.footsteps.route_replan_m)
             )
             route = self.route_planner.route_from(course.start[:2])
         self.route = route or Route.straight(course)
@@ -65,26 +67,26 @@ class WalkPlanner:
         self.footsteps = FootstepPlanner(
             course, self.route, config=config.footstep_config(), weights=weights, params=params
         )
-        self.motion = motion_planner(config.motion_planner)
-        if config.motion_planner == "box":
+        self.motion = motion_planner(config.body.motion_planner)
+        if config.body.motion_planner == "box":
             box = BoxConfig()
             self.swing_config, self.cog_config = box, box
             self.margin_m = box.cog.margin_m
-            self.shift_s = max(config.shift_s, BOX_SHIFT_S)
+            self.shift_s = max(config.body.shift_s, BOX_SHIFT_S)
         else:
             self.swing_config = dataclasses.replace(
                 SwingConfig(),
-                speed_m_s=config.swing_speed_m_s,
-                ramp_cone_m=config.swing_ramp_cone_m,
+                speed_m_s=config.swing.swing_speed_m_s,
+                ramp_cone_m=config.swing.swing_ramp_cone_m,
             )
             self.cog_config = dataclasses.replace(
                 CogConfig(),
-                margin_m=config.cog_margin_m,
+                margin_m=config.body.cog_margin_m,
                 stance=self.footsteps.config.stance,
-                shift_speed_m_s=config.shift_speed_m_s,
+                shift_speed_m_s=config.body.shift_speed_m_s,
             )
-            self.margin_m = config.cog_margin_m
-            self.shift_s = config.shift_s
+            self.margin_m = config.body.cog_margin_m
+            self.shift_s = config.body.shift_s
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
         self._route0 = self.route
@@ -147,7 +149,10 @@ class WalkPlanner:
             return self._search(stance_W, legs, horizon, in_place)
         if pending is not None:
             feet, plegs, future = pending
-            if plegs == legs and np.abs(feet - stance_W).max() <= self.config.replan_tolerance_m:
+            if (
+                plegs == legs
+                and np.abs(feet - stance_W).max() <= self.config.execution.replan_tolerance_m
+            ):
                 return future.result()
             horizon = 1  # the step did not go as assumed: replan now, one step deep
         return self._search(stance_W, legs, horizon, in_place)
