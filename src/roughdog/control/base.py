@@ -37,4 +37,22 @@ class Behaviour(Controller, Protocol):
         ...
 
 
-__all__ = ["Behaviour", "Controller"]
+class Driven:
+    """A behaviour as the simulator drives it (`robot.state.Controller`): `reset` starts a
+    state and keeps it, each call steps it. Mixed into each behaviour's class."""
+
+    state: Any = None
+
+    def reset(self, estimate: StateEstimate) -> None:
+        self.state = self.start(estimate)
+
+    def __call__(self, estimate: StateEstimate) -> JointCommand:
+        self.state, command = self.step(self.state, estimate)
+        return command
+
+    def telemetry(self) -> Telemetry:
+        """The run so far (an empty account before the first reset)."""
+        return Telemetry() if self.state is None else self.telemetry_of(self.state)
+
+
+__all__ = ["Behaviour", "Controller", "Driven"]

@@ -13,6 +13,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from roughdog.control.base import Driven
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import incenter, min_jerk
 from roughdog.control.telemetry import CycleRecord, Telemetry
@@ -67,7 +68,7 @@ class StandState:
     done: bool = False
 
 
-class StandController:
+class StandController(Driven):
     """Scripted COG shifts and foot lifts on four fixed footholds."""
 
     def __init__(self, config: StandConfig = StandConfig(), params: LittleDogParams = LITTLEDOG):
@@ -125,16 +126,6 @@ class StandController:
     @property
     def lifted_leg(self) -> int | None:
         return None if self.state is None else self.state.lifted_leg
-
-    def reset(self, estimate: StateEstimate) -> None:
-        self.state = self.start(estimate)
-
-    def __call__(self, estimate: StateEstimate) -> JointCommand:
-        self.state, command = self.step(self.state, estimate)
-        return command
-
-    def telemetry(self) -> Telemetry:
-        return Telemetry()
 
     # ----- the script -----
     def _plan(

@@ -14,6 +14,7 @@ import dataclasses
 
 import numpy as np
 
+from roughdog.control.base import Driven
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.telemetry import CycleRecord, Telemetry, points
@@ -32,7 +33,7 @@ from roughdog.robot.transforms import inverse_transform_points, transform_points
 from roughdog.terrain import HeightMap
 
 
-class WalkController:
+class WalkController(Driven):
     """Static walk over a known height map, two steps per plan (back leg, then front leg)."""
 
     def __init__(
@@ -98,17 +99,6 @@ class WalkController:
 
     def cycle_record(self, state: WalkState) -> CycleRecord:
         return CycleRecord(state.phase.value, state.t_plan, state.moving_leg, state.recoveries)
-
-    # ----- the Controller protocol the simulator drives: the state kept here -----
-    def reset(self, estimate: StateEstimate) -> None:
-        self.state = self.start(estimate)
-
-    def __call__(self, est: StateEstimate) -> JointCommand:
-        self.state, command = self.step(self.state, est)
-        return command
-
-    def telemetry(self) -> Telemetry:
-        return self.telemetry_of(self.state) if self.state is not None else Telemetry()
 
     def _next_legs(self) -> tuple[int, ...]:
         """The next one or two legs: a back leg and the front leg after it, else one."""
