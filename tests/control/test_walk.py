@@ -134,19 +134,20 @@ def test_recovery_triggers_when_the_cog_leaves_the_support_triangle():
 def test_stabilization_and_foot_feedback_react_to_a_body_displacement():
     pushed = lambda est: dataclasses.replace(est, p_WB=est.p_WB + np.array([0.0, 0.01, 0.0]))  # noqa
     cmds = {}
-    for name, cfg in {
-        "all": WalkConfig(),
-        "no_stab": WalkConfig.of(stabilization=False),
-        "no_clf": WalkConfig.of(foot_feedback=False),
-        "none": WalkConfig.of(stabilization=False, foot_feedback=False),
+    for name, options in {
+        "all": {},
+        "no_stab": {"stabilization": False},
+        "no_clf": {"foot_feedback": False},
+        "none": {"stabilization": False, "foot_feedback": False},
     }.items():
+        cfg = WalkConfig.of(recovery=False, **options)  # the push must not trigger a recovery
         ctrl, est = _started(cfg, 0.9)
         ctrl.state.pose_filter.reset(est.p_WB, est.R_WB)  # as below, so only the push differs
-        base = ctrl._tick(ctrl._filtered(est), check_stability=False).q_des
+        base = ctrl.step(ctrl.state, est)[1].q_des
         ctrl2, est2 = _started(cfg, 0.9)
         est2 = pushed(est2)
         ctrl2.state.pose_filter.reset(est2.p_WB, est2.R_WB)
-        moved = ctrl2._tick(ctrl2._filtered(est2), check_stability=False).q_des
+        moved = ctrl2.step(ctrl2.state, est2)[1].q_des
         cmds[name] = moved - base
     assert np.abs(cmds["none"]).max() < 1e-9  # open loop: the estimate does not matter
     assert np.abs(cmds["all"]).max() > 1e-3
