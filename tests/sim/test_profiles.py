@@ -47,7 +47,7 @@ def test_a_push_changes_the_robots_velocity_by_force_times_duration_over_its_mas
         v_com.append(_com_velocity_W(sim))
         v_trunk.append(ph.body_velocity_W())
     t, v_com, v_trunk = np.array(t), np.array(v_com), np.array(v_trunk)
-    pushes = [p for p in sim._random_pushes.pushes if p[0] + p[3] < t[-1] - 0.05]
+    pushes = [p for p in sim.random_pushes if p[0] + p[3] < t[-1] - 0.05]
     assert len(pushes) >= 3
     pushed = np.zeros(len(t), dtype=bool)
     for t0, fx, fy, dur in pushes:
@@ -73,7 +73,7 @@ def test_on_the_ground_a_push_moves_the_trunk_its_way():
         t.append(sim.physics.time_s)
         v.append(sim.cycle(HOME).v_WB[:2])
     t, v = np.array(t), np.array(v)
-    pushes = [p for p in sim._random_pushes.pushes if p[0] + 0.2 < t[-1]]
+    pushes = [p for p in sim.random_pushes if p[0] + 0.2 < t[-1]]
     assert pushes
     for t0, fx, fy, dur in pushes:
         on = np.flatnonzero((t >= t0) & (t < t0 + dur))
@@ -101,7 +101,7 @@ def test_pushes_are_the_same_for_a_seed_and_differ_between_seeds():
     def run(seed):
         sim = Simulator(ROCKS, profile=profile, seed=seed)
         p = np.array([sim.cycle(HOME).p_WB for _ in range(100)])
-        return p, list(sim._random_pushes.pushes)
+        return p, list(sim.random_pushes)
 
     (p3, pushes3), (p3_again, pushes3_again), (p4, pushes4) = run(3), run(3), run(4)
     np.testing.assert_array_equal(p3, p3_again)
@@ -125,7 +125,7 @@ def _foot_friction(sim) -> np.ndarray:
 @pytest.mark.parametrize("base", ["hw", "ideal"])
 def test_when_every_patch_is_slippery_every_foot_has_friction_0_3(base):
     sim = Simulator(ROCKS, profile=profile_variant({"base": base, "slip_fraction": 1}), seed=2)
-    assert np.all(sim._friction_grid == 0.3)
+    assert np.all(sim.friction_grid == 0.3)
     np.testing.assert_array_equal(_foot_friction(sim), 0.3)
     for _ in range(50):
         sim.cycle(HOME)
@@ -152,7 +152,7 @@ def test_slippery_patches_are_the_stated_share_and_leave_the_other_patches_as_hw
 # ----- the profiles that were there before are unchanged -----
 def test_hw_friction_is_the_trials_first_draw_and_ideal_keeps_the_robots_own():
     sim = Simulator(ROCKS, profile="hw", seed=7)
-    grid = sim._friction_grid
+    grid = sim.friction_grid
     np.testing.assert_array_equal(grid, np.random.default_rng(7).uniform(0.6, 1.0, grid.shape))
     ideal = Simulator(ROCKS, profile="ideal")
     assert ideal._friction_grid is None and ideal._random_pushes is None

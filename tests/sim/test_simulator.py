@@ -76,7 +76,7 @@ def test_hw_profile_adds_noise_of_the_stated_size():
 
 def test_hw_profile_draws_friction_per_patch_in_range():
     sim = Simulator(FLAT, profile="hw", seed=1)
-    grid = sim._friction_grid
+    grid = sim.friction_grid
     assert grid.min() >= 0.6 and grid.max() <= 1.0 and grid.std() > 0.05
     mu = sim.physics.model.geom_friction[sim.physics.foot_geoms, 0]
     assert np.all((mu >= 0.6) & (mu <= 1.0))

@@ -96,6 +96,16 @@ class Simulator:
         self._update_friction()
         return self.estimate()
 
+    @property
+    def friction_grid(self) -> np.ndarray | None:
+        """The foot friction of each patch (rows y, columns x), or None (the robot's own)."""
+        return None if self._friction_grid is None else self._friction_grid.copy()
+
+    @property
+    def random_pushes(self) -> list[tuple[float, float, float, float]]:
+        """The random pushes drawn so far: (t_s, fx_N, fy_N, duration_s) each."""
+        return [] if self._random_pushes is None else list(self._random_pushes.pushes)
+
     def _draw_friction(self) -> None:
         fr, slip = self.profile.friction_range, self.profile.slip_fraction
         if fr is None and slip == 0:
