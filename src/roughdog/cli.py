@@ -293,10 +293,9 @@ def cmd_campaign(args) -> int:
         args.out or Path("out") / "campaigns" / spec.name, what="--out", directory=True
     )
     results = run_campaign(spec, out, workers=args.workers, progress=not args.quiet)
-    wanted = {trial_key(c.label, s, k.name) for c, s, k in spec.trials()}
     rank = {trial_key(c.label, s, k.name): i for i, (c, s, k) in enumerate(spec.trials())}
     mine = sorted(
-        (r for r in results if trial_key(r.terrain, r.seed, r.config) in wanted),
+        (r for r in results if trial_key(r.terrain, r.seed, r.config) in rank),
         key=lambda r: rank[trial_key(r.terrain, r.seed, r.config)],
     )
     pool = pool_labels(spec.courses)

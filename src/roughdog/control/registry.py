@@ -44,8 +44,8 @@ def _options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
     """A behaviour config's options: name -> (default, range or None)."""
     if hasattr(cls, "options"):
         return cls.options()
-    ranges = getattr(cls, "RANGES", {})
-    return {f.name: (getattr(cls(), f.name), ranges.get(f.name)) for f in dataclasses.fields(cls)}
+    ranges, default = getattr(cls, "RANGES", {}), cls()
+    return {f.name: (getattr(default, f.name), ranges.get(f.name)) for f in dataclasses.fields(cls)}
 
 
 def make_behaviour_config(name: str, options: dict[str, Any]):

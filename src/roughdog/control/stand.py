@@ -123,10 +123,6 @@ class StandController(Driven):
     def done(self) -> bool:
         return self.state is not None and self.state.done
 
-    @property
-    def lifted_leg(self) -> int | None:
-        return None if self.state is None else self.state.lifted_leg
-
     # ----- the script -----
     def _plan(
         self, p_W_feet0: np.ndarray, centre_xy: np.ndarray, cog_offset_xy: np.ndarray

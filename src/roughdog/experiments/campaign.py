@@ -99,11 +99,12 @@ def _check_resume(
 ) -> None:
     """Refuse to resume into trials run under another course or configuration of the same
     name (naming what changed), or into lines written before trials had identities."""
+    seeds = set(spec.seeds)
     stale = [
         r
         for r in done
         if (r.terrain, r.config) in hashes
-        and r.seed in set(spec.seeds)
+        and r.seed in seeds
         and r.identity != hashes[(r.terrain, r.config)]
     ]
     if not stale:

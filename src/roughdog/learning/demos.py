@@ -144,9 +144,6 @@ def _spec_json(spec: CourseSpec) -> dict[str, Any]:
 
 
 # ----------------------------------------------------------------------------- reading
-_show = show_value
-
-
 class _Reader:
     """Strict field access that names the offending place in the file. Types are checked
     before use: numpy would take strings and booleans for numbers and overflow on huge
@@ -161,12 +158,12 @@ class _Reader:
     def obj(self, value: Any, where: str, keys: tuple[str, ...] | None = None) -> dict:
         """An object, with none but `keys` (any, if None)."""
         if not isinstance(value, dict):
-            self.fail(where, f"expected an object, got {_show(value)}")
+            self.fail(where, f"expected an object, got {show_value(value)}")
         unknown = [] if keys is None else [k for k in value if k not in keys]
         if unknown:
             self.fail(
                 where,
-                f"unknown key(s) {', '.join(map(_show, unknown[:5]))}"
+                f"unknown key(s) {', '.join(map(show_value, unknown[:5]))}"
                 f"{' ...' if len(unknown) > 5 else ''}; known: {', '.join(keys)}",
             )
         return value
@@ -178,7 +175,7 @@ class _Reader:
 
     def list(self, value: Any, where: str, limit: int) -> list:
         if not isinstance(value, list):
-            self.fail(where, f"expected a list, got {_show(value)}")
+            self.fail(where, f"expected a list, got {show_value(value)}")
         if len(value) > limit:
             self.fail(where, f"{len(value)} entries; at most {limit}")
         return value
@@ -193,7 +190,7 @@ class _Reader:
             self.fail(
                 where,
                 f"expected a name of 1 to {MAX_LABEL_CHARS} printable characters, "
-                f"got {_show(value)}",
+                f"got {show_value(value)}",
             )
         return value
 
@@ -205,7 +202,7 @@ class _Reader:
             except OverflowError:
                 pass
         if not math.isfinite(x):
-            self.fail(where, f"expected a finite number, got {_show(value)}")
+            self.fail(where, f"expected a finite number, got {show_value(value)}")
         return x
 
     def array(self, value: Any, where: str, shape: tuple[int, ...], limit: int = 0) -> np.ndarray:
@@ -215,7 +212,7 @@ class _Reader:
         def rows(v: Any, at: str, dims: tuple[int, ...]) -> list:
             n = dims[0] or None
             if not isinstance(v, list) or (n is not None and len(v) != n):
-                self.fail(at, f"expected shape {want}, got {_show(v)}")
+                self.fail(at, f"expected shape {want}, got {show_value(v)}")
             if n is None and len(v) > limit:
                 self.fail(at, f"{len(v)} entries; at most {limit}")
             if len(dims) == 1:
@@ -240,7 +237,9 @@ def _course_spec(r: _Reader, d: Any, where: str, base: Path) -> CourseSpec:
     d = r.obj(d, where, ("terrain", "height_cm", "board_seed", "family"))
     terrain = r.field(d, "terrain", where)
     if not isinstance(terrain, str) or not terrain.isprintable() or not terrain:
-        r.fail(f"{where}.terrain", f"expected a class name or a .npz path, got {_show(terrain)}")
+        r.fail(
+            f"{where}.terrain", f"expected a class name or a .npz path, got {show_value(terrain)}"
+        )
     if terrain.endswith(".npz"):
         if len(d) > 1:
             r.fail(where, "a .npz course takes no height_cm, board_seed or family")
@@ -249,17 +248,19 @@ def _course_spec(r: _Reader, d: Any, where: str, base: Path) -> CourseSpec:
     if terrain not in TERRAIN_CLASSES:
         r.fail(
             f"{where}.terrain",
-            f"unknown {_show(terrain)}; known: {', '.join(TERRAIN_CLASSES)} or a .npz path",
+            f"unknown {show_value(terrain)}; known: {', '.join(TERRAIN_CLASSES)} or a .npz path",
         )
     height = r.number(d.get("height_cm", 6.4), f"{where}.height_cm")
     if not 0.0 < height <= 100 * MAX_HEIGHT_M:
         r.fail(f"{where}.height_cm", f"{height:g} is outside (0, {100 * MAX_HEIGHT_M:g}] cm")
     seed = d.get("board_seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
-        r.fail(f"{where}.board_seed", f"expected an integer in [0, 2**63), got {_show(seed)}")
+        r.fail(f"{where}.board_seed", f"expected an integer in [0, 2**63), got {show_value(seed)}")
     family = d.get("family", "A")
     if not isinstance(family, str) or family not in FAMILIES:
-        r.fail(f"{where}.family", f"expected one of {', '.join(FAMILIES)}, got {_show(family)}")
+        r.fail(
+            f"{where}.family", f"expected one of {', '.join(FAMILIES)}, got {show_value(family)}"
+        )
     return CourseSpec(terrain, height, seed, family)
 
 
@@ -270,7 +271,7 @@ def parse_demonstrations(
     r = _Reader(source)
     doc = r.obj(doc, "top level", ("format", "courses", "route_advice", "footstep_advice"))
     if doc.get("format") != FORMAT:
-        r.fail("format", f"expected {FORMAT!r}, got {_show(doc.get('format'))}")
+        r.fail("format", f"expected {FORMAT!r}, got {show_value(doc.get('format'))}")
     listed = r.obj(doc.get("courses", {}), "courses")
     if len(listed) > MAX_COURSES:
         r.fail("courses", f"{len(listed)} courses; at most {MAX_COURSES}")
@@ -281,9 +282,9 @@ def parse_demonstrations(
     def course_of(d: dict, where: str) -> str:
         name = r.field(d, "course", where)
         if not isinstance(name, str):
-            r.fail(f"{where}.course", f"expected a course label, got {_show(name)}")
+            r.fail(f"{where}.course", f"expected a course label, got {show_value(name)}")
         if name not in courses:
-            r.fail(f"{where}.course", f"{_show(name)} is not listed in 'courses'")
+            r.fail(f"{where}.course", f"{show_value(name)} is not listed in 'courses'")
         return name
 
     routes, steps = [], []
@@ -307,7 +308,8 @@ def parse_demonstrations(
         leg = r.field(d, "leg", where)
         if not isinstance(leg, str) or leg not in Leg.__members__:
             r.fail(
-                f"{where}.leg", f"expected one of {', '.join(Leg.__members__)}, got {_show(leg)}"
+                f"{where}.leg",
+                f"expected one of {', '.join(Leg.__members__)}, got {show_value(leg)}",
             )
         steps.append(
             FootstepAdvice(

@@ -70,9 +70,9 @@ class Physics:
         """Why the state is no longer physics ("" if it is): a NaN or Inf in the state, or a
         warning MuJoCo raised (it resets a diverged state by itself, which would hide it)."""
         d = self.data
-        for name, w in zip(WARNING_NAMES, d.warning):
-            if w.number > 0:
-                return f"MuJoCo warning {name} at t = {d.time:.3f} s"
+        raised = np.flatnonzero(d.warning.number[: len(WARNING_NAMES)])
+        if raised.size:
+            return f"MuJoCo warning {WARNING_NAMES[raised[0]]} at t = {d.time:.3f} s"
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
             return f"NaN or Inf in the state at t = {d.time:.3f} s"
         return ""

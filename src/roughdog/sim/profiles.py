@@ -152,9 +152,6 @@ _TUNABLE = (
 )
 
 
-_is_number = is_finite_number
-
-
 def _checked(key: str, value):
     """The value as the Profile holds it, or a one-line RoughdogError naming the key."""
     if key == "friction_range":
@@ -162,7 +159,7 @@ def _checked(key: str, value):
             value == []
             or (
                 len(value) == 2
-                and all(_is_number(v) for v in value)
+                and all(is_finite_number(v) for v in value)
                 and 0 < value[0] <= value[1] <= _FRICTION_MAX
             )
         )
@@ -188,7 +185,9 @@ def _checked(key: str, value):
             )
         return value
     low, high, low_open = _NUMBERS[key]
-    if not (_is_number(value) and (value > low if low_open else value >= low) and value <= high):
+    if not (
+        is_finite_number(value) and (value > low if low_open else value >= low) and value <= high
+    ):
         interval = f"{'(' if low_open else '['}{low:g}, {high:g}]"
         raise RoughdogError(
             f"profile: {key} must be a finite number in {interval}, got {show_value(value)}"

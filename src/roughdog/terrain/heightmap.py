@@ -80,9 +80,10 @@ class HeightMap:
             )
         if not np.all(np.isfinite(heights)):
             raise RoughdogError("heights: contains NaN or infinite values")
-        if np.abs(heights).max() > MAX_ABS_HEIGHT_M:
+        extreme = float(np.abs(heights).max())
+        if extreme > MAX_ABS_HEIGHT_M:
             raise RoughdogError(
-                f"heights: {np.abs(heights).max():.4g} m from zero, at most "
+                f"heights: {extreme:.4g} m from zero, at most "
                 f"{MAX_ABS_HEIGHT_M:g} (heights are in metres)"
             )
         res = _float_array(self.resolution, "resolution")
