@@ -24,28 +24,38 @@ from roughdog.terrain import make_course  # noqa: E402
 SIM_S = 2.0
 
 
-def main() -> None:
-    course = make_course("rocks", height_m=0.108, seed=0)
-    print(f"course {course.name}: {course.nx} x {course.ny} heightfield cells")
-    home = JointCommand(LITTLEDOG.q_home_all)
+def physics_only_rtf() -> float:
+    """Median realtime factor of the physics alone (500 Hz PD, set-points held), standing on
+    the 10.8 cm rocks course."""
+    ideal = Simulator(make_course("rocks", height_m=0.108, seed=0))
     n_cycles = int(SIM_S / CONTROL_DT_S)
-
-    ideal, hw = Simulator(course), Simulator(course, profile="hw")
 
     def physics_only():
         ideal.reset()
         for _ in range(n_cycles):
             ideal.physics.step(PHYSICS_STEPS_PER_CONTROL)
 
+    return SIM_S / median_time_s(physics_only, repeats=7)
+
+
+def main() -> None:
+    course = make_course("rocks", height_m=0.108, seed=0)
+    print(f"course {course.name}: {course.nx} x {course.ny} heightfield cells")
+    home = JointCommand(LITTLEDOG.q_home_all)
+    n_cycles = int(SIM_S / CONTROL_DT_S)
+    hw = Simulator(course, profile="hw")
+
     def full_loop():
         hw.reset()
         for _ in range(n_cycles):
             hw.cycle(home)
 
-    t_phys = median_time_s(physics_only, repeats=7)
-    t_loop = median_time_s(full_loop, repeats=7)
-    row("physics only, realtime factor (median)", SIM_S / t_phys, "x")
-    row("100 Hz loop + hw estimate, realtime factor (median)", SIM_S / t_loop, "x")
+    row("physics only, realtime factor (median)", physics_only_rtf(), "x")
+    row(
+        "100 Hz loop + hw estimate, realtime factor (median)",
+        SIM_S / median_time_s(full_loop, repeats=7),
+        "x",
+    )
     rtfs = [
         run_trial(course, seed=s, config=TrialConfig("stand", "stand", "hw"))[0].realtime_factor
         for s in range(3)

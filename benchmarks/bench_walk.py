@@ -1,5 +1,6 @@
 """Static-walk timing targets (medians): a whole replan after a failure (horizon-1 footstep
-search, swing QPs, COG QP), the 100 Hz controller tick, and a full crossing's realtime factor.
+search, swing QPs, COG QP), the 100 Hz controller tick, and a full crossing's realtime factor
+beside the physics-only one (`bench_physics.py`) and the crossing's own physics, from one run.
 
 Run: `python benchmarks/bench_walk.py`. One core; other load on the machine inflates them.
 """
@@ -15,6 +16,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, os.path.dirname(__file__))
 
 from _timing import row  # noqa: E402
+from bench_physics import physics_only_rtf  # noqa: E402
 
 from roughdog.control.walk.config import WalkConfig  # noqa: E402
 from roughdog.control.walk.controller import WalkController  # noqa: E402
@@ -39,7 +41,7 @@ def main() -> None:
             t0 = time.perf_counter()
             ctrl.planner.plan(
                 ctrl.state.stance_W,
-                ctrl._next_legs(),
+                ctrl.state.next_legs(),
                 p_WB=p_WB,
                 R_WB=R_WB,
                 v_body_xy=est.v_WB[:2],
@@ -51,7 +53,7 @@ def main() -> None:
             t0 = time.perf_counter()
             ctrl.planner.plan(
                 ctrl.state.stance_W,
-                ctrl._next_legs()[:1],
+                ctrl.state.next_legs()[:1],
                 p_WB=p_WB,
                 R_WB=R_WB,
                 v_body_xy=est.v_WB[:2],
@@ -81,11 +83,28 @@ def main() -> None:
         "ms",
         f"({len(replans)} replans)",
     )
-    rtfs = sorted(
-        run_trial(course, seed=s, config=TrialConfig("walk", "walk", "hw")).result.realtime_factor
-        for s in range(3)
+    runs = sorted(
+        (
+            run_trial(course, seed=s, config=TrialConfig("walk", "walk", "hw")).rollout
+            for s in range(3)
+        ),
+        key=lambda r: r.realtime_factor,
     )
-    row("full crossing (rocks 6.4 cm, hw), realtime factor, median", rtfs[1], "x")
+    physics_only = physics_only_rtf()
+    crossing = runs[1].realtime_factor
+    row("physics only (bench_physics), realtime factor", physics_only, "x")
+    row(
+        "full crossing (rocks 6.4 cm, hw), realtime factor, median",
+        crossing,
+        "x",
+        f"({100 * crossing / physics_only:.0f} % of physics only; target >= 40 %)",
+    )
+    row(
+        "  its physics alone, realtime factor",
+        runs[1].physics_realtime_factor,
+        "x",
+        f"(the physics' share of its wall time: {crossing / runs[1].physics_realtime_factor:.0%})",
+    )
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.control.support import polygon_margin_m
-from roughdog.control.walk import loads
+from roughdog.control.walk import loads, recovery
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.planning.stance import home_offsets_B
@@ -217,17 +217,18 @@ def test_load_balancing_lowers_the_diagonal_that_carries_too_little():
     f[[0, 3], 2] = 14.5  # FL and BR carry everything
     diagonal = dataclasses.replace(est, f_W_feet=f)
     four = np.ones(4, dtype=bool)
-    cog = cog_B(ctrl.state.q_prev)
     cfg, s = ctrl.config, ctrl.state
+    p_des, R_des = s.plan.body_pose(s.t_plan)
+    cog_xy = (p_des + R_des @ cog_B(s.q_prev))[:2]
     weight_n = LITTLEDOG.total_mass_kg * 9.81
     for _ in range(200):
         w = loads.load_weights(s, s.plan, four, cfg)
-        loads.balance_loads(s, diagonal, s.plan, four, w, cog, cfg, weight_n)
+        loads.balance_loads(s, diagonal, four, w, cog_xy, cfg, weight_n)
     cap = ctrl.config.execution.load_level_max_m
     np.testing.assert_allclose(ctrl.state.level_m, [-cap, cap, cap, -cap])  # FR, BL down
     three = np.array([True, False, True, True])
     w = loads.load_weights(s, s.plan, three, cfg)
-    loads.balance_loads(s, diagonal, s.plan, three, w, cog, cfg, weight_n)
+    loads.balance_loads(s, diagonal, three, w, cog_xy, cfg, weight_n)
     assert ctrl.state.level_m[1] == 0.0  # a lifted foot keeps no offset
 
 
@@ -337,7 +338,7 @@ def test_a_re_placed_foot_steps_under_the_feet_rather_than_ahead():
     # A support foot that found no ground is stepped again before the walk goes on: to its
     # spot under the feet's present centre, not a stride ahead as in the walk.
     ctrl, est = _started(WalkConfig(), t_s=2.0)
-    ctrl._replace_foot(est, 2)  # BL
+    recovery.replace_foot(ctrl.state, ctrl.planner, est, 2)  # BL
     assert ctrl.state.plan.kind == "repair" and ctrl.state.plan.legs == (2,)
     target = ctrl.state.plan.targets_W[0]
     centre_x = ctrl.state.stance_W[:, 0].mean()

@@ -151,6 +151,14 @@ def test_standing_still_times_out():
     assert rollout.qpos.shape == (50, Simulator(FLAT).physics.model.nq)
 
 
+def test_a_run_accounts_for_its_physics_time_within_its_wall_time():
+    sim = Simulator(FLAT)
+    sim.run(_Hold(), time_limit_s=0.2)
+    rollout = sim.run(_Hold(), time_limit_s=0.3)  # its own share, not the earlier run's
+    assert 0.0 < rollout.physics_wall_s < rollout.wall_s
+    assert rollout.physics_realtime_factor > rollout.realtime_factor
+
+
 def test_push_profile_moves_the_robot():
     import dataclasses
 

@@ -58,8 +58,9 @@ def _cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 
 def _edges(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Inward unit normals (k, 2) and offsets (k,) with n . p >= c inside."""
-    e = np.roll(poly, -1, axis=0) - poly
-    n = np.column_stack([-e[:, 1], e[:, 0]])
+    e = np.concatenate((poly[1:], poly[:1])) - poly
+    n = np.empty_like(e)
+    n[:, 0], n[:, 1] = -e[:, 1], e[:, 0]
     n /= np.linalg.norm(n, axis=1, keepdims=True) + 1e-12
     return n, np.einsum("ij,ij->i", n, poly)
 

@@ -55,10 +55,16 @@ class Rollout:
     qpos: np.ndarray  # (T, nq) full simulator state, for rendering
     fall_reason: str = ""
     error: str = ""  # why the run is not a result (Outcome.ERROR)
+    physics_wall_s: float = 0.0  # the part of wall_s spent in MuJoCo's steps
 
     @property
     def realtime_factor(self) -> float:
         return self.time_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+    @property
+    def physics_realtime_factor(self) -> float:
+        """The realtime factor the run's physics alone would have had."""
+        return self.time_s / self.physics_wall_s if self.physics_wall_s > 0 else float("inf")
 
 
 class Simulator:
@@ -92,6 +98,7 @@ class Simulator:
         p_WB, R_WB, _ = start_pose(self.course, self.params)
         self.physics.place(p_WB, R_to_quat_wxyz(R_WB), q_home)
         self._pending: collections.deque[JointCommand] = collections.deque()
+        self.physics_wall_s = 0.0  # wall time in MuJoCo's steps since the reset
         self._last_command = JointCommand(q_home.copy())
         self._update_friction()
         return self.estimate()
@@ -145,7 +152,9 @@ class Simulator:
         cmd = self._last_command
         self.physics.set_setpoints(cmd.q_des, cmd.tau_ff, cmd.qd_des)
         self.physics.push_body(self._push_force(self.physics.time_s))
+        t0 = time.perf_counter()
         self.physics.step(PHYSICS_STEPS_PER_CONTROL)
+        self.physics_wall_s += time.perf_counter() - t0
         self._update_friction()
         return self.estimate()
 
@@ -163,9 +172,9 @@ class Simulator:
         R = self.physics.body_rotation()
         if self.physics.trunk_touches_terrain():
             return "trunk touched the terrain"
-        tilt = np.arccos(np.clip(R[2, 2], -1.0, 1.0))  # angle of body z from vertical
+        tilt = np.arccos(min(max(R[2, 2], -1.0), 1.0))  # angle of body z from vertical
         roll = abs(np.arctan2(R[2, 1], R[2, 2]))
-        pitch = abs(np.arcsin(np.clip(-R[2, 0], -1.0, 1.0)))
+        pitch = abs(np.arcsin(min(max(-R[2, 0], -1.0), 1.0)))
         if roll > FALL_TILT_RAD or pitch > FALL_TILT_RAD or tilt > np.pi / 2:
             return "roll or pitch beyond 60 deg"
         return ""
@@ -183,7 +192,7 @@ class Simulator:
         logs: dict[str, list] = collections.defaultdict(list)
         outcome, reason, error = Outcome.TIMEOUT, "", ""
         t_start = self.physics.time_s
-        wall0 = time.perf_counter()
+        wall0, physics0 = time.perf_counter(), self.physics_wall_s
         n_cycles = max(1, int(round(time_limit_s / CONTROL_DT_S)))
         for _ in range(n_cycles):
             command = controller(est)
@@ -211,6 +220,7 @@ class Simulator:
             wall_s=wall,
             fall_reason=reason,
             error=error,
+            physics_wall_s=self.physics_wall_s - physics0,
             **arr,
         )
 
@@ -222,7 +232,7 @@ class Simulator:
         logs["rpy"].append(
             [
                 np.arctan2(R[2, 1], R[2, 2]),
-                np.arcsin(np.clip(-R[2, 0], -1, 1)),
+                np.arcsin(min(max(-R[2, 0], -1.0), 1.0)),
                 np.arctan2(R[1, 0], R[0, 0]),
             ]
         )

@@ -1,16 +1,13 @@
 """The walking controller's 100 Hz tick (paper section 4), on the walk's state (`state.py`).
 
-Each cycle: check stability (COG over the support polygon of the estimated feet) and recover
-by replanning if it has left; take the desired body pose from the plan; stabilise the body by
-blending the stance feet toward T_des^-1 T_cur; place the moving foot by IK from the current
-body pose; solve IK for all legs; handle touchdowns; advance the plan. Beyond the paper the
-load is handed from foot to foot (`loads.py`): the swing also waits until its foot has
-unloaded, and a foot just down is held from the current body pose while it takes load.
+Each cycle: check stability (the COG over the estimated support polygon) and recover if it
+has left (`recovery.py`); take the desired body pose from the plan and stabilise it (blending
+toward T_des^-1 T_cur); place the moving foot by IK from the current body pose; handle
+touchdowns; advance the plan. Beyond the paper the load is handed from foot to foot
+(`loads.py`), and a foot just down is held from the current body pose while it takes load.
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 
@@ -18,13 +15,13 @@ from roughdog.control.base import Driven
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
 from roughdog.control.telemetry import CycleRecord, Telemetry, points
-from roughdog.control.walk import loads
+from roughdog.control.walk import loads, recovery
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.control.walk.state import Phase, WalkState
-from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
+from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -65,13 +62,13 @@ class WalkController(Driven):
         )
         self.planner.reset()
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
-        self._s.plan = self._new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
+        self._begin_new_plan(estimate, p_WB, R_WB, np.zeros(2), horizon=None)
         return self._s
 
     def step(self, state: WalkState, estimate: StateEstimate) -> tuple[WalkState, JointCommand]:
         """One control cycle: `state` updated in place (and returned) and the set-points."""
         self._s = state
-        est = self._filtered(estimate)
+        est = state.pose_filter.filtered(estimate)
         command = self._tick(est, check_stability=self.config.execution.recovery)
         return state, command
 
@@ -100,13 +97,7 @@ class WalkController(Driven):
     def cycle_record(self, state: WalkState) -> CycleRecord:
         return CycleRecord(state.phase.value, state.t_plan, state.moving_leg, state.recoveries)
 
-    def _next_legs(self) -> tuple[int, ...]:
-        """The next one or two legs: a back leg and the front leg after it, else one."""
-        a = WALK_CYCLE[self._s.cycle_index % 4]
-        b = WALK_CYCLE[(self._s.cycle_index + 1) % 4]
-        return (int(a), int(b)) if not Leg(a).is_front else (int(a),)
-
-    def _new_plan(
+    def _begin_new_plan(
         self,
         estimate: StateEstimate,
         p_WB: np.ndarray,
@@ -114,8 +105,9 @@ class WalkController(Driven):
         v_xy: np.ndarray,
         *,
         horizon: int | None,
-    ) -> StepPlan:
-        legs = self._next_legs()
+    ) -> None:
+        """Plan the next steps from here and begin them (a short hold if none is found)."""
+        legs = self._s.next_legs()
         plan = self.planner.plan(
             self._s.stance_W,
             legs,
@@ -125,27 +117,15 @@ class WalkController(Driven):
             q=estimate.q,
             horizon=horizon,
         )
-        self._clear_plan_clock()
         if plan is None:  # no feasible step: stand still for a moment, then try again
-            return self.planner.hold(self._s.stance_W, p_WB, R_WB)
+            self._s.begin(self.planner.hold(self._s.stance_W, p_WB, R_WB))
+            return
+        self._s.begin(plan)
         self._s.footholds_W.extend(plan.targets_W)
         if plan.kind == "walk":
             self.planner.prefetch(plan)  # plan the next steps in the background
-        return plan
-
-    def _clear_plan_clock(self) -> None:
-        """A new plan starts: no foot of it down yet, no late lowering, its clock at 0."""
-        self._s.touched = set()
-        self._s.late_drop_m = 0.0
-        self._s.t_plan = 0.0
 
     # ----- the tick -----
-
-    def _filtered(self, est: StateEstimate) -> StateEstimate:
-        """The estimate with a smoothed body pose, and feet from that pose."""
-        p, R = self._s.pose_filter.update(est.p_WB, est.R_WB)
-        feet = transform_points(p, R, inverse_transform_points(est.p_WB, est.R_WB, est.p_W_feet))
-        return dataclasses.replace(est, p_WB=p, R_WB=R, p_W_feet=feet)
 
     def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
         cfg = self.config
@@ -159,21 +139,24 @@ class WalkController(Driven):
         loads.roll_stance_feet(self._s, est, stance, self.course, self.params.foot_radius_m)
         loads.press_unloaded_feet(self._s, est, stance, cfg, self._on_ground)
         load_w = loads.load_weights(self._s, plan, stance, cfg)
-        cog_prev_B = cog_B(self._s.q_prev, self.params)  # the COG of the last command, in B
+        if self._s.cog_prev_B is None:  # the COG of the last command, in B
+            self._s.cog_prev_B = cog_B(self._s.q_prev, self.params)
+        cog_prev_B = self._s.cog_prev_B
+        p_des, R_des = plan.body_pose(self._s.t_plan)
         if cfg.execution.load_gain_m_s_per_n > 0:
             weight_n = self.params.total_mass_kg * GRAVITY_M_S2
-            loads.balance_loads(self._s, est, plan, stance, load_w, cog_prev_B, cfg, weight_n)
+            cog_xy = (p_des + R_des @ cog_prev_B)[:2]
+            loads.balance_loads(self._s, est, stance, load_w, cog_xy, cfg, weight_n)
 
         # 1. Stability detection and recovery: the COG over the support triangle of a swing.
-        cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
         if check_stability and plan.kind in ("walk", "repair") and moving is not None:
+            cog_W = est.p_WB + est.R_WB @ cog_B(est.q, self.params)
             support = est.p_W_feet[stance, :2]
             if polygon_margin_m(cog_W[:2], support) < -cfg.execution.recovery_margin_m:
                 self._recover(est, moving)
                 return self._tick(est, check_stability=False)
 
         # 2. Desired body pose; stabilisation projects it into the support polygon.
-        p_des, R_des = plan.body_pose(self._s.t_plan)
         if cfg.execution.stabilization:
             cog_des = p_des + R_des @ cog_prev_B
             support = self._s.stance_W[stance, :2]
@@ -212,6 +195,7 @@ class WalkController(Driven):
             self._s.err_n += 1
 
         q, _ = feet_ik_B(feet_B, self.params)
+        cog_q_B = cog_B(q, self.params)
         tau_ff = None
         if cfg.execution.feedforward:
             tau_ff = gravity_torques(
@@ -219,10 +203,10 @@ class WalkController(Driven):
                 R_des,
                 transform_points(p_des, R_des, feet_B),
                 load_w,
-                p_des + R_des @ cog_B(q, self.params),
+                p_des + R_des @ cog_q_B,
                 self.params,
             )
-        self._s.q_prev = q
+        self._s.q_prev, self._s.cog_prev_B = q, cog_q_B
         self._s.settle_s = np.maximum(self._s.settle_s - CONTROL_DT_S, 0.0)
 
         # 5. Touchdowns, then advance the plan clock.
@@ -236,23 +220,6 @@ class WalkController(Driven):
         x, y = float(p_W_foot[0]), float(p_W_foot[1])
         z = float(self.planner.footsteps.foot_centre_z(x, y)) - self.config.execution.preload_m
         return np.array([x, y, min(z, float(p_W_foot[2]))])
-
-    def _starting_swing(self, plan: StepPlan) -> int | None:
-        """The leg whose swing starts with the next cycle, if one does."""
-        k, tau = plan.swing_at(self._s.t_plan + CONTROL_DT_S)
-        return None if k is None or tau >= CONTROL_DT_S - 1e-9 else plan.legs[k]
-
-    def _unsupported(self, est: StateEstimate, lifting: int | None) -> list[int]:
-        """Before a swing starts: the other feet that are not on the ground."""
-        if lifting is None:
-            return []
-        return [i for i in range(4) if i != lifting and not est.contact[i]]
-
-    def _still_loaded(self, est: StateEstimate, lifting: int | None) -> bool:
-        """Before a swing starts: its foot still carries weight the others have not taken."""
-        if lifting is None or self.config.execution.liftoff_max_n <= 0:
-            return False
-        return float(est.f_W_feet[lifting, 2]) > self.config.execution.liftoff_max_n
 
     def _advance(
         self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float, moving: int | None
@@ -275,15 +242,15 @@ class WalkController(Driven):
                     self._s.late_drop_m += cfg.swing.late_touchdown_speed_m_s * dt
                     return Phase.LATE_TOUCHDOWN  # hold the plan clock until the foot is down
                 self._touchdown(est, moving)
-        lifting = self._starting_swing(plan)
-        missing = self._unsupported(est, lifting)
+        lifting = plan.lifting_at(self._s.t_plan, CONTROL_DT_S)
+        missing = loads.unsupported(est, lifting)
         if missing:
             self._s.wait_s += dt
             if self._s.wait_s < cfg.execution.max_wait_s:
                 return Phase.WAITING_FOR_SUPPORT  # hold the plan clock: a support foot is up
-            self._replace_foot(est, missing[0])  # it cannot find the ground: step it again
+            recovery.replace_foot(self._s, self.planner, est, missing[0])  # step it again
             return Phase.WAITING_FOR_SUPPORT
-        if self._still_loaded(est, lifting) and self._s.wait_s < cfg.execution.max_wait_s:
+        if loads.still_loaded(est, lifting, cfg) and self._s.wait_s < cfg.execution.max_wait_s:
             self._s.wait_s += dt
             return Phase.WAITING_FOR_UNLOAD  # hold the plan clock until the foot is unloaded
         self._s.wait_s = 0.0
@@ -319,53 +286,15 @@ class WalkController(Driven):
     def _finish_plan(self, est: StateEstimate) -> None:
         p_WB, R_WB = self._s.plan.body_pose(self._s.plan.duration_s)
         v_xy = self._s.plan.body.velocity_xy(self._s.plan.duration_s)
-        self._s.plan = self._new_plan(est, p_WB, R_WB, v_xy, horizon=None)
-
-    def _replace_foot(self, est: StateEstimate, leg: int) -> None:
-        """A supporting foot found no ground (a shin on a rock, say): plan a new step for it
-        before the walk goes on."""
-        self._s.wait_s = 0.0
-        self._s.press_m[leg] = 0.0
-        p_WB, R_WB = self._s.plan.body_pose(self._s.t_plan)
-        plan = self.planner.plan(
-            self._s.stance_W,
-            (leg,),
-            p_WB=p_WB,
-            R_WB=R_WB,
-            v_body_xy=np.zeros(2),
-            q=est.q,
-            horizon=1,
-            fresh=True,
-            in_place=True,
-        )
-        self._clear_plan_clock()
-        self._s.plan = plan if plan is not None else self.planner.hold(self._s.stance_W, p_WB, R_WB)
-        if plan is not None:
-            self._s.plan = dataclasses.replace(plan, kind="repair")
+        self._begin_new_plan(est, p_WB, R_WB, v_xy, horizon=None)
 
     def _recover(self, est: StateEstimate, moving: int | None) -> None:
-        """Put the swinging foot down, then re-shift the COG (paper section 4.1).
-
-        The foot goes to a foothold already known to be good: the planned one if the swing is
-        past half way, else the one it left; straight down where it is only if neither can
-        be reached in time."""
+        """Recovery (paper section 4.1; `recovery.py`); with all feet down already, the same
+        steps are planned again from here."""
         self._s.recoveries += 1
-        if moving is None:  # all feet down already: replan the same steps from here
-            self._s.stance_W = np.where(est.contact[:, None], est.p_W_feet, self._s.stance_W)
-            loads.restart_rolling(self._s, slice(None))
-            self._s.plan = self._new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)
+        if moving is not None:
+            recovery.put_down_and_reshift(self._s, self.planner, self.config, est, moving)
             return
-        plan = self._s.plan
-        k, tau = plan.swing_at(self._s.t_plan)
-        p_now = est.p_W_feet[moving].copy()
-        if k is not None and tau > 0.5 * plan.swings[k].duration:
-            spot = plan.targets_W[k].copy()
-        else:
-            spot = self._s.stance_W[moving].copy()  # the foothold it lifted from
-        spot[2] -= self.config.execution.preload_m
-        lower = self.planner.put_down(p_now, spot, self.config.execution.recovery_lower_s)
-        _, R_planned = plan.body_pose(self._s.t_plan)
-        self._s.plan = self.planner.recovery(
-            self._s.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned
-        )
-        self._clear_plan_clock()
+        self._s.stance_W = np.where(est.contact[:, None], est.p_W_feet, self._s.stance_W)
+        loads.restart_rolling(self._s, slice(None))
+        self._begin_new_plan(est, est.p_WB, est.R_WB, est.v_WB[:2], horizon=1)

@@ -8,10 +8,18 @@ of it for a lag the static walk does not notice.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from roughdog.conventions import CONTROL_DT_S
-from roughdog.robot.transforms import exp_so3, log_so3
+from roughdog.robot.state import StateEstimate
+from roughdog.robot.transforms import (
+    exp_so3,
+    inverse_transform_points,
+    log_so3,
+    transform_points,
+)
 
 
 class PoseFilter:
@@ -33,3 +41,9 @@ class PoseFilter:
         self.p = self.p + g * (np.asarray(p_WB) - self.p)
         self.R = self.R @ exp_so3(g * log_so3(self.R.T @ np.asarray(R_WB)))
         return self.p.copy(), self.R.copy()
+
+    def filtered(self, est: StateEstimate) -> StateEstimate:
+        """The estimate with its body pose smoothed (`update`), and feet from that pose."""
+        p, R = self.update(est.p_WB, est.R_WB)
+        feet = transform_points(p, R, inverse_transform_points(est.p_WB, est.R_WB, est.p_W_feet))
+        return dataclasses.replace(est, p_WB=p, R_WB=R, p_W_feet=feet)

@@ -80,10 +80,9 @@ def load_weights(s: WalkState, plan: StepPlan, stance: np.ndarray, cfg: WalkConf
 def balance_loads(
     s: WalkState,
     est: StateEstimate,
-    plan: StepPlan,
     stance: np.ndarray,
     load_w: np.ndarray,
-    cog_prev_B: np.ndarray,
+    cog_xy: np.ndarray,
     cfg: WalkConfig,
     weight_n: float,
 ) -> None:
@@ -91,12 +90,11 @@ def balance_loads(
     feet carry their planned shares of the weight. Statics fix every other part of
     the load distribution; this one is set by millimetres of height-map and servo
     error, and a stiff stance on uneven ground otherwise rests on a diagonal pair, so
-    that lifting a foot drops the body onto feet that carried nothing."""
+    that lifting a foot drops the body onto feet that carried nothing. `cog_xy`: where
+    the last command put the COG, at the plan's desired body pose."""
     if not stance.all():
         s.level_m[~stance] = 0.0
         return
-    p_des, R_des = plan.body_pose(s.t_plan)
-    cog_xy = (p_des + R_des @ cog_prev_B)[:2]
     share = vertical_force_shares(s.stance_W[:, :2], load_w, cog_xy, weight_n)
     twist = TWIST @ (share - est.f_W_feet[:, 2]) / 4.0  # > 0: FL, BR carry too little
     s.level_m = np.clip(
@@ -121,3 +119,17 @@ def press_unloaded_feet(
                 s.press_m[leg] + cfg.swing.late_touchdown_speed_m_s * CONTROL_DT_S,
                 cfg.swing.late_touchdown_depth_m,
             )
+
+
+def unsupported(est: StateEstimate, lifting: int | None) -> list[int]:
+    """Before a swing starts: the other feet that are not on the ground to take its load."""
+    if lifting is None:
+        return []
+    return [i for i in range(4) if i != lifting and not est.contact[i]]
+
+
+def still_loaded(est: StateEstimate, lifting: int | None, cfg: WalkConfig) -> bool:
+    """Before a swing starts: its foot still carries weight the others have not taken."""
+    if lifting is None or cfg.execution.liftoff_max_n <= 0:
+        return False
+    return float(est.f_W_feet[lifting, 2]) > cfg.execution.liftoff_max_n

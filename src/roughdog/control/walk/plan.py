@@ -52,6 +52,11 @@ class StepPlan:
                 return k, t_s - t0
         return None, 0.0
 
+    def lifting_at(self, t_s: float, dt_s: float) -> int | None:
+        """The leg whose swing starts within one cycle of `dt_s` after `t_s`, if one does."""
+        k, tau = self.swing_at(t_s + dt_s)
+        return None if k is None or tau >= dt_s - 1e-9 else self.legs[k]
+
     def body_pose(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
         return self.body.pose(min(t_s, self.duration_s))
 

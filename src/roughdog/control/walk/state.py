@@ -12,6 +12,7 @@ import numpy as np
 
 from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
+from roughdog.conventions import WALK_CYCLE, Leg
 
 
 class Phase(enum.Enum):
@@ -40,6 +41,7 @@ class WalkState:
     stance_W: np.ndarray  # (4, 3) where each foot is held (its foothold, rolling as it turns)
     q_prev: np.ndarray  # (4, 3) the joint set-points of the last command
     pose_filter: PoseFilter  # the smoothed body pose used for feedback
+    cog_prev_B: np.ndarray | None = None  # (3,) the COG of q_prev in B, once computed
     plan: StepPlan | None = None  # the steps being executed
     t_plan: float = 0.0  # the plan's clock (s); it stands still while the walk waits
     cycle_index: int = 0  # position in the walk cycle of the next leg to move
@@ -68,6 +70,19 @@ class WalkState:
     footholds_W: list = dataclasses.field(default_factory=list)  # every planned foothold
     touchdowns_W: list = dataclasses.field(default_factory=list)  # where feet came down
     time_s: dict = dataclasses.field(default_factory=lambda: dict.fromkeys(PHASES, 0.0))
+
+    def next_legs(self) -> tuple[int, ...]:
+        """The next one or two legs: a back leg and the front leg after it, else one."""
+        a = WALK_CYCLE[self.cycle_index % 4]
+        b = WALK_CYCLE[(self.cycle_index + 1) % 4]
+        return (int(a), int(b)) if not Leg(a).is_front else (int(a),)
+
+    def begin(self, plan: StepPlan) -> None:
+        """A new plan starts: no foot of it down yet, no late lowering, its clock at 0."""
+        self.plan = plan
+        self.touched = set()
+        self.late_drop_m = 0.0
+        self.t_plan = 0.0
 
 
 __all__ = ["PHASES", "Phase", "WalkState"]
