@@ -43,10 +43,20 @@ def test_help_for_every_command():
         assert r.returncode == 0 and "usage" in r.stdout
 
 
-def test_terrain_list_names_every_class():
+def test_terrain_list_names_every_class_and_its_shapes():
     r = roughdog("terrain", "list")
     assert r.returncode == 0
-    assert r.stdout.split() == list(TERRAIN_CLASSES)
+    classes = [line for line in r.stdout.splitlines() if not line.startswith(" ")]
+    assert classes == list(TERRAIN_CLASSES)
+    shapes = [line.split()[0] for line in r.stdout.splitlines() if line.startswith("  ")]
+    assert shapes.count("boulders") == 2 and "stones" in shapes and "slanted" in shapes
+
+
+def test_terrain_make_takes_a_shape(tmp_path):
+    out = tmp_path / "stones.npz"
+    r = roughdog("terrain", "make", "rocks", "--shape", "stones", "--height-cm", 7.8, "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "rocks-stones-A0-7.8cm" in r.stdout and load_npz(out).terrain_id == "rocks"
 
 
 def test_terrain_make_writes_a_loadable_course_and_show_draws_it(tmp_path):
@@ -70,6 +80,7 @@ def test_terrain_make_writes_a_loadable_course_and_show_draws_it(tmp_path):
         (["terrain", "make", "lava", "-o", "x.npz"], "lava"),
         (["terrain", "make", "rocks", "--height-cm", "-3", "-o", "x.npz"], "height"),
         (["terrain", "make", "rocks", "-o", "x.txt"], ".npz"),
+        (["terrain", "make", "rocks", "--shape", "pebbles", "-o", "x.npz"], "pebbles"),
         (["terrain", "show", "missing.npz", "-o", "x.png"], "missing.npz"),
         (["stand", "--profile", "moon"], "moon"),
         (["stand", "--height-cm", "abc"], "abc"),

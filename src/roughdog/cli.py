@@ -100,22 +100,38 @@ def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
         choices=("A", "B"),
         help="board family: A for development, B for evaluation",
     )
+    p.add_argument(
+        "--shape",
+        default=None,
+        help="the generator of a class's ground shape (see `roughdog terrain list`); "
+        "default the class's first",
+    )
 
 
 def _course(args):
     from roughdog.terrain.courses import CourseSpec, load_course
+    from roughdog.terrain.generators import SHAPES
 
     if not args.terrain.endswith(".npz") and os.path.exists(args.terrain):
         raise RoughdogError(f"{args.terrain}: course files must end in .npz")
-    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family)
+    shape = args.shape
+    if shape is not None:
+        if args.terrain.endswith(".npz"):
+            raise RoughdogError("--shape: a course file has no generator to choose")
+        if args.terrain in SHAPES and shape == next(iter(SHAPES[args.terrain])):
+            shape = None  # the class's first: the same course as without --shape
+    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family, shape)
     return spec, load_course(spec)
 
 
 # ----- terrain -----
 def cmd_terrain_list(args) -> int:
-    from roughdog.terrain import TERRAIN_CLASSES
+    from roughdog.terrain.generators import describe_shapes
 
-    print("\n".join(TERRAIN_CLASSES))
+    for terrain_class, shapes in describe_shapes().items():
+        print(terrain_class)
+        for k, (shape, summary) in enumerate(shapes.items()):
+            print(f"  {shape:<10s} {summary}{'  (default)' if k == 0 and len(shapes) > 1 else ''}")
     return 0
 
 
@@ -375,7 +391,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     terrain = sub.add_parser("terrain", help="list, make and show terrain courses")
     tsub = terrain.add_subparsers(dest="terrain_cmd", required=True, parser_class=_Parser)
-    tsub.add_parser("list", help="the terrain classes").set_defaults(func=cmd_terrain_list)
+    tsub.add_parser("list", help="the terrain classes and their generators of shape").set_defaults(
+        func=cmd_terrain_list
+    )
     make = tsub.add_parser("make", help="generate a course and save it as .npz")
     _course_args(make, optional=False)
     make.add_argument("-o", "--output", required=True, help="FILE.npz")

@@ -22,7 +22,7 @@ from roughdog.experiments.campaign import (
 )
 from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
-from roughdog.experiments.trial import TrialResult
+from roughdog.experiments.trial import TrialResult, course_identity
 from roughdog.sim.profiles import PROFILES
 from roughdog.terrain.courses import pool_labels
 
@@ -375,6 +375,45 @@ def test_board_seeds_give_one_course_per_board():
         (9, "B", 6.4),
     ]
     assert len({c.label for c in spec.courses}) == 5  # each board its own row of the report
+
+
+def test_shapes_give_one_course_per_shape_and_the_first_keeps_its_identity():
+    spec = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'rocks'\nheight_cm = 7.8\nfamily = 'B'\n"
+        "shapes = 'all'\nboard_seeds = 2\n[configs.a]\nbehaviour = 'stand'\n"
+    )
+    assert [(c.shape, c.board_seed) for c in spec.courses][:3] == [
+        (None, 0),
+        (None, 1),
+        ("boulders", 0),
+    ]
+    assert len(spec.courses) == 8 and len({c.label for c in spec.courses}) == 8
+    labels = pool_labels(spec.courses)
+    assert labels["rocks-stones-B1-7.8cm"] == "rocks-stones-Bx2-7.8cm"
+    named = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'rocks'\nshape = 'mosaic'\n"
+        "[configs.a]\nbehaviour = 'stand'\n"
+    )
+    plain = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'rocks'\n[configs.a]\nbehaviour = 'stand'\n"
+    )
+    assert course_identity(named.courses[0]) == course_identity(plain.courses[0])
+    assert "shape" not in course_identity(plain.courses[0])  # hashes as before shapes existed
+
+
+@pytest.mark.parametrize(
+    ("courses", "needle"),
+    [
+        ("terrain = 'rocks'\nshape = 'pebbles'", "rocks has no shape 'pebbles'"),
+        ("terrain = 'rocks'\nshape = 'stones'\nshapes = ['blocks']", "not both"),
+        ("terrain = 'rocks'\nshapes = ['stones', 'stones']", "listed twice"),
+        ("terrain = 'rocks'\nshapes = []", "list of names"),
+        ("terrain = 'x.npz'\nshape = 'stones'", "needs a terrain class"),
+    ],
+)
+def test_bad_shapes_are_refused(courses, needle):
+    with pytest.raises(RoughdogError, match=needle):
+        parse_spec(f"seeds = [0]\n[[courses]]\n{courses}\n[configs.a]\nbehaviour = 'stand'\n")
 
 
 def test_boards_of_one_kind_pool_into_one_row():

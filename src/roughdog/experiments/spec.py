@@ -11,6 +11,8 @@ its type and range when it is read (one-line RoughdogErrors naming the place). T
                                # {first = a, count = n} (boards a..a+n-1) or a list: one
                                # course per board, e.g. for development statistics
     family = "A"               # optional, "A" (development) or "B" (evaluation)
+    shape = "boulders"         # optional: one of the class's generators (`roughdog terrain
+                               # list`), default its first; or shapes = [...] or "all"
     [configs.ideal]
     behaviour = "stand"
     profile = "ideal"          # or a variant, e.g. {base = "hw", latency_cycles = 0}; any
@@ -29,6 +31,7 @@ from roughdog.experiments.analyses import get_analysis
 from roughdog.experiments.trial import TrialConfig
 from roughdog.sim.start import check_start
 from roughdog.terrain.courses import CourseSpec, load_course
+from roughdog.terrain.generators import SHAPES
 
 MAX_SEEDS = 10_000  # seeds (or boards) of one list or range
 MAX_TRIALS = 100_000
@@ -119,7 +122,8 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
     """The courses one [[courses]] table names, each checked by loading it."""
     if not isinstance(table, dict):
         raise RoughdogError(f"{where}: expected a table, got {type(table).__name__}")
-    unknown = set(table) - {"terrain", "height_cm", "board_seed", "board_seeds", "family"}
+    keys = {"terrain", "height_cm", "board_seed", "board_seeds", "family", "shape", "shapes"}
+    unknown = set(table) - keys
     if unknown:
         raise RoughdogError(f"{where}: unknown key(s) {_keys(unknown)}")
     if "board_seed" in table and "board_seeds" in table:
@@ -145,13 +149,39 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
     family = table.get("family", "A")
     if family not in ("A", "B"):
         raise RoughdogError(f'{where}: \'family\' must be "A" or "B", got {show_value(family)}')
-    specs = [CourseSpec(terrain, height, board, family) for board in boards]
+    shapes = _shapes(table, terrain, where)
+    specs = [CourseSpec(terrain, height, b, family, shape) for shape in shapes for b in boards]
     for spec in specs:
         try:
             check_start(load_course(spec))  # fail now, not in a worker
         except RoughdogError as exc:
             raise RoughdogError(f"{where}: {exc}") from None
     return specs
+
+
+def _shapes(table, terrain: str, where: str) -> tuple[str | None, ...]:
+    """The shapes a courses table names (`shape = "boulders"`, `shapes = ["mosaic",
+    "stones"]` or `shapes = "all"`), None standing for a class's first."""
+    if "shape" in table and "shapes" in table:
+        raise RoughdogError(f"{where}: give 'shape' or 'shapes', not both")
+    if "shape" not in table and "shapes" not in table:
+        return (None,)
+    if terrain.endswith(".npz") or terrain not in SHAPES:
+        raise RoughdogError(f"{where}: 'shape' needs a terrain class, got {show_value(terrain)}")
+    known = tuple(SHAPES[terrain])
+    names = [table["shape"]] if "shape" in table else table["shapes"]
+    if names == "all":
+        names = list(known)
+    if not isinstance(names, list) or not names:
+        raise RoughdogError(f"{where}: 'shapes' must be a list of names or \"all\"")
+    for name in names:
+        if name not in known:
+            raise RoughdogError(
+                f"{where}: {terrain} has no shape {show_value(name)}; known: {', '.join(known)}"
+            )
+    if len(set(names)) < len(names):
+        raise RoughdogError(f"{where}: a shape is listed twice")
+    return tuple(None if name == known[0] else name for name in names)
 
 
 def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None) -> CampaignSpec:

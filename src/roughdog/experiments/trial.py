@@ -95,6 +95,8 @@ def _file_sha256(path: str | Path) -> str:
 def course_identity(spec) -> dict[str, Any]:
     """What decides a course: its spec, and a file course's contents."""
     doc = dataclasses.asdict(spec)
+    if doc.get("shape") is None:  # a class's first shape: as before shapes were named
+        doc.pop("shape", None)
     if spec.is_file:
         doc = {"terrain": Path(spec.terrain).name, "sha256": _file_sha256(spec.terrain)}
     return doc

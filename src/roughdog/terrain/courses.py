@@ -14,12 +14,19 @@ DEFAULT_HEIGHT_CM = 6.4
 
 @dataclasses.dataclass(frozen=True)
 class CourseSpec:
-    """A generated board (`terrain` is a class name) or a file (`terrain` ends in .npz)."""
+    """A generated board (`terrain` is a class name, `shape` one of its generators, None
+    for its first) or a file (`terrain` ends in .npz)."""
 
     terrain: str
     height_cm: float = DEFAULT_HEIGHT_CM
     board_seed: int = 0
     family: str = "A"
+    shape: str | None = None
+
+    @property
+    def kind(self) -> str:
+        """The class, and the shape after it unless it is the class's first."""
+        return self.terrain if self.shape is None else f"{self.terrain}-{self.shape}"
 
     @property
     def is_file(self) -> bool:
@@ -31,20 +38,21 @@ class CourseSpec:
             return Path(self.terrain).stem
         if self.terrain == "flat":  # height means nothing on flat ground
             return f"flat-{self.family}{self.board_seed}"
-        return f"{self.terrain}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
+        return f"{self.kind}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
 
     def pool_label(self, n_boards: int) -> str:
-        """The label of a row pooling `n_boards` boards of this kind (class, family, height)."""
+        """The label of a row pooling `n_boards` boards of this kind (class, shape, family,
+        height)."""
         if self.is_file or self.terrain == "flat" or n_boards < 2:
             return self.label
-        return f"{self.terrain}-{self.family}x{n_boards}-{self.height_cm:g}cm"
+        return f"{self.kind}-{self.family}x{n_boards}-{self.height_cm:g}cm"
 
 
 def pool_labels(specs) -> dict[str, str]:
-    """Each course's label -> the report row it joins: boards of one kind (class, family,
-    height) share a row, a course alone keeps its own label."""
-    kinds = collections.Counter((c.terrain, c.family, c.height_cm) for c in specs)
-    return {c.label: c.pool_label(kinds[(c.terrain, c.family, c.height_cm)]) for c in specs}
+    """Each course's label -> the report row it joins: boards of one kind (class, shape,
+    family, height) share a row, a course alone keeps its own label."""
+    kinds = collections.Counter((c.kind, c.family, c.height_cm) for c in specs)
+    return {c.label: c.pool_label(kinds[(c.kind, c.family, c.height_cm)]) for c in specs}
 
 
 @functools.lru_cache(maxsize=32)
@@ -53,5 +61,9 @@ def load_course(spec: CourseSpec) -> HeightMap:
     if spec.is_file:
         return load_npz(spec.terrain)
     return make_course(
-        spec.terrain, height_m=spec.height_cm / 100.0, seed=spec.board_seed, family=spec.family
+        spec.terrain,
+        height_m=spec.height_cm / 100.0,
+        seed=spec.board_seed,
+        family=spec.family,
+        shape=spec.shape,
     )

@@ -1,46 +1,69 @@
-"""The terrain registry and `make_course`: a deterministic course for (class, height, seed,
-family).
+"""The terrain registry and `make_course`: a deterministic course for (class, shape, height,
+seed, family).
 
-Seed families mirror the Learning Locomotion program: "A" boards are for development, "B"
-boards (same classes, unseen layouts) for evaluation. The generator is
-`default_rng([family_index, seed, class_index])`, so A and B differ, classes draw
-independent layouts, and the height only scales a layout (same seed, same arrangement).
+Each class is made by one or more generators of ground shape (`SHAPES`); the first is the
+class's own (`boards`), the others come from `shapes`. Seed families mirror the Learning
+Locomotion program: "A" boards are for development, "B" boards (same classes, unseen layouts)
+for evaluation. The random generator is `default_rng([family_index, seed, class_index])` for a
+class's first shape (and `[..., shape_index]` after it), so A and B differ, classes and shapes
+draw independent layouts, and the height only scales a layout (same seed, same arrangement).
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import re
 from collections.abc import Callable
 
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.terrain import boards
+from roughdog.terrain import boards, shapes
 from roughdog.terrain.heightmap import RESOLUTION_MIN_M, HeightMap
 from roughdog.terrain.layout import CourseGrid
 
 BoardFn = Callable[[CourseGrid, float, np.random.Generator], np.ndarray]
 
-GENERATORS: dict[str, BoardFn] = {
-    "flat": boards.flat,
-    "rocks": boards.rocks,
-    "slope": boards.slope,
-    "steps": boards.steps,
-    "modular_rocks": boards.modular_rocks,
-    "barrier": boards.barrier,
-    "modular_logs": boards.modular_logs,
-    "logs": boards.logs,
-    "gap": boards.gap,
-    "sloped_rocks": boards.sloped_rocks,
-    "side_slope": boards.side_slope,
-    "v_ditch": boards.v_ditch,
-    "scaled_steps": boards.scaled_steps,
+SHAPES: dict[str, dict[str, BoardFn]] = {
+    "flat": {"flat": boards.flat},
+    "rocks": {
+        "mosaic": boards.rocks,
+        "boulders": shapes.boulders,
+        "blocks": shapes.blocks,
+        "stones": shapes.stones,
+    },
+    "slope": {"ramp": boards.slope, "hill": shapes.hill},
+    "steps": {"stairs": boards.steps, "slanted": shapes.slanted_stairs},
+    "modular_rocks": {
+        "mosaic": boards.modular_rocks,
+        "boulders": shapes.modular_boulders,
+        "blocks": shapes.modular_blocks,
+    },
+    "barrier": {"wall": boards.barrier, "slanted": shapes.slanted_barrier},
+    "modular_logs": {"round": boards.modular_logs, "timbers": shapes.timbers},
+    "logs": {"round": boards.logs},
+    "gap": {"trench": boards.gap, "slanted": shapes.slanted_gap},
+    "sloped_rocks": {"mosaic": boards.sloped_rocks},
+    "side_slope": {"tilt": boards.side_slope},
+    "v_ditch": {"vee": boards.v_ditch},
+    "scaled_steps": {"blocks": boards.scaled_steps},
 }
-TERRAIN_CLASSES: tuple[str, ...] = tuple(GENERATORS)
+TERRAIN_CLASSES: tuple[str, ...] = tuple(SHAPES)
 FAMILIES: tuple[str, ...] = ("A", "B")
 MAX_HEIGHT_M = 0.3  # twice the leg length: anything above is a unit mistake
 COURSE_RESOLUTION_MAX_M = 0.02  # coarser cells would blur a 3 cm barrier away
+
+
+def describe_shapes() -> dict[str, dict[str, str]]:
+    """Each class -> each of its shapes -> the first sentence of its generator's docstring."""
+    out: dict[str, dict[str, str]] = {}
+    for terrain_class, makers in SHAPES.items():
+        out[terrain_class] = {}
+        for shape, fn in makers.items():
+            text = " ".join((fn.__doc__ or "").split())
+            out[terrain_class][shape] = re.split(r"(?<=[.;])\s", text, maxsplit=1)[0].rstrip(";.")
+    return out
 
 
 def make_course(
@@ -49,13 +72,21 @@ def make_course(
     height_m: float,
     seed: int,
     family: str = "A",
+    shape: str | None = None,
     resolution_m: float = 0.005,
 ) -> HeightMap:
     """A 2.2 m x 0.8 m course (0.5 m start platform, 1.2 m board, 0.5 m goal platform) of
-    `terrain_class` whose board rises `height_m` above the start (see `boards`)."""
-    if terrain_class not in GENERATORS:
+    `terrain_class` whose board rises `height_m` above the start, made by the generator
+    `shape` (`SHAPES`; None: the class's first)."""
+    if terrain_class not in SHAPES:
         raise RoughdogError(
             f"terrain_class: unknown {terrain_class!r}; known: {', '.join(TERRAIN_CLASSES)}"
+        )
+    known = tuple(SHAPES[terrain_class])
+    shape = known[0] if shape is None else shape
+    if shape not in known:
+        raise RoughdogError(
+            f"shape: {terrain_class} has no shape {shape!r}; known: {', '.join(known)}"
         )
     real = isinstance(height_m, numbers.Real) and not isinstance(height_m, bool)
     if not real or not math.isfinite(height_m):
@@ -71,10 +102,11 @@ def make_course(
             f"resolution_m: {resolution_m!r} is outside "
             f"[{RESOLUTION_MIN_M}, {COURSE_RESOLUTION_MAX_M}]"
         )
-    rng = np.random.default_rng(
-        [FAMILIES.index(family), int(seed), TERRAIN_CLASSES.index(terrain_class)]
-    )
+    entropy = [FAMILIES.index(family), int(seed), TERRAIN_CLASSES.index(terrain_class)]
+    k_shape = known.index(shape)
+    rng = np.random.default_rng(entropy + [k_shape] if k_shape else entropy)
     grid = CourseGrid(float(resolution_m))
-    heights = GENERATORS[terrain_class](grid, float(height_m), rng)
-    name = f"{terrain_class}-{family}{int(seed)}-{100 * height_m:.1f}cm"
+    heights = SHAPES[terrain_class][shape](grid, float(height_m), rng)
+    kind = terrain_class if k_shape == 0 else f"{terrain_class}-{shape}"
+    name = f"{kind}-{family}{int(seed)}-{100 * height_m:.1f}cm"
     return grid.heightmap(heights, terrain_id=terrain_class, name=name)
