@@ -147,12 +147,7 @@ class StanceChecker:
         terrain below it; the knees and shin capsules the highest terrain within their radius."""
         knees = knees_B(p_B_feet, self.params)
         n = len(p_B_feet)
-        body = to_world(p_WB, R_WB, np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)))
-        if self.spec.body_radius_m > 0.0:
-            H_body = dilated_heights(hm, self.spec.body_radius_m)
-            body_gap = body[..., 2] - _nearest_height(hm, H_body, body[..., 0], body[..., 1])
-        else:
-            body_gap = body[..., 2] - hm.height(body[..., 0], body[..., 1])
+        body_gap = self._trunk_gaps(hm, p_WB, R_WB)
         f = self._fractions[None, :, None, None]
         shin_B = knees[:, None] + f * (p_B_feet - knees)[:, None]  # (N, F, 4, 3)
         legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)
@@ -162,6 +157,19 @@ class StanceChecker:
         return (body_gap < self.spec.margin_m).any(axis=1) | (leg_gap < self._leg_clear_m).any(
             axis=1
         )
+
+    def trunk_gap_m(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
+        """(N,) how far the trunk's bottom clears the terrain below it (the highest within
+        `body_radius_m` of its points), for body poses (N, 3), (N, 3, 3)."""
+        return self._trunk_gaps(hm, p_WB, R_WB).min(axis=1)
+
+    def _trunk_gaps(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
+        n = len(p_WB)
+        body = to_world(p_WB, R_WB, np.broadcast_to(self.p_B_bottom, (n, *self.p_B_bottom.shape)))
+        if self.spec.body_radius_m > 0.0:
+            H_body = dilated_heights(hm, self.spec.body_radius_m)
+            return body[..., 2] - _nearest_height(hm, H_body, body[..., 0], body[..., 1])
+        return body[..., 2] - hm.height(body[..., 0], body[..., 1])
 
 
 @functools.lru_cache(maxsize=8)

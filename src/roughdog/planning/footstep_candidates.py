@@ -30,7 +30,7 @@ from roughdog.planning.footstep_cost import CostWeights, footstep_features
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, body_poses_over, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import feature_maps, foothold_slope
+from roughdog.terrain.features import feature_maps, foothold_relief, foothold_slope
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -51,6 +51,17 @@ class FootstepConfig:
     # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
     max_slope_deg: float | None = 30.0
     slope_radius_m: float = 0.005
+    slope_cap_deg: float | None = None  # ... and never steeper than this (None: no cap)
+    # No foothold where the ground within `support_radius_m` of the spot falls more than
+    # `max_drop_m` below it (a narrow crest, a boulder's flank, a gap's lip) or rises more than
+    # `max_rise_m` above it (a wall's foot); None: no limit.
+    max_drop_m: float | None = None
+    max_rise_m: float | None = None
+    support_radius_m: float = 0.02
+    # The body raised over the stance, by up to `max_trunk_lift_m`, until its trunk clears the
+    # terrain below by `trunk_clearance_m` (a barrier, a tall boulder between the feet).
+    max_trunk_lift_m: float = 0.0
+    trunk_clearance_m: float = 0.025
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -111,6 +122,11 @@ class CandidateScorer:
         )
         self.features = feature_maps(course)
         self._slope = foothold_slope(course, config.slope_radius_m)
+        self._relief = (
+            None
+            if config.max_drop_m is None and config.max_rise_m is None
+            else foothold_relief(course, config.support_radius_m)
+        )
         self.checker = stance_checker(params, config.collision)
         self._home = home_offsets_B(params)[:, :2]
         self._w = weights.to_vector()
@@ -118,6 +134,11 @@ class CandidateScorer:
         self._trot_box = box_offsets(
             config.trot_half_fore_m, config.trot_half_lat_m, config.spacing_m
         )
+
+    @property
+    def home_front_m(self) -> float:
+        """How far ahead of the feet's centre the front feet's home spots are."""
+        return float(self._home[:, 0].max())
 
     def foot_centre_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """The planned height of a foot's centre over (x, y): the ground there plus the
@@ -179,13 +200,27 @@ class CandidateScorer:
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)
         stances = np.repeat(base[None], len(p_W), axis=0)
         stances[:, int(leg)] = p_W
-        ok, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
+        reachable, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
+        supported = self._supported(p_W, reachable)
+        ok = supported & ~collides if cfg.forbid_collision else supported
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
-            ok = self._reachable  # nothing collision-free: the collision feature's cost decides
+            ok = supported  # nothing collision-free: the collision feature's cost decides
         ok = self._gentle(p_W, ok)
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
+
+    def _supported(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
+        """`ok` without the spots with ground close by far below or above them; unlike the
+        slope limit this one has no relaxation: a box with no supported spot has no step."""
+        if self._relief is None:
+            return ok
+        cfg, cell = self.config, self.course.nearest_cell(p_W[:, 0], p_W[:, 1])
+        if cfg.max_drop_m is not None:
+            ok = ok & (self._relief[0][cell] <= cfg.max_drop_m)
+        if cfg.max_rise_m is not None:
+            ok = ok & (self._relief[1][cell] <= cfg.max_rise_m)
+        return ok
 
     def _gentle(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
         """`ok` without the spots whose ground is steeper than the limit (the gentlest if
@@ -196,11 +231,19 @@ class CandidateScorer:
         slope = self._slope[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
         steep = np.arctan(slope)
         limit = max(math.radians(cfg.max_slope_deg), float(steep[ok].min()))
+        if cfg.slope_cap_deg is not None:
+            limit = min(limit, math.radians(cfg.slope_cap_deg))
         return ok & (steep <= limit)
 
     def body_poses(self, stances: np.ndarray, yaw: float) -> tuple[np.ndarray, np.ndarray]:
-        """The body poses (N, 3), (N, 3, 3) the planner assumes over stances (N, 4, 3)."""
-        return body_poses_over(stances, yaw, self.config.stance)
+        """The body poses (N, 3), (N, 3, 3) the planner assumes over stances (N, 4, 3): the
+        nominal ones, raised where their trunk would pass too close over the terrain."""
+        p, R = body_poses_over(stances, yaw, self.config.stance)
+        cfg = self.config
+        if cfg.max_trunk_lift_m > 0:
+            gap = self.checker.trunk_gap_m(self.course, p, R)
+            p[:, 2] += np.clip(cfg.trunk_clearance_m - gap, 0.0, cfg.max_trunk_lift_m)
+        return p, R
 
     def _check(
         self,
@@ -210,7 +253,8 @@ class CandidateScorer:
         yaw: float,
         moving: list[int],
     ) -> tuple[np.ndarray, np.ndarray]:
-        """(feasible (N,), collides (N,)) of after-step stances (N, 4, 3)."""
+        """(reachable (N,), collides (N,)) of after-step stances (N, 4, 3): every foot in its
+        workspace, and whether the default pose there collides."""
         cfg, chk = self.config, self.checker
         p1, R1 = self.body_poses(stances, yaw)
         p_B = to_body(p1, R1, stances)
@@ -219,11 +263,7 @@ class CandidateScorer:
             p0, R0 = self.body_poses(feet_before[None], yaw0)
             p_B0 = (stances[:, moving] - p0[0]) @ R0[0]
             ok &= chk.in_workspace_B(p_B0, cfg.workspace_tol_m, legs=moving).all(axis=1)
-        collides = chk.collides_B(self.course, p1, R1, p_B)
-        self._reachable = ok.copy()
-        if cfg.forbid_collision:
-            ok &= ~collides
-        return ok, collides
+        return ok, chk.collides_B(self.course, p1, R1, p_B)
 
 
 __all__ = ["CandidateScorer", "Candidates", "FootstepConfig", "box_offsets", "next_leg"]

@@ -212,7 +212,9 @@ class FootstepPlanner(CandidateScorer):
             ii, jj = (m.ravel() for m in np.meshgrid(ia, ib, indexing="ij"))
             stances = np.repeat(feet[None], len(ii), axis=0)
             stances[:, int(a)], stances[:, int(b)] = ca.p_W[ii], cb.p_W[jj]
-            ok, _ = self._check(feet, stances, yaw0, yaw, [int(a), int(b)])
+            ok, collides = self._check(feet, stances, yaw0, yaw, [int(a), int(b)])
+            if cfg.forbid_collision:
+                ok &= ~collides
             total = np.where(ok, ca.cost[ii] + cb.cost[jj], np.inf)
             k = int(np.argmin(total))
             if np.isfinite(total[k]):

@@ -57,6 +57,7 @@ class CogProblem:
     # can be 10 degrees of roll away from where the last plan left the body.
     R_W_body0: np.ndarray | None = None
     z_body0_m: float | None = None
+    z_body1_m: float | None = None  # the body's height at the end; None: the nominal pose's
 
     def single_step(self) -> CogProblem:
         return dataclasses.replace(
@@ -177,7 +178,8 @@ def cog_data(pb: CogProblem, config: CogConfig = CogConfig()) -> CogData | None:
         tri_n[:, 3 * j : 3 * j + 3] = nj
         tri_beta[first : last + 1, 3 * j : 3 * j + 3] = bj
     end = nearest_in_polygon(after[:, :2].mean(axis=0), end_poly)
-    z_body = (1 - s) * z0 + s * p1[2]
+    z1 = float(p1[2]) if pb.z_body1_m is None else float(pb.z_body1_m)
+    z_body = (1 - s) * z0 + s * z1
     return CogData(
         knots,
         np.asarray(pb.p_W_cog_xy) - off[0],
