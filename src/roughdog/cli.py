@@ -169,6 +169,8 @@ def _finish_trial(args, result, rollout, course) -> int:
         raise RoughdogError(f"the simulation blew up ({result.error}); that is not a result")
     if result.success:
         state = "done" if args.cmd == "stand" else "crossed"
+    elif result.stopped_for:
+        state = f"stopped ({result.stopped_for})"
     else:
         state = "fell" if result.fell else "timeout"
     print(

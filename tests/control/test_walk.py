@@ -11,6 +11,8 @@ from roughdog.control.support import polygon_margin_m
 from roughdog.control.walk import loads, recovery
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
+from roughdog.planning.gaps import find_gaps
+from roughdog.planning.route import Route
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG
@@ -70,6 +72,22 @@ def test_crosses_low_rocks():
     sim = Simulator(ROCKS, profile="ideal", seed=0)
     ctrl = WalkController(WalkConfig(), ROCKS)
     assert sim.run(ctrl, time_limit_s=90.0).outcome is Outcome.CROSSED
+
+
+def test_the_walk_stops_short_of_a_gap_it_cannot_step_and_says_so():
+    course = make_course("gap", height_m=0.078, seed=0)
+    (gap,) = find_gaps(course, Route.straight(course))
+    ctrl = WalkController(WalkConfig(), course)
+    rollout = Simulator(course, profile="hw", seed=0).run(ctrl, time_limit_s=60.0)
+    assert rollout.outcome is Outcome.DONE  # stopped of itself: not a fall, not a time-out
+    said = ctrl.telemetry().stopped_for
+    assert said.startswith("needs a maneuver: a 14.") and "gap at x = " in said
+    edge_x = gap.near_xy[0]
+    assert rollout.p_W_feet[-1][:, 0].max() < edge_x - 0.02  # every foot short of the lip
+    assert rollout.contact[-1].all()  # on four feet, for a maneuver to take over
+    narrower = WalkController(WalkConfig.of(max_gap_m=0.2), course)  # a walk told it can
+    rollout = Simulator(course, profile="hw", seed=0).run(narrower, time_limit_s=20.0)
+    assert rollout.outcome is not Outcome.DONE and not narrower.telemetry().stopped_for
 
 
 def _walker(config: WalkConfig, course=FLAT, profile: str = "ideal"):

@@ -120,6 +120,20 @@ def test_a_simulator_blow_up_is_an_error_never_a_result():
     assert "errors" not in markdown_table(summarize([ok])).splitlines()[0]
 
 
+def test_a_walk_stopped_at_a_gap_is_a_stop_not_a_fall_or_a_time_out():
+    course = make_course("gap", height_m=0.078, seed=0)
+    result = run_trial(course, seed=0, config=TrialConfig("w", "walk", "hw", 60.0)).result
+    assert result.outcome == "stopped" and not result.success
+    assert not result.fell and not result.timeout and "needs a maneuver" in result.stopped_for
+    again = TrialResult.from_dict(json.loads(result.to_json()))
+    assert again == result
+    ok = dataclasses.replace(result, stopped_for="", success=True, seed=1)
+    row = summarize([result, ok])[0]
+    assert row.stopped_pct == 50.0 and row.success_pct == 50.0
+    assert "stopped %" in markdown_table([row]).splitlines()[0]
+    assert "stopped %" not in markdown_table(summarize([ok])).splitlines()[0]
+
+
 @pytest.mark.parametrize("behaviour", ["stand", "walk"])
 def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
     from roughdog.control.registry import _options, get_behaviour

@@ -25,6 +25,8 @@ class Telemetry:
     route_replans: int = 0  # descents of the value function after drifting off the route
     time_by_phase_s: dict[str, float] = dataclasses.field(default_factory=dict)  # control
     # time spent in each phase (they add up to the run's time)
+    stopped_for: str = ""  # why the behaviour stopped short of the goal, e.g. a gap that
+    # needs a maneuver (empty: it did not)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -23,6 +23,7 @@ class SummaryRow:
     tracking_cm: float
     realtime_factor: float
     errors: int = 0  # trials whose simulation blew up: not results, so not in n or the rates
+    stopped_pct: float = 0.0  # stopped short of the goal, e.g. at a gap that needs a maneuver
 
 
 def summarize(
@@ -52,6 +53,7 @@ def summarize(
                 sum(tracking) / len(tracking) if tracking else float("nan"),
                 sum(r.realtime_factor for r in rs) / len(rs) if rs else float("nan"),
                 len(all_rs) - len(rs),
+                rate([bool(r.stopped_for) for r in rs]),
             )
         )
     return rows
@@ -161,7 +163,7 @@ HEADER = (
 )
 
 
-def _cells(row: SummaryRow, errors: bool = False) -> tuple[str, ...]:
+def _cells(row: SummaryRow, errors: bool = False, stopped: bool = False) -> tuple[str, ...]:
     cells = (
         row.terrain,
         row.config,
@@ -174,25 +176,28 @@ def _cells(row: SummaryRow, errors: bool = False) -> tuple[str, ...]:
         _num(row.tracking_cm),
         _num(row.realtime_factor, 1),
     )
+    cells += (_num(row.stopped_pct, 0),) if stopped else ()
     return cells + (str(row.errors),) if errors else cells
 
 
-def _header(rows: Sequence[SummaryRow]) -> tuple[tuple[str, ...], bool]:
-    """The columns; an "errors" column (blown-up runs, not results) only when there are any."""
-    errors = any(r.errors for r in rows)
-    return (HEADER + ("errors",) if errors else HEADER), errors
+def _header(rows: Sequence[SummaryRow]) -> tuple[tuple[str, ...], bool, bool]:
+    """The columns; a "stopped %" column (stopped short, e.g. at a gap that needs a
+    maneuver) and an "errors" one (blown-up runs, not results) only when there are any."""
+    errors, stopped = any(r.errors for r in rows), any(r.stopped_pct > 0 for r in rows)
+    header = HEADER + (("stopped %",) if stopped else ()) + (("errors",) if errors else ())
+    return header, errors, stopped
 
 
 def markdown_table(rows: Sequence[SummaryRow]) -> str:
-    header, errors = _header(rows)
+    header, errors, stopped = _header(rows)
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(_cells(r, errors)) + " |" for r in rows]
+    lines += ["| " + " | ".join(_cells(r, errors, stopped)) + " |" for r in rows]
     return "\n".join(lines)
 
 
 def text_table(rows: Sequence[SummaryRow]) -> str:
-    header, errors = _header(rows)
-    table = [header] + [_cells(r, errors) for r in rows]
+    header, errors, stopped = _header(rows)
+    table = [header] + [_cells(r, errors, stopped) for r in rows]
     widths = [max(len(r[i]) for r in table) for i in range(len(header))]
     fmt = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths))  # noqa: E731
     return "\n".join(

@@ -128,6 +128,7 @@ class TrialResult:
     realtime_factor: float
     error: str = ""  # not a result: the simulation blew up (NaN, Inf, a MuJoCo warning)
     identity: str = ""  # `trial_identity` of its course and configuration
+    stopped_for: str = ""  # why the behaviour stopped short of the goal (not a fall)
     analyses: dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> summary of
     # the per-trial analyses its campaign named (`experiments.analyses`)
 
@@ -135,7 +136,9 @@ class TrialResult:
     def outcome(self) -> str:
         if self.error:
             return "error"
-        return "success" if self.success else ("fell" if self.fell else "timeout")
+        if self.success:
+            return "success"
+        return "fell" if self.fell else ("stopped" if self.stopped_for else "timeout")
 
     def to_json(self) -> str:
         return json.dumps(dataclasses.asdict(self), sort_keys=False)
@@ -246,5 +249,6 @@ def run_trial(
         wall_s=round(rollout.wall_s, 3),
         realtime_factor=round(rollout.realtime_factor, 2),
         error=rollout.error,
+        stopped_for=telemetry.stopped_for if not crossed else "",
     )
     return TrialRun(result, rollout, telemetry, tuple(driven.cycles) if record_cycles else ())

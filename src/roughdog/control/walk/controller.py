@@ -46,8 +46,12 @@ class WalkController(Driven):
         self.course = course
         self.params = params
         self.planner = planner or WalkPlanner(course, config, params=params)
-        self.done = False
         self.state: WalkState | None = None  # the run's state, from `start` (or `reset`)
+
+    @property
+    def done(self) -> bool:
+        """The walk stopped short of the goal (`WalkState.stopped_for` says why)."""
+        return self.state is not None and bool(self.state.stopped_for)
 
     # ----- a behaviour: a state started from an estimate, stepped each cycle -----
     def start(self, estimate: StateEstimate) -> WalkState:
@@ -92,6 +96,7 @@ class WalkController(Driven):
             route_xy=self.planner.route.waypoints_xy.copy(),
             route_replans=self.planner.route_replans,
             time_by_phase_s=dict(state.time_s),
+            stopped_for=state.stopped_for,
         )
 
     def cycle_record(self, state: WalkState) -> CycleRecord:
@@ -285,6 +290,11 @@ class WalkController(Driven):
 
     def _finish_plan(self, est: StateEstimate) -> None:
         p_WB, R_WB = self._s.plan.body_pose(self._s.plan.duration_s)
+        gap = self.planner.gap_ahead(self._s.stance_W)
+        if gap is not None:  # stop short of it, on four feet: a maneuver must take over
+            self._s.stopped_for = f"needs a maneuver: {gap.describe()}"
+            self._s.begin(self.planner.hold(self._s.stance_W, p_WB, R_WB))
+            return
         v_xy = self._s.plan.body.velocity_xy(self._s.plan.duration_s)
         self._begin_new_plan(est, p_WB, R_WB, v_xy, horizon=None)
 

@@ -19,6 +19,7 @@ from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPl
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.gaps import Gap, GapConfig, find_gaps
 from roughdog.planning.motion import (
     BoxConfig,
     CogConfig,
@@ -90,6 +91,26 @@ class WalkPlanner:
         self._pool = cf.ThreadPoolExecutor(max_workers=1, thread_name_prefix="footsteps")
         self._pending: tuple[np.ndarray, tuple[int, ...], cf.Future] | None = None
         self._route0 = self.route
+        self._gaps = self._gaps0 = self._wide_gaps()
+
+    def _wide_gaps(self) -> list[Gap]:
+        """The gaps across the route wider than the walk's longest step over one."""
+        limit = self.config.footsteps.max_gap_m
+        return [g for g in find_gaps(self.course, self.route, GapConfig()) if g.width_m > limit]
+
+    def gap_ahead(self, stance_W: np.ndarray) -> Gap | None:
+        """The first gap the walk cannot step over, if the next steps would reach its edge:
+        the front feet's next spots (a stride ahead, the search box beyond) within
+        `gap_stop_margin_m` of it."""
+        if not self._gaps:
+            return None
+        s_c, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
+        f = self.config.footsteps
+        reach = f.d_body_m + float(self.footsteps.home_front_m) + self.footsteps.config.half_fore_m
+        for gap in self._gaps:
+            if gap.s_m > s_c - 0.1:  # not one already behind
+                return gap if s_c + reach + f.gap_stop_margin_m >= gap.s_m else None
+        return None
 
     def reset(self) -> None:
         """Back to a new planner's state, solvers included: a run depends on its course,
@@ -97,6 +118,7 @@ class WalkPlanner:
         self._settle()
         self._pending = None
         self.route = self.footsteps.route = self._route0
+        self._gaps = self._gaps0
         self.route_replans = 0
         reset_warm_starts()
 
@@ -207,10 +229,14 @@ class WalkPlanner:
             swings=tuple(swings),
             R_W_body0=np.asarray(R_WB, dtype=float),
             z_body0_m=float(p_WB[2]),
+            z_body1_m=self._end_height(stance_W, legs, targets, yaw),
         )
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
-            problem = problem.single_step()
+            problem = dataclasses.replace(
+                problem.single_step(),
+                z_body1_m=self._end_height(stance_W, legs[:1], targets[:1], yaw),
+            )
             cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable:
             return None
@@ -227,6 +253,15 @@ class WalkPlanner:
             duration_s=float(cog.knots[-1]),
         )
 
+    def _end_height(self, stance_W, legs, targets, yaw: float) -> float | None:
+        """The body's height after the moves, as the footstep search assumed it (raised over
+        tall terrain under the trunk); None: the nominal height."""
+        if self.footsteps.config.max_trunk_lift_m <= 0:
+            return None
+        after = np.array(stance_W, dtype=float)
+        after[list(legs)] = targets
+        return float(self.footsteps.body_poses(after[None], yaw)[0][0, 2])
+
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""
         if self.route_planner is None:
@@ -236,6 +271,7 @@ class WalkPlanner:
         if np.linalg.norm(centre - nearest) > self.route_planner.config.replan_drift_m:
             self.route = self.route_planner.route_from(centre)
             self.footsteps.route = self.route
+            self._gaps = self._wide_gaps()
             self.route_replans += 1
 
     def hold(self, stance_W: np.ndarray, p_WB: np.ndarray, R_WB: np.ndarray) -> StepPlan:

@@ -63,6 +63,7 @@ class WalkState:
     roll_n: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((4, 3)))
     roll_R0: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((4, 3, 3)))
     # The run's account, read through the controller's telemetry.
+    stopped_for: str = ""  # why the walk stopped short of the goal (a gap it cannot step)
     recoveries: int = 0
     steps: int = 0
     err_sum: float = 0.0  # summed distance of a moving foot from its plan (m), and cycles
