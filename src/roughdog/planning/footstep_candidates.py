@@ -193,15 +193,11 @@ class CandidateScorer:
             yaw0 = yaw
         R2 = _rot2(yaw)
         nominal_xy = target + R2 @ self._home[int(leg)]
-        xy = nominal_xy + (self._trot_box if trot else self._walk_box) @ R2.T
-        xy = np.vstack([xy, nominal_xy])
-        p_W = np.column_stack([xy, self.foot_centre_z(xy[:, 0], xy[:, 1])])
-        p_W, p_nom = p_W[:-1], p_W[-1]
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)
-        stances = np.repeat(base[None], len(p_W), axis=0)
-        stances[:, int(leg)] = p_W
-        reachable, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
-        supported = self._supported(p_W, reachable)
+        box = self._trot_box if trot else self._walk_box
+        p_W, p_nom, stances, supported, collides = self._score(
+            feet, base, leg, nominal_xy + box @ R2.T, nominal_xy, yaw0, yaw
+        )
         ok = supported & ~collides if cfg.forbid_collision else supported
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
             ok = supported  # nothing collision-free: the collision feature's cost decides
@@ -209,6 +205,17 @@ class CandidateScorer:
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
+
+    def _score(self, feet, base, leg, xy, nominal_xy, yaw0, yaw):
+        """(spots (N, 3), nominal spot, after-step stances, supported, collides) of the
+        candidate xy (N, 2)."""
+        xy = np.vstack([xy, nominal_xy])
+        p_W = np.column_stack([xy, self.foot_centre_z(xy[:, 0], xy[:, 1])])
+        p_W, p_nom = p_W[:-1], p_W[-1]
+        stances = np.repeat(base[None], len(p_W), axis=0)
+        stances[:, int(leg)] = p_W
+        reachable, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
+        return p_W, p_nom, stances, self._supported(p_W, reachable), collides
 
     def _supported(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
         """`ok` without the spots with ground close by far below or above them; unlike the
