@@ -147,6 +147,15 @@ def test_every_number_of_a_behaviour_config_has_a_range(behaviour):
             assert span is None, name
 
 
+def test_every_range_of_the_walk_names_an_option_of_its_part():
+    from roughdog.control.walk.config import WalkConfig
+
+    for part in dataclasses.fields(WalkConfig):
+        cls = part.type if isinstance(part.type, type) else type(getattr(WalkConfig(), part.name))
+        names = {f.name for f in dataclasses.fields(cls)}
+        assert set(cls.RANGES) <= names, (cls.__name__, set(cls.RANGES) - names)
+
+
 def test_a_line_from_before_the_later_fields_still_reads(tmp_path):
     good = TrialResult(
         "flat", "flat", 0.0, 0, "a", True, False, False, 1.0, 1.0, 1.0, 0, None, 0, 1.0, 1.0

@@ -39,3 +39,16 @@ TABLE6_TIME_S: dict[tuple[float, str], float | None] = {
     (8.0, "uniform"): 45.70,
     (11.7, "uniform"): None,
 }
+
+# Table 7 (Phase II, the static walk alone): speed (cm/s) on each class's test board, 7.8 cm
+# obstacles; every class was crossed.
+TABLE7_SPEED_CM_S: dict[str, float] = {
+    "rocks": 5.6,
+    "slope": 6.5,
+    "steps": 5.4,
+    "modular_rocks": 7.4,
+    "barrier": 5.9,
+    "modular_logs": 7.2,
+    "gap": 5.9,
+}
+TABLE7_AVERAGE_CM_S = 6.3

@@ -30,7 +30,7 @@ from roughdog.planning.footstep_cost import CostWeights, footstep_features
 from roughdog.planning.route import Route
 from roughdog.planning.stance import StanceConfig, body_poses_over, home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.terrain.features import feature_maps, foothold_relief, foothold_slope
+from roughdog.terrain.features import feature_maps, foothold_slope
 from roughdog.terrain.heightmap import HeightMap
 
 
@@ -51,16 +51,9 @@ class FootstepConfig:
     # (degrees; None: no limit), unless nothing in the box is gentler: then the gentlest.
     max_slope_deg: float | None = 30.0
     slope_radius_m: float = 0.005
-    slope_cap_deg: float | None = None  # ... and never steeper than this (None: no cap)
-    # No foothold where the ground within `support_radius_m` of the spot falls more than
-    # `max_drop_m` below it (a narrow crest, a boulder's flank, a gap's lip) or rises more than
-    # `max_rise_m` above it (a wall's foot); None: no limit.
-    max_drop_m: float | None = None
-    max_rise_m: float | None = None
-    support_radius_m: float = 0.02
     # The body raised over the stance, by up to `max_trunk_lift_m`, until its trunk clears the
     # terrain below by `trunk_clearance_m` (a barrier, a tall boulder between the feet).
-    max_trunk_lift_m: float = 0.0
+    max_trunk_lift_m: float = 0.03
     trunk_clearance_m: float = 0.025
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
@@ -122,11 +115,6 @@ class CandidateScorer:
         )
         self.features = feature_maps(course)
         self._slope = foothold_slope(course, config.slope_radius_m)
-        self._relief = (
-            None
-            if config.max_drop_m is None and config.max_rise_m is None
-            else foothold_relief(course, config.support_radius_m)
-        )
         self.checker = stance_checker(params, config.collision)
         self._home = home_offsets_B(params)[:, :2]
         self._w = weights.to_vector()
@@ -195,19 +183,19 @@ class CandidateScorer:
         nominal_xy = target + R2 @ self._home[int(leg)]
         base = feet if p_W_stance is None else np.asarray(p_W_stance, dtype=float)
         box = self._trot_box if trot else self._walk_box
-        p_W, p_nom, stances, supported, collides = self._score(
+        p_W, p_nom, stances, reachable, collides = self._score(
             feet, base, leg, nominal_xy + box @ R2.T, nominal_xy, yaw0, yaw
         )
-        ok = supported & ~collides if cfg.forbid_collision else supported
+        ok = reachable & ~collides if cfg.forbid_collision else reachable
         if cfg.forbid_collision and cfg.relax_collision and not ok.any():
-            ok = supported  # nothing collision-free: the collision feature's cost decides
+            ok = reachable  # nothing collision-free: the collision feature's cost decides
         ok = self._gentle(p_W, ok)
         support = stances[:, [k for k in range(4) if k != int(next_leg(leg))], :2]
         phi = footstep_features(self.features, leg, p_W, p_nom, yaw, support, collides)
         return Candidates(leg, p_W, p_nom, yaw, phi, phi @ self._w, ok)
 
     def _score(self, feet, base, leg, xy, nominal_xy, yaw0, yaw):
-        """(spots (N, 3), nominal spot, after-step stances, supported, collides) of the
+        """(spots (N, 3), nominal spot, after-step stances, reachable, collides) of the
         candidate xy (N, 2)."""
         xy = np.vstack([xy, nominal_xy])
         p_W = np.column_stack([xy, self.foot_centre_z(xy[:, 0], xy[:, 1])])
@@ -215,19 +203,7 @@ class CandidateScorer:
         stances = np.repeat(base[None], len(p_W), axis=0)
         stances[:, int(leg)] = p_W
         reachable, collides = self._check(feet, stances, yaw0, yaw, [int(leg)])
-        return p_W, p_nom, stances, self._supported(p_W, reachable), collides
-
-    def _supported(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
-        """`ok` without the spots with ground close by far below or above them; unlike the
-        slope limit this one has no relaxation: a box with no supported spot has no step."""
-        if self._relief is None:
-            return ok
-        cfg, cell = self.config, self.course.nearest_cell(p_W[:, 0], p_W[:, 1])
-        if cfg.max_drop_m is not None:
-            ok = ok & (self._relief[0][cell] <= cfg.max_drop_m)
-        if cfg.max_rise_m is not None:
-            ok = ok & (self._relief[1][cell] <= cfg.max_rise_m)
-        return ok
+        return p_W, p_nom, stances, reachable, collides
 
     def _gentle(self, p_W: np.ndarray, ok: np.ndarray) -> np.ndarray:
         """`ok` without the spots whose ground is steeper than the limit (the gentlest if
@@ -238,8 +214,6 @@ class CandidateScorer:
         slope = self._slope[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
         steep = np.arctan(slope)
         limit = max(math.radians(cfg.max_slope_deg), float(steep[ok].min()))
-        if cfg.slope_cap_deg is not None:
-            limit = min(limit, math.radians(cfg.slope_cap_deg))
         return ok & (steep <= limit)
 
     def body_poses(self, stances: np.ndarray, yaw: float) -> tuple[np.ndarray, np.ndarray]:

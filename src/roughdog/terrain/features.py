@@ -143,23 +143,6 @@ def compute_foothold_slope(heights: np.ndarray, resolution: float, radius_m: flo
     return ndimage.maximum_filter(step, footprint=disc, mode="nearest") / resolution
 
 
-def compute_foothold_relief(
-    heights: np.ndarray, resolution: float, radius_m: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """(drop, rise), each (ny, nx): how far the ground within `radius_m` of each cell centre
-    falls below it and rises above it (m).
-
-    A foot held a centimetre off its planned spot, or rolling on its ball, must still find
-    ground under it and must not come down against a face: a spot on a narrow wall top, a
-    boulder's flank or a gap's lip has ground close by that lies far below; a spot at a wall's
-    foot has ground close by that stands far above."""
-    h = np.asarray(heights, dtype=float)
-    disc = disc_footprint(radius_m, resolution)
-    drop = h - ndimage.minimum_filter(h, footprint=disc, mode="nearest")
-    rise = ndimage.maximum_filter(h, footprint=disc, mode="nearest") - h
-    return drop, rise
-
-
 class SphereRest(NamedTuple):
     z: np.ndarray  # height of the resting centre
     edge_sin_tilt: np.ndarray  # sine of the tilt of its contact's normal where the sphere
@@ -211,21 +194,6 @@ def foothold_slope(hm: HeightMap, radius_m: float) -> np.ndarray:
     return per_map(_SLOPES, hm, float(radius_m), compute)
 
 
-_RELIEF: dict = {}
-
-
-def foothold_relief(hm: HeightMap, radius_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """The cached `compute_foothold_relief` of a (frozen) height map (read-only)."""
-
-    def compute() -> tuple[np.ndarray, np.ndarray]:
-        out = compute_foothold_relief(hm.heights, hm.resolution, radius_m)
-        for a in out:
-            a.setflags(write=False)
-        return out
-
-    return per_map(_RELIEF, hm, float(radius_m), compute)
-
-
 def feature_maps(hm: HeightMap) -> FeatureMaps:
     """The cached `FeatureMaps` of a (frozen) height map, computed on first use."""
     return per_map(
@@ -239,11 +207,9 @@ __all__ = [
     "WINDOWS_CELLS",
     "FeatureMaps",
     "compute_feature_maps",
-    "compute_foothold_relief",
     "compute_foothold_slope",
     "disc_footprint",
     "feature_maps",
-    "foothold_relief",
     "foothold_slope",
     "SphereRest",
     "sphere_rest",

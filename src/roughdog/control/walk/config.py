@@ -31,14 +31,11 @@ class FootstepSettings:
     # (experiments/stride.toml and stride_fresh.toml measure it against 9 cm)
     max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
     foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
-    foothold_slope_cap_deg: float = 0.0  # ... and never steeper than this (0: no cap)
-    max_foothold_drop_m: float = 0.0  # no foothold with ground this far below it (0: no
-    max_foothold_rise_m: float = 0.0  # limit), or this far above it (0: none), within
-    foothold_support_radius_m: float = 0.02  # ... this radius of the spot
     max_gap_m: float = 0.10  # a gap wider than this across the route (`planning.gaps`) is
     gap_stop_margin_m: float = 0.03  # not stepped: the walk stops this far short of it
-    max_trunk_lift_m: float = 0.0  # the body raised by up to this over a stance where its
-    trunk_clearance_m: float = 0.025  # trunk would clear the terrain by less than this
+    max_trunk_lift_m: float = 0.03  # the body raised by up to this over a stance where its
+    trunk_clearance_m: float = 0.025  # trunk would clear the terrain by less than this (a
+    # boulder between the feet; docs/results/phase2-development.md)
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
@@ -55,14 +52,10 @@ class FootstepSettings:
         "d_body_m": (0.01, 0.2),
         "max_foothold_slope_deg": (1.0, 90.0),
         "foothold_slope_radius_m": (0.001, 0.05),
-        "foothold_slope_cap_deg": (0.0, 90.0),
-        "max_foothold_drop_m": (0.0, 0.3),
-        "max_foothold_rise_m": (0.0, 0.3),
         "max_gap_m": (0.0, 1.0),
         "gap_stop_margin_m": (0.0, 0.5),
         "max_trunk_lift_m": (0.0, 0.1),
         "trunk_clearance_m": (0.0, 0.1),
-        "foothold_support_radius_m": (0.001, 0.05),
         "body_height_m": (0.05, 0.3),
         "tilt_gain": (0.0, 1.0),
         "trunk_clearance_radius_m": (0.0, 0.1),
@@ -231,12 +224,8 @@ class WalkConfig:
             branching=f.branching,
             max_slope_deg=f.max_foothold_slope_deg,
             slope_radius_m=f.foothold_slope_radius_m,
-            slope_cap_deg=f.foothold_slope_cap_deg or None,
-            max_drop_m=f.max_foothold_drop_m or None,
-            max_rise_m=f.max_foothold_rise_m or None,
             max_trunk_lift_m=f.max_trunk_lift_m,
             trunk_clearance_m=f.trunk_clearance_m,
-            support_radius_m=f.foothold_support_radius_m,
             stance=stance,
             collision=CollisionSpec(body_radius_m=f.trunk_clearance_radius_m),
         )
