@@ -31,8 +31,9 @@ class FootstepSettings:
     # (experiments/stride.toml and stride_fresh.toml measure it against 9 cm)
     max_foothold_slope_deg: float = 30.0  # no foothold on ground steeper than this within
     foothold_slope_radius_m: float = 0.005  # ... this radius of the spot (unless none is)
-    max_gap_m: float = 0.10  # a gap wider than this across the route (`planning.gaps`) is
-    gap_stop_margin_m: float = 0.03  # not stepped: the walk stops this far short of it
+    max_gap_m: float = 0.06  # a gap wider than this across the route (`planning.gaps`) is
+    gap_stop_margin_m: float = 0.03  # not stepped: the walk stops this far short of it. (It
+    # walked into a 10 cm one when allowed to; none narrower than 10 cm has been tried.)
     max_trunk_lift_m: float = 0.03  # the body raised by up to this over a stance where its
     trunk_clearance_m: float = 0.025  # trunk would clear the terrain by less than this (a
     # boulder between the feet; docs/results/phase2-development.md)
