@@ -14,6 +14,7 @@ import numpy as np
 from roughdog.terrain.layout import (
     CourseGrid,
     blend_in_out,
+    crest_modules,
     log_profile,
     modules,
     rock_mosaic,
@@ -110,11 +111,7 @@ def modular_logs(grid: CourseGrid, height_m: float, rng: np.random.Generator) ->
     """Three modules (~40 cm) at base heights in [0, 0.4 H], each with one log across it
     (crest 0.5-1.0 of the remaining height); the highest crest is exactly H. Module edges
     are sharp steps; goal platform at 0."""
-    bounds = modules(rng, grid.board_x0_m, grid.board_x1_m, 3)
-    bases = rng.uniform(0.0, 0.4, 3) * height_m
-    rises = rng.uniform(0.5, 1.0, 3) * (height_m - bases)
-    k_top = int(np.argmax(bases + rises))
-    rises[k_top] = height_m - bases[k_top]
+    bounds, bases, rises = crest_modules(grid, height_m, rng)
     z = np.zeros(grid.X.shape)
     for k in range(3):
         on = (grid.X >= bounds[k]) & (grid.X < bounds[k + 1])

@@ -171,3 +171,17 @@ def modules(rng: np.random.Generator, x0_m: float, x1_m: float, n: int) -> np.nd
     lengths = rng.uniform(0.85, 1.15, n)
     lengths *= (x1_m - x0_m) / lengths.sum()
     return x0_m + np.concatenate([[0.0], np.cumsum(lengths)])
+
+
+def crest_modules(
+    grid: CourseGrid, height_m: float, rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Three modules across the board, each with a crest across it: (module bounds (4,),
+    base heights in [0, 0.4 H] (3,), crests' rises above their bases (3,), 0.5-1.0 of the
+    height left), the highest crest exactly H."""
+    bounds = modules(rng, grid.board_x0_m, grid.board_x1_m, 3)
+    bases = rng.uniform(0.0, 0.4, 3) * height_m
+    rises = rng.uniform(0.5, 1.0, 3) * (height_m - bases)
+    k_top = int(np.argmax(bases + rises))
+    rises[k_top] = height_m - bases[k_top]
+    return bounds, bases, rises

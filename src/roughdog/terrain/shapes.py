@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from roughdog.terrain.boards import GAP_FLOOR_Z_M, GAP_WIDTH_M
-from roughdog.terrain.layout import CourseGrid, modules, scale_board_max
+from roughdog.terrain.layout import CourseGrid, crest_modules, modules, scale_board_max
 
 STONE_SIDE_M = 0.06  # stepping stones: 6 cm square tops
 STONE_PITCH_M = (0.085, 0.105)  # centre to centre, jittered
@@ -157,11 +157,7 @@ def slanted_gap(grid: CourseGrid, height_m: float, rng: np.random.Generator) -> 
 def timbers(grid: CourseGrid, height_m: float, rng: np.random.Generator) -> np.ndarray:
     """Three modules (~40 cm) at base heights in [0, 0.4 H], each with a square timber
     (6-10 cm wide, flat-topped, yawed up to 0.1 rad) across it; the highest top exactly H."""
-    bounds = modules(rng, grid.board_x0_m, grid.board_x1_m, 3)
-    bases = rng.uniform(0.0, 0.4, 3) * height_m
-    rises = rng.uniform(0.5, 1.0, 3) * (height_m - bases)
-    k_top = int(np.argmax(bases + rises))
-    rises[k_top] = height_m - bases[k_top]
+    bounds, bases, rises = crest_modules(grid, height_m, rng)
     z = np.zeros(grid.X.shape)
     for k in range(3):
         on = (grid.X >= bounds[k]) & (grid.X < bounds[k + 1])
