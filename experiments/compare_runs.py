@@ -26,9 +26,11 @@ def main(spec_path: str, before_path: str, after_path: str) -> None:
     after = {(r.terrain, r.seed, r.config): r for r in read_results(Path(after_path))}
     keys = [k for k in after if k in before]
     results = []
-    for k in keys:  # a row's two sides as two configurations of one campaign
-        results.append(dataclasses.replace(before[k], config=f"{k[2]} before"))
-        results.append(dataclasses.replace(after[k], config=f"{k[2]} after"))
+    for k in keys:  # each configuration's row, its two sides as two configurations
+        row = f"{pool.get(k[0], k[0])} {k[2]}"
+        results.append(dataclasses.replace(before[k], terrain=row, config="before"))
+        results.append(dataclasses.replace(after[k], terrain=row, config="after"))
+    pool = {}
     rows = summarize(results, pool)
     print(f"{len(keys)} trials in both files\n")
     print(markdown_table(rows))
