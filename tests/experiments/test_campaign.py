@@ -59,6 +59,7 @@ KEYS = [
     "realtime_factor",
     "error",
     "identity",
+    "stopped_for",
     "analyses",
 ]
 
