@@ -226,6 +226,15 @@ class CandidateScorer:
             p[:, 2] += np.clip(cfg.trunk_clearance_m - gap, 0.0, cfg.max_trunk_lift_m)
         return p, R
 
+    def body_height_after(self, stance_W, legs, targets, yaw: float) -> float | None:
+        """The body's height over the stance after `legs` step to `targets`, as the search
+        assumes it (raised over tall terrain under the trunk); None: no lift, the nominal."""
+        if self.config.max_trunk_lift_m <= 0:
+            return None
+        after = np.array(stance_W, dtype=float)
+        after[list(legs)] = targets
+        return float(self.body_poses(after[None], yaw)[0][0, 2])
+
     def _check(
         self,
         feet_before: np.ndarray,

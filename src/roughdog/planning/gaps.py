@@ -78,4 +78,14 @@ def find_gaps(course: HeightMap, route: Route, config: GapConfig = GapConfig()) 
     return gaps
 
 
-__all__ = ["Gap", "GapConfig", "find_gaps"]
+def gap_within(gaps: list[Gap], route: Route, centre_xy: np.ndarray, reach_m: float) -> Gap | None:
+    """The first of `gaps` not already behind the feet's centre, if its near edge lies within
+    `reach_m` of that centre along the route."""
+    s_c, _ = route.nearest(centre_xy)
+    for gap in gaps:
+        if gap.s_m > s_c - 0.1:  # not one already behind
+            return gap if s_c + reach_m >= gap.s_m else None
+    return None
+
+
+__all__ = ["Gap", "GapConfig", "find_gaps", "gap_within"]

@@ -53,7 +53,6 @@ class WalkController(Driven):
         """The walk stopped short of the goal (`WalkState.stopped_for` says why)."""
         return self.state is not None and bool(self.state.stopped_for)
 
-    # ----- a behaviour: a state started from an estimate, stepped each cycle -----
     def start(self, estimate: StateEstimate) -> WalkState:
         """A new walk's state from a standing estimate: the feet held where they are, the
         first plan made from there."""
@@ -130,8 +129,6 @@ class WalkController(Driven):
         if plan.kind == "walk":
             self.planner.prefetch(plan)  # plan the next steps in the background
 
-    # ----- the tick -----
-
     def _tick(self, est: StateEstimate, *, check_stability: bool) -> JointCommand:
         cfg = self.config
         plan = self._s.plan
@@ -142,7 +139,7 @@ class WalkController(Driven):
             stance[moving] = False
 
         loads.roll_stance_feet(self._s, est, stance, self.course, self.params.foot_radius_m)
-        loads.press_unloaded_feet(self._s, est, stance, cfg, self._on_ground)
+        loads.press_unloaded_feet(self._s, est, stance, cfg, self.planner.on_ground)
         load_w = loads.load_weights(self._s, plan, stance, cfg)
         if self._s.cog_prev_B is None:  # the COG of the last command, in B
             self._s.cog_prev_B = cog_B(self._s.q_prev, self.params)
@@ -220,12 +217,6 @@ class WalkController(Driven):
         self._s.time_s[self._s.phase.value] += CONTROL_DT_S
         return JointCommand(q_des=q, tau_ff=tau_ff)
 
-    def _on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
-        """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
-        x, y = float(p_W_foot[0]), float(p_W_foot[1])
-        z = float(self.planner.footsteps.foot_centre_z(x, y)) - self.config.execution.preload_m
-        return np.array([x, y, min(z, float(p_W_foot[2]))])
-
     def _advance(
         self, est: StateEstimate, plan: StepPlan, k: int | None, tau: float, moving: int | None
     ) -> Phase:
@@ -277,7 +268,7 @@ class WalkController(Driven):
         self._s.late_drop_m = 0.0
         self._s.down_ticks = 0
         if est.contact[leg]:
-            self._s.stance_W[leg] = self._on_ground(est.p_W_feet[leg])
+            self._s.stance_W[leg] = self.planner.on_ground(est.p_W_feet[leg])
         elif leg in self._s.plan.legs:  # never touched: take the plan's foothold
             self._s.stance_W[leg] = self._s.plan.targets_W[self._s.plan.legs.index(leg)]
         loads.restart_rolling(self._s, leg)
@@ -299,8 +290,7 @@ class WalkController(Driven):
         self._begin_new_plan(est, p_WB, R_WB, v_xy, horizon=None)
 
     def _recover(self, est: StateEstimate, moving: int | None) -> None:
-        """Recovery (paper section 4.1; `recovery.py`); with all feet down already, the same
-        steps are planned again from here."""
+        """Recovery (paper sec. 4.1, `recovery.py`); on four feet, the same steps replanned."""
         self._s.recoveries += 1
         if moving is not None:
             recovery.put_down_and_reshift(self._s, self.planner, self.config, est, moving)

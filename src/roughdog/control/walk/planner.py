@@ -13,13 +13,12 @@ import dataclasses
 
 import numpy as np
 
-from roughdog.control.support import project_into_polygon
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPlan, Trajectory
 from roughdog.conventions import Leg
 from roughdog.planning.footstep_cost import CostWeights, load_weights
 from roughdog.planning.footsteps import FootstepPlanner
-from roughdog.planning.gaps import Gap, GapConfig, find_gaps
+from roughdog.planning.gaps import Gap, GapConfig, find_gaps, gap_within
 from roughdog.planning.motion import (
     BoxConfig,
     CogConfig,
@@ -99,11 +98,11 @@ class WalkPlanner:
         return [g for g in find_gaps(self.course, self.route, GapConfig()) if g.width_m > limit]
 
     def gap_ahead(self, stance_W: np.ndarray) -> Gap | None:
-        """The first gap the walk cannot step over, if the next steps would reach its edge:
-        the front feet's next spots (a stride ahead, the search box beyond) within
-        `gap_stop_margin_m` of it."""
-        if not self._gaps:
-            return None
+        """The first gap the walk cannot step over, if its next steps would reach the edge."""
+        f = self.config.footsteps
+        reach = f.d_body_m + self.footsteps.home_front_m + self.footsteps.config.half_fore_m
+        centre = stance_W[:, :2].mean(axis=0)
+        return gap_within(self._gaps, self.route, centre, reach + f.gap_stop_margin_m)
         s_c, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
         f = self.config.footsteps
         reach = f.d_body_m + float(self.footsteps.home_front_m) + self.footsteps.config.half_fore_m
@@ -229,13 +228,13 @@ class WalkPlanner:
             swings=tuple(swings),
             R_W_body0=np.asarray(R_WB, dtype=float),
             z_body0_m=float(p_WB[2]),
-            z_body1_m=self._end_height(stance_W, legs, targets, yaw),
+            z_body1_m=self.footsteps.body_height_after(stance_W, legs, targets, yaw),
         )
         cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable and len(legs) > 1:
             problem = dataclasses.replace(
                 problem.single_step(),
-                z_body1_m=self._end_height(stance_W, legs[:1], targets[:1], yaw),
+                z_body1_m=self.footsteps.body_height_after(stance_W, legs[:1], targets[:1], yaw),
             )
             cog = self.motion.plan_cog(problem, config=self.cog_config)
         if not cog.status.usable:
@@ -253,15 +252,6 @@ class WalkPlanner:
             duration_s=float(cog.knots[-1]),
         )
 
-    def _end_height(self, stance_W, legs, targets, yaw: float) -> float | None:
-        """The body's height after the moves, as the footstep search assumed it (raised over
-        tall terrain under the trunk); None: the nominal height."""
-        if self.footsteps.config.max_trunk_lift_m <= 0:
-            return None
-        after = np.array(stance_W, dtype=float)
-        after[list(legs)] = targets
-        return float(self.footsteps.body_poses(after[None], yaw)[0][0, 2])
-
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""
         if self.route_planner is None:
@@ -273,6 +263,12 @@ class WalkPlanner:
             self.footsteps.route = self.route
             self._gaps = self._wide_gaps()
             self.route_replans += 1
+
+    def on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
+        """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
+        x, y = float(p_W_foot[0]), float(p_W_foot[1])
+        z = float(self.footsteps.foot_centre_z(x, y)) - self.config.execution.preload_m
+        return np.array([x, y, min(z, float(p_W_foot[2]))])
 
     def hold(self, stance_W: np.ndarray, p_WB: np.ndarray, R_WB: np.ndarray) -> StepPlan:
         """Stand where the body is for a moment (no feasible step right now)."""
@@ -295,33 +291,6 @@ class WalkPlanner:
             return sw.spline
         return MinJerkLine(
             np.asarray(p_from_W, dtype=float), np.asarray(p_to_W, dtype=float), duration_s
-        )
-
-    def recovery(
-        self,
-        stance_W: np.ndarray,
-        leg: int,
-        lower: Trajectory,
-        p_WB: np.ndarray,
-        R_WB: np.ndarray,
-        q: np.ndarray,
-        R_to_WB: np.ndarray | None = None,
-    ) -> StepPlan:
-        """Put `leg` down along `lower` while the COG moves back over the other three feet
-        and the body turns from `R_WB` to `R_to_WB` (the planned attitude; None: held)."""
-        others = [i for i in range(4) if i != leg]
-        cog_W = p_WB + R_WB @ cog_B(q, self.params)
-        safe = project_into_polygon(cog_W[:2], stance_W[others, :2], inset_m=self.margin_m)
-        p_to = p_WB + np.r_[safe - cog_W[:2], 0.0]
-        return StepPlan(
-            (leg,),
-            stance_W.copy(),
-            np.asarray(lower.position(lower.duration))[None],
-            (0.0,),
-            (lower,),
-            ShiftedBody(p_WB, p_to, R_WB, lower.duration, R_to_WB),
-            lower.duration,
-            kind="recovery",
         )
 
     def close(self) -> None:

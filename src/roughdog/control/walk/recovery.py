@@ -12,9 +12,12 @@ import dataclasses
 
 import numpy as np
 
+from roughdog.control.support import project_into_polygon
 from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.plan import ShiftedBody, StepPlan, Trajectory
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.control.walk.state import WalkState
+from roughdog.robot.cog import cog_B
 from roughdog.robot.state import StateEstimate
 
 
@@ -35,7 +38,33 @@ def put_down_and_reshift(
     spot[2] -= cfg.execution.preload_m
     lower = planner.put_down(p_now, spot, cfg.execution.recovery_lower_s)
     _, R_planned = plan.body_pose(s.t_plan)
-    s.begin(planner.recovery(s.stance_W, moving, lower, est.p_WB, est.R_WB, est.q, R_planned))
+    s.begin(_reshift(s.stance_W, moving, lower, est, R_planned, planner))
+
+
+def _reshift(
+    stance_W: np.ndarray,
+    leg: int,
+    lower: Trajectory,
+    est: StateEstimate,
+    R_to_WB: np.ndarray,
+    planner: WalkPlanner,
+) -> StepPlan:
+    """Put `leg` down along `lower` while the COG moves back over the other three feet and
+    the body turns from its present attitude to `R_to_WB` (the planned one)."""
+    others = [i for i in range(4) if i != leg]
+    cog_W = est.p_WB + est.R_WB @ cog_B(est.q, planner.params)
+    safe = project_into_polygon(cog_W[:2], stance_W[others, :2], inset_m=planner.margin_m)
+    p_to = est.p_WB + np.r_[safe - cog_W[:2], 0.0]
+    return StepPlan(
+        (leg,),
+        stance_W.copy(),
+        np.asarray(lower.position(lower.duration))[None],
+        (0.0,),
+        (lower,),
+        ShiftedBody(est.p_WB, p_to, est.R_WB, lower.duration, R_to_WB),
+        lower.duration,
+        kind="recovery",
+    )
 
 
 def replace_foot(s: WalkState, planner: WalkPlanner, est: StateEstimate, leg: int) -> None:
