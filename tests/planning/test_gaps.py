@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from roughdog.planning.gaps import find_gaps
+from roughdog.planning.gaps import find_gaps, gap_within
 from roughdog.planning.route import Route
 from roughdog.terrain import make_course
 from roughdog.terrain.boards import GAP_WIDTH_M
@@ -38,3 +38,15 @@ def test_a_slanted_gap_is_measured_along_the_route_on_every_foot_line():
 def test_ground_within_reach_has_no_gap(terrain, shape):
     course = make_course(terrain, height_m=0.108, seed=0, shape=shape)
     assert find_gaps(course, Route.straight(course)) == []
+
+
+def test_a_gap_is_ahead_only_within_reach_and_not_once_behind():
+    course = make_course("gap", height_m=0.078, seed=0)
+    route = Route.straight(course)
+    (gap,) = find_gaps(course, route)
+    edge_x = float(gap.near_xy[0])
+    near = np.array([edge_x - 0.15, 0.0])
+    assert gap_within([gap], route, near, 0.2) == gap
+    assert gap_within([gap], route, near, 0.1) is None
+    assert gap_within([gap], route, np.array([edge_x + 0.3, 0.0]), 0.2) is None
+    assert gap_within([], route, near, 0.2) is None
