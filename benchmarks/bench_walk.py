@@ -38,30 +38,20 @@ def main() -> None:
         ticks.append(time.perf_counter() - t0)
         if n % 50 == 25:
             p_WB, R_WB = ctrl.state.plan.body_pose(ctrl.state.t_plan)
-            t0 = time.perf_counter()
-            ctrl.planner.plan(
-                ctrl.state.stance_W,
-                ctrl.state.next_legs(),
-                p_WB=p_WB,
-                R_WB=R_WB,
-                v_body_xy=est.v_WB[:2],
-                q=est.q,
-                horizon=1,
-                fresh=True,
-            )
-            replans.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
-            ctrl.planner.plan(
-                ctrl.state.stance_W,
-                ctrl.state.next_legs()[:1],
-                p_WB=p_WB,
-                R_WB=R_WB,
-                v_body_xy=est.v_WB[:2],
-                q=est.q,
-                horizon=1,
-                fresh=True,
-            )
-            singles.append(time.perf_counter() - t0)
+            legs = ctrl.state.next_legs()
+            for moving, times in ((legs, replans), (legs[:1], singles)):
+                t0 = time.perf_counter()
+                ctrl.planner.plan(
+                    ctrl.state.stance_W,
+                    moving,
+                    p_WB=p_WB,
+                    R_WB=R_WB,
+                    v_body_xy=est.v_WB[:2],
+                    q=est.q,
+                    horizon=1,
+                    fresh=True,
+                )
+                times.append(time.perf_counter() - t0)
         est = sim.cycle(cmd)
         if sim.fall_reason() or sim.crossed_goal():
             break

@@ -110,17 +110,12 @@ def _course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
 
 def _course(args):
     from roughdog.terrain.courses import CourseSpec, load_course
-    from roughdog.terrain.generators import SHAPES
 
     if not args.terrain.endswith(".npz") and os.path.exists(args.terrain):
         raise RoughdogError(f"{args.terrain}: course files must end in .npz")
-    shape = args.shape
-    if shape is not None:
-        if args.terrain.endswith(".npz"):
-            raise RoughdogError("--shape: a course file has no generator to choose")
-        if args.terrain in SHAPES and shape == next(iter(SHAPES[args.terrain])):
-            shape = None  # the class's first: the same course as without --shape
-    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family, shape)
+    if args.shape is not None and args.terrain.endswith(".npz"):
+        raise RoughdogError("--shape: a course file has no generator to choose")
+    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family, args.shape)
     return spec, load_course(spec)
 
 

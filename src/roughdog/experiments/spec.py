@@ -161,7 +161,7 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
 
 def _shapes(table, terrain: str, where: str) -> tuple[str | None, ...]:
     """The shapes a courses table names (`shape = "boulders"`, `shapes = ["mosaic",
-    "stones"]` or `shapes = "all"`), None standing for a class's first."""
+    "stones"]` or `shapes = "all"`); None: none named, the class's first."""
     if "shape" in table and "shapes" in table:
         raise RoughdogError(f"{where}: give 'shape' or 'shapes', not both")
     if "shape" not in table and "shapes" not in table:
@@ -181,7 +181,7 @@ def _shapes(table, terrain: str, where: str) -> tuple[str | None, ...]:
             )
     if len(set(names)) < len(names):
         raise RoughdogError(f"{where}: a shape is listed twice")
-    return tuple(None if name == known[0] else name for name in names)
+    return tuple(names)
 
 
 def parse_spec(text: str, *, source: str = "spec", base_dir: Path | None = None) -> CampaignSpec:

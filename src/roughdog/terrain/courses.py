@@ -8,6 +8,7 @@ import functools
 from pathlib import Path
 
 from roughdog.terrain import HeightMap, load_npz, make_course
+from roughdog.terrain.generators import SHAPES
 
 DEFAULT_HEIGHT_CM = 6.4
 
@@ -22,6 +23,12 @@ class CourseSpec:
     board_seed: int = 0
     family: str = "A"
     shape: str | None = None
+
+    def __post_init__(self) -> None:
+        # A class's first shape is the class as it was: one spec, one label, one identity.
+        makers = SHAPES.get(self.terrain)
+        if makers is not None and self.shape == next(iter(makers)):
+            object.__setattr__(self, "shape", None)
 
     @property
     def kind(self) -> str:
