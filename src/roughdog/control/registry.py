@@ -12,6 +12,7 @@ from typing import Any, NamedTuple
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.base import Behaviour
 from roughdog.control.stand import StandConfig, StandController
+from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.terrain import HeightMap
@@ -27,6 +28,9 @@ BEHAVIOURS: dict[str, Registered] = {
     "stand": Registered(StandConfig, lambda config, course: StandController(config), crosses=False),
     "walk": Registered(
         WalkConfig, lambda config, course: WalkController(config, course), crosses=True
+    ),
+    "trot": Registered(
+        TrotConfig, lambda config, course: TrotController(config, course), crosses=True
     ),
 }
 

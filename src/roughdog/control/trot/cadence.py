@@ -1,0 +1,70 @@
+"""Step length and pace from the ground ahead (simple rules, paper sec. 3.4 leaves them open).
+
+The ground's roughness ahead is the spread of the terrain about its least-squares plane over
+small squares round the present footholds and the home spots of the next two pair steps: a
+uniform slope (a ramp, a side slope, the walls of a V-ditch) counts as smooth, rocks and
+steps as rough. Rough ground gets a shorter, slower step and arcs raised over it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from roughdog.control.trot.config import TrotConfig
+from roughdog.planning.route import Route
+from roughdog.terrain import HeightMap
+
+_SQUARE = np.stack(np.meshgrid(np.linspace(-0.02, 0.02, 5), np.linspace(-0.02, 0.02, 5)), -1)
+_SQUARE = _SQUARE.reshape(-1, 2)  # offsets (25, 2) of a 4 cm square's samples
+
+
+@dataclasses.dataclass(frozen=True)
+class Cadence:
+    """One pair step's length and pace."""
+
+    d_body_m: float  # target centre this far ahead along the route
+    step_s: float  # the pair step's duration
+    swing_s: float  # ... of which the pair is in the air
+    roughness_m: float  # what they were chosen from
+
+
+def roughness_m(
+    course: HeightMap,
+    route: Route,
+    stance_W: np.ndarray,
+    home_B_xy: np.ndarray,
+    ahead_m: float,
+) -> float:
+    """Peak-to-peak departure (m) of the terrain from its best plane over squares round the
+    footholds (4, 3) and the home spots (offsets `home_B_xy` (4, 2)) about the centres
+    `ahead_m` and twice that along the route."""
+    centre = stance_W[:, :2].mean(axis=0)
+    s0, _ = route.nearest(centre)
+    spots = [stance_W[:, :2]]
+    for k in (1, 2):
+        c, s = route.point_at(s0 + k * ahead_m), s0 + k * ahead_m
+        yaw = route.heading_at(s)
+        R2 = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        spots.append(c + home_B_xy @ R2.T)
+    xy = (np.vstack(spots)[:, None, :] + _SQUARE[None]).reshape(-1, 2)
+    z = course.height(xy[:, 0], xy[:, 1])
+    A = np.column_stack([np.ones(len(xy)), xy - xy.mean(axis=0)])
+    coef, *_ = np.linalg.lstsq(A, z, rcond=None)
+    return float(np.ptp(z - A @ coef))
+
+
+def choose(config: TrotConfig, roughness: float, ramp: float = 1.0) -> Cadence:
+    """The cadence for ground of this roughness; `ramp` in (0, 1] shortens the step (the first
+    steps from a stand)."""
+    c = config
+    w = float(
+        np.clip((roughness - c.smooth_height_m) / (c.rough_height_m - c.smooth_height_m), 0, 1)
+    )
+    d = (1.0 - w) * c.d_body_m + w * c.d_body_rough_m
+    step = (1.0 - w) * c.step_s + w * c.step_rough_s
+    return Cadence(d * ramp, step, step * c.swing_fraction, roughness)
+
+
+__all__ = ["Cadence", "choose", "roughness_m"]
