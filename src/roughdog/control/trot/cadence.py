@@ -67,4 +67,28 @@ def choose(config: TrotConfig, roughness: float, ramp: float = 1.0) -> Cadence:
     return Cadence(d * ramp, step, step * c.swing_fraction, roughness)
 
 
-__all__ = ["Cadence", "choose", "roughness_m"]
+def limited(config: TrotConfig, cadence: Cadence, previous: Cadence | None) -> Cadence:
+    """`cadence` changed from `previous` by at most `max_d_change_m` in step length and
+    `max_step_change_s` in duration: a sudden slow-down of the body's line, with nothing fed
+    back, pitches the body forward over its front feet."""
+    if previous is None:
+        return cadence
+    c = config
+    d = float(
+        np.clip(
+            cadence.d_body_m,
+            previous.d_body_m - c.max_d_change_m,
+            previous.d_body_m + c.max_d_change_m,
+        )
+    )
+    step = float(
+        np.clip(
+            cadence.step_s,
+            previous.step_s - c.max_step_change_s,
+            previous.step_s + c.max_step_change_s,
+        )
+    )
+    return Cadence(d, step, step * c.swing_fraction, cadence.roughness_m)
+
+
+__all__ = ["Cadence", "choose", "limited", "roughness_m"]

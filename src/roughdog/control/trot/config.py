@@ -31,6 +31,8 @@ class TrotConfig:
     step_rough_s: float = 0.32
     smooth_height_m: float = 0.005
     rough_height_m: float = 0.04
+    max_d_change_m: float = 0.02  # the step length changes by at most this a pair step ...
+    max_step_change_s: float = 0.03  # ... and its duration by at most this
     swing_fraction: float = 0.8  # of a step spent with the pair in the air
     ramp_steps: int = 3  # the first steps lengthen from a third of d_body_m up to it
     # The feet's arcs and the body over a stance.
@@ -73,6 +75,8 @@ class TrotConfig:
         "step_rough_s": (0.08, 2.0),
         "smooth_height_m": (0.0, 0.2),
         "rough_height_m": (0.0, 0.2),
+        "max_d_change_m": (0.001, 0.15),
+        "max_step_change_s": (0.001, 2.0),
         "swing_fraction": (0.3, 1.0),
         "ramp_steps": (0, 20),
         "swing_height_m": (0.0, 0.1),

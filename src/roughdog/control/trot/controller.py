@@ -225,7 +225,8 @@ class TrotController(Driven):
     ) -> None:
         n = self.config.ramp_steps
         ramp = 1.0 if s.ramp_k >= n else (s.ramp_k + 1) / (n + 1)
-        nxt = self.planner.pair_step(s.stance_W, s.pair_index, body_from, ramp)
+        previous = s.cadences[-1] if s.ramp_k > 0 and s.cadences else None
+        nxt = self.planner.pair_step(s.stance_W, s.pair_index, body_from, ramp, previous)
         if nxt is None:
             s.begin(self.planner.hold(s.stance_W, body_from, v0))
             s.ramp_k = 0

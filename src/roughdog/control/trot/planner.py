@@ -95,15 +95,16 @@ class TrotPlanner:
         pair_index: int,
         body_from: tuple[np.ndarray, np.ndarray],
         ramp: float = 1.0,
+        previous: cadence.Cadence | None = None,
     ) -> TrotStep | None:
-        """The next pair step from `stance_W`, the body from `body_from`; None if the search
-        finds no feasible pair."""
+        """The next pair step from `stance_W`, the body from `body_from`, its cadence changed
+        gradually from `previous`; None if the search finds no feasible pair."""
         cfg = self.config
         self._follow_route(stance_W)
         rough = cadence.roughness_m(
             self.course, self.route, stance_W, self._home_xy, max(cfg.d_body_m, 0.02)
         )
-        cad = cadence.choose(cfg, rough, ramp)
+        cad = cadence.limited(cfg, cadence.choose(cfg, rough, ramp), previous)
         pair = TROT_PAIRS[pair_index % 2]
         for shorter in SHORTER:  # a shorter step, then one under the feet's centre
             d = shorter * cad.d_body_m
