@@ -158,27 +158,6 @@ class StanceChecker:
             axis=1
         )
 
-    def legs_collide_B(
-        self,
-        hm: HeightMap,
-        p_WB: np.ndarray,
-        R_WB: np.ndarray,
-        p_B_feet: np.ndarray,
-        legs: list[int],
-    ) -> np.ndarray:
-        """(N,) whether the knees or shins of `legs` (feet (N, 4, 3) in B) come within the
-        margin of the terrain, the trunk left out."""
-        knees = knees_B(p_B_feet, self.params)[:, legs]
-        feet = p_B_feet[:, legs]
-        n = len(p_B_feet)
-        f = self._fractions[None, :, None, None]
-        shin_B = knees[:, None] + f * (feet - knees)[:, None]
-        legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)
-        pts = to_world(p_WB, R_WB, legs_B)
-        H = dilated_heights(hm, self.params.shin_capsule_radius_m)
-        gap = pts[..., 2] - _nearest_height(hm, H, pts[..., 0], pts[..., 1])
-        return (gap < self._leg_clear_m).any(axis=1)
-
     def trunk_gap_m(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
         """(N,) how far the trunk's bottom clears the terrain below it (the highest within
         `body_radius_m` of its points), for body poses (N, 3), (N, 3, 3)."""

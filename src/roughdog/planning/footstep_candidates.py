@@ -55,9 +55,6 @@ class FootstepConfig:
     # terrain below by `trunk_clearance_m` (a barrier, a tall boulder between the feet).
     max_trunk_lift_m: float = 0.03
     trunk_clearance_m: float = 0.025
-    # The moving leg's knee and shin also checked with the body this far further along its
-    # heading (the foot stands while the body walks on), 0: at the step's end pose only.
-    stance_sweep_m: float = 0.0
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -256,14 +253,7 @@ class CandidateScorer:
             p0, R0 = self.body_poses(feet_before[None], yaw0)
             p_B0 = (stances[:, moving] - p0[0]) @ R0[0]
             ok &= chk.in_workspace_B(p_B0, cfg.workspace_tol_m, legs=moving).all(axis=1)
-        collides = chk.collides_B(self.course, p1, R1, p_B)
-        if cfg.stance_sweep_m > 0:
-            ahead = p1.copy()
-            ahead[:, :2] += cfg.stance_sweep_m * np.array([math.cos(yaw), math.sin(yaw)])
-            collides |= chk.legs_collide_B(
-                self.course, ahead, R1, to_body(ahead, R1, stances), moving
-            )
-        return ok, collides
+        return ok, chk.collides_B(self.course, p1, R1, p_B)
 
 
 __all__ = ["CandidateScorer", "Candidates", "FootstepConfig", "box_offsets", "next_leg"]

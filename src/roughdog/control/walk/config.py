@@ -37,8 +37,6 @@ class FootstepSettings:
     max_trunk_lift_m: float = 0.03  # the body raised by up to this over a stance where its
     trunk_clearance_m: float = 0.025  # trunk would clear the terrain by less than this (a
     # boulder between the feet; docs/results/phase2-development.md)
-    stance_sweep_m: float = 0.0  # the moving leg's knee and shin checked for collision with
-    # the body this far further on as well (a foot stands while the body walks past it)
     # Body pose over a stance: origin this high above the feet's centre, roll and pitch this
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
@@ -59,7 +57,6 @@ class FootstepSettings:
         "gap_stop_margin_m": (0.0, 0.5),
         "max_trunk_lift_m": (0.0, 0.1),
         "trunk_clearance_m": (0.0, 0.1),
-        "stance_sweep_m": (0.0, 0.2),
         "body_height_m": (0.05, 0.3),
         "tilt_gain": (0.0, 1.0),
         "trunk_clearance_radius_m": (0.0, 0.1),
@@ -230,7 +227,6 @@ class WalkConfig:
             slope_radius_m=f.foothold_slope_radius_m,
             max_trunk_lift_m=f.max_trunk_lift_m,
             trunk_clearance_m=f.trunk_clearance_m,
-            stance_sweep_m=f.stance_sweep_m,
             stance=stance,
             collision=CollisionSpec(body_radius_m=f.trunk_clearance_radius_m),
         )
