@@ -5,7 +5,9 @@ import pytest
 
 from roughdog import RoughdogError
 from roughdog.terrain import TERRAIN_CLASSES, HeightMap, make_course
-from roughdog.terrain.layout import BOARD_LEN_M, START_PLATFORM_LEN_M
+from roughdog.terrain.generators import BOARD_LEN_M as LONG_BOARDS
+from roughdog.terrain.generators import UNCLASSED
+from roughdog.terrain.layout import BOARD_LEN_M, GOAL_PLATFORM_LEN_M, START_PLATFORM_LEN_M
 
 PAPER_CLASSES = {
     "flat",
@@ -26,22 +28,26 @@ H = 0.105
 BOARD_X0, BOARD_X1 = START_PLATFORM_LEN_M, START_PLATFORM_LEN_M + BOARD_LEN_M
 
 
-def test_registry_holds_every_class_the_paper_names():
-    assert set(TERRAIN_CLASSES) == PAPER_CLASSES
+def test_registry_holds_every_class_the_paper_names_and_the_mixed_course():
+    assert set(TERRAIN_CLASSES) == PAPER_CLASSES | {"mixed"} and UNCLASSED == {"mixed"}
 
 
 @pytest.mark.parametrize("terrain_class", TERRAIN_CLASSES)
 def test_every_class_makes_a_valid_deterministic_course(terrain_class):
     hm = make_course(terrain_class, height_m=H, seed=7, family="B")
-    assert isinstance(hm, HeightMap) and hm.heights.shape == (160, 440)
-    assert hm.terrain_id == terrain_class and hm.name == f"{terrain_class}-B7-10.5cm"
+    board_len = LONG_BOARDS.get(terrain_class, BOARD_LEN_M)
+    length = START_PLATFORM_LEN_M + board_len + GOAL_PLATFORM_LEN_M
+    assert isinstance(hm, HeightMap) and hm.heights.shape == (160, round(length / 0.005))
+    assert hm.terrain_id == ("" if terrain_class in UNCLASSED else terrain_class)
+    assert hm.name == f"{terrain_class}-B7-10.5cm"
     np.testing.assert_allclose(hm.start, [0.25, 0.0, 0.0], atol=1e-12)
-    assert BOARD_X1 < hm.goal[0] < hm.extent_m[1] and hm.goal[1] == pytest.approx(0.0)
+    board_x1 = BOARD_X0 + board_len
+    assert board_x1 < hm.goal[0] < hm.extent_m[1] and hm.goal[1] == pytest.approx(0.0)
     again = make_course(terrain_class, height_m=H, seed=7, family="B")
     np.testing.assert_array_equal(again.heights, hm.heights)
     x = hm.x_m
     start_platform = hm.heights[:, x < BOARD_X0]
-    goal_platform = hm.heights[:, x >= BOARD_X1]
+    goal_platform = hm.heights[:, x >= board_x1]
     assert np.all(start_platform == 0.0)
     assert np.ptp(goal_platform) == 0.0
     assert np.isfinite(hm.heights).all() and hm.heights.max() <= H + 1e-9
@@ -123,3 +129,14 @@ def test_bad_arguments_are_refused(kwargs, key):
         make_course(args.pop("terrain_class"), **args)
     if key == "terrain_class":
         assert all(name in str(info.value) for name in TERRAIN_CLASSES)
+
+
+def test_the_mixed_course_runs_flat_rough_flat_rocks_flat_and_a_step():
+    hm = make_course("mixed", height_m=0.08, seed=3, family="A")
+    x, z = hm.x_m, hm.heights
+    assert hm.terrain_id == "" and hm.max_height_m == pytest.approx(0.08)
+    assert np.all(z[:, x < BOARD_X0 + 0.4] == 0.0)  # the first stretch is flat floor
+    rough = z[:, (x > BOARD_X0 + 0.6) & (x < BOARD_X0 + 1.0)]  # inside the rough stretch
+    assert 0.0 < rough.max() <= 0.3 * 0.08 + 1e-9
+    top = z[:, x > BOARD_X0 + 2.6]  # past every stretch: the step's top
+    assert np.all(top == pytest.approx(0.04))

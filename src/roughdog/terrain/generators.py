@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 
 from roughdog import RoughdogError
-from roughdog.terrain import boards, shapes
+from roughdog.terrain import boards, mixed, shapes
 from roughdog.terrain.heightmap import RESOLUTION_MIN_M, HeightMap
 from roughdog.terrain.layout import CourseGrid
 
@@ -48,7 +48,10 @@ SHAPES: dict[str, dict[str, BoardFn]] = {
     "side_slope": {"tilt": boards.side_slope},
     "v_ditch": {"vee": boards.v_ditch},
     "scaled_steps": {"blocks": boards.scaled_steps},
+    "mixed": {"rows": mixed.mixed},
 }
+UNCLASSED: frozenset[str] = frozenset({"mixed"})  # their courses carry no terrain class
+BOARD_LEN_M: dict[str, float] = {"mixed": mixed.MIXED_BOARD_LEN_M}  # longer boards
 TERRAIN_CLASSES: tuple[str, ...] = tuple(SHAPES)
 FAMILIES: tuple[str, ...] = ("A", "B")
 MAX_HEIGHT_M = 0.3  # twice the leg length: anything above is a unit mistake
@@ -75,9 +78,10 @@ def make_course(
     shape: str | None = None,
     resolution_m: float = 0.005,
 ) -> HeightMap:
-    """A 2.2 m x 0.8 m course (0.5 m start platform, 1.2 m board, 0.5 m goal platform) of
-    `terrain_class` whose board rises `height_m` above the start, made by the generator
-    `shape` (`SHAPES`; None: the class's first)."""
+    """A 2.2 m x 0.8 m course (0.5 m start platform, 1.2 m board, 0.5 m goal platform; the
+    board longer for the classes of `BOARD_LEN_M`) of `terrain_class` whose board rises
+    `height_m` above the start, made by the generator `shape` (`SHAPES`; None: the class's
+    first). Its `terrain_id` is the class, or empty for the classes of `UNCLASSED`."""
     if terrain_class not in SHAPES:
         raise RoughdogError(
             f"terrain_class: unknown {terrain_class!r}; known: {', '.join(TERRAIN_CLASSES)}"
@@ -105,8 +109,9 @@ def make_course(
     entropy = [FAMILIES.index(family), int(seed), TERRAIN_CLASSES.index(terrain_class)]
     k_shape = known.index(shape)
     rng = np.random.default_rng(entropy + [k_shape] if k_shape else entropy)
-    grid = CourseGrid(float(resolution_m))
+    grid = CourseGrid(float(resolution_m), BOARD_LEN_M.get(terrain_class, CourseGrid.board_len_m))
     heights = SHAPES[terrain_class][shape](grid, float(height_m), rng)
     kind = terrain_class if k_shape == 0 else f"{terrain_class}-{shape}"
     name = f"{kind}-{family}{int(seed)}-{100 * height_m:.1f}cm"
-    return grid.heightmap(heights, terrain_id=terrain_class, name=name)
+    terrain_id = "" if terrain_class in UNCLASSED else terrain_class
+    return grid.heightmap(heights, terrain_id=terrain_id, name=name)

@@ -1,7 +1,8 @@
 """Course geometry shared by every board generator, and the shape primitives they compose.
 
 A course runs along +x: a flat start platform at z = 0, the terrain board, a flat goal
-platform. Its footprint is [0, 2.2] x [-0.4, 0.4] m (y = 0 is the centre line); cell centres
+platform. Its footprint is [0, 2.2] x [-0.4, 0.4] m (a longer board makes it longer; y = 0 is
+the centre line); cell centres
 sit half a cell inside. The body starts 0.25 m into the start platform facing +x; the goal
 point is 0.25 m before the course's far end.
 """
@@ -29,10 +30,11 @@ class CourseGrid:
     """Cell-centre coordinates of a course at `resolution_m`, and its board limits (m)."""
 
     resolution_m: float = 0.005
+    board_len_m: float = BOARD_LEN_M  # longer for a course of several kinds of ground
 
     @property
     def length_m(self) -> float:
-        return START_PLATFORM_LEN_M + BOARD_LEN_M + GOAL_PLATFORM_LEN_M
+        return START_PLATFORM_LEN_M + self.board_len_m + GOAL_PLATFORM_LEN_M
 
     @property
     def board_x0_m(self) -> float:
@@ -40,7 +42,7 @@ class CourseGrid:
 
     @property
     def board_x1_m(self) -> float:
-        return START_PLATFORM_LEN_M + BOARD_LEN_M
+        return START_PLATFORM_LEN_M + self.board_len_m
 
     @cached_property
     def x_m(self) -> np.ndarray:
