@@ -136,19 +136,35 @@ def test_campaign_cli_prints_a_summary_and_writes_a_report(tmp_path):
     assert "| flat-A0 | fast | 2 | 100 |" in report
 
 
-def test_cross_walks_flat_ground_and_writes_json_and_plot(tmp_path):
-    out, png = tmp_path / "cross.json", tmp_path / "cross.png"
-    r = roughdog("cross", "flat", "--json", out, "--plot", png)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines()[-1].startswith("crossed:")
-    result = json.loads(out.read_text())
-    assert result["success"] and result["config"] == "walk" and result["steps"] > 10
-    assert png.read_bytes()[:4] == b"\x89PNG"
+def test_cross_walks_or_by_default_selects_the_gait_and_writes_json_and_plot(tmp_path):
+    runs = {}
+    for gait in ("walk", None):
+        out, png = tmp_path / f"{gait}.json", tmp_path / f"{gait}.png"
+        extra = ("--gait", gait) if gait else ()
+        r = roughdog("cross", "flat", *extra, "--json", out, "--plot", png)
+        assert r.returncode == 0, r.stderr
+        assert r.stdout.splitlines()[-1].startswith("crossed:")
+        assert png.read_bytes()[:4] == b"\x89PNG"
+        runs[gait] = json.loads(out.read_text())
+    walk, auto = runs["walk"], runs[None]
+    assert walk["success"] and walk["config"] == "walk" and walk["steps"] > 10
+    assert auto["success"] and auto["config"] == "auto"
+    assert auto["speed_cm_s"] > 2 * walk["speed_cm_s"]  # the selector trots on flat ground
 
 
-def test_cross_refuses_unknown_elements():
-    r = roughdog("cross", "flat", "--without", "wings")
-    assert r.returncode == 2 and "wings" in r.stderr and "Traceback" not in r.stderr
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--without", "wings"), "wings"),
+        (("--gait", "trot", "--without", "recovery"), "--gait trot"),
+        (("--gait", "trot", "--motion-planner", "box"), "--gait trot"),
+        (("--gait", "gallop"), "gallop"),
+    ],
+)
+def test_cross_refuses_options_that_do_not_apply(args, words):
+    r = roughdog("cross", "flat", *args)
+    assert r.returncode == 2 and words in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) <= 2  # argparse adds its usage line
 
 
 def test_learn_costs_writes_weights_that_cross_loads(tmp_path):

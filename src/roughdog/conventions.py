@@ -38,6 +38,9 @@ class Leg(enum.IntEnum):
 LEGS: tuple[Leg, ...] = tuple(Leg)
 WALK_CYCLE: tuple[Leg, ...] = (Leg.BR, Leg.FR, Leg.BL, Leg.FL)
 TROT_PAIRS: tuple[tuple[Leg, Leg], ...] = ((Leg.FL, Leg.BR), (Leg.FR, Leg.BL))
+GAITS: tuple[str, ...] = ("walk", "trot")  # what the gait selector switches between
+GAIT_CHOICES: tuple[str, ...] = ("auto", *GAITS)  # `cross --gait`, a configuration's `gait`:
+# auto is the selector (behaviour "auto"), the others a gait throughout
 JOINTS_PER_LEG = 3
 JOINT_NAMES: tuple[str, ...] = ("hip_rx", "hip_ry", "knee_ry")
 

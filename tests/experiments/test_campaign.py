@@ -60,6 +60,7 @@ KEYS = [
     "error",
     "identity",
     "stopped_for",
+    "time_by_gait_s",
     "analyses",
 ]
 
@@ -268,11 +269,54 @@ def test_killed_campaign_resumes_without_redoing_or_losing_a_trial(tmp_path):
             "profile={base='hw', shin_collisions=0}",
             "shin_collisions must be true or false",
         ),
+        ("seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ngait='gallop'", "'gait' must be"),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ngait='trot'\nbehaviour='walk'",
+            "disagree",
+        ),
+        (
+            "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ngait='trot'\nalpha=0.5",
+            "unknown option",  # a walk option, not the trot's
+        ),
     ],
 )
 def test_bad_specs_are_refused_with_a_reason(bad, message):
     with pytest.raises(RoughdogError, match=message):
         parse_spec(bad)
+
+
+def test_a_selectors_time_in_each_gait_is_summed_and_reported_as_a_trot_share():
+    from roughdog.experiments.trial import time_by_gait_s
+
+    split = time_by_gait_s(((0.0, "walk"), (2.0, "trot"), (5.0, "walk")), 6.0)
+    assert split == {"walk": 3.0, "trot": 3.0}
+    assert time_by_gait_s((), 6.0) == {}
+    base = dict(
+        terrain="x", terrain_id="", max_height_cm=1.0, seed=0, success=True, fell=False,
+        timeout=False, time_s=6.0, distance_m=1.0, speed_cm_s=10.0, recoveries=0,
+        foot_tracking_error_cm=None, steps=4, wall_s=1.0, realtime_factor=6.0,
+    )  # fmt: skip
+    runs = [
+        TrialResult(config="auto", time_by_gait_s=split, **base),
+        TrialResult(config="auto", time_by_gait_s={"trot": 6.0}, **base),
+        TrialResult(config="walk", **base),
+    ]
+    rows = summarize(runs)
+    assert [r.trot_pct for r in rows] == [75.0, None]
+    table = text_table(rows)
+    assert "trot %" in table.splitlines()[0]
+    assert table.splitlines()[2].split()[-1] == "75" and table.splitlines()[3].split()[-1] == "-"
+
+
+def test_a_gait_names_its_behaviour():
+    spec = parse_spec(
+        "seeds = 1\n[[courses]]\nterrain='flat'\n[configs.a]\ngait='auto'\ntrot_step_s=0.3\n"
+        "[configs.b]\ngait='walk'\nbehaviour='walk'"
+    )
+    a, b = spec.configs
+    assert (a.behaviour, dict(a.options)) == ("auto", {"trot_step_s": 0.3})
+    assert b.behaviour == "walk"
+    assert a.resolved()["config"]["trot_step_s"] == 0.3
 
 
 def test_summary_reports_success_and_speed_with_a_t_interval():

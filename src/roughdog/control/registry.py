@@ -11,6 +11,7 @@ from typing import Any, NamedTuple
 
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.base import Behaviour
+from roughdog.control.gait import GaitConfig, GaitSelector
 from roughdog.control.stand import StandConfig, StandController
 from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
@@ -31,6 +32,9 @@ BEHAVIOURS: dict[str, Registered] = {
     ),
     "trot": Registered(
         TrotConfig, lambda config, course: TrotController(config, course), crosses=True
+    ),
+    "auto": Registered(
+        GaitConfig, lambda config, course: GaitSelector(config, course), crosses=True
     ),
 }
 

@@ -27,6 +27,17 @@ class Telemetry:
     # time spent in each phase (they add up to the run's time)
     stopped_for: str = ""  # why the behaviour stopped short of the goal, e.g. a gap that
     # needs a maneuver (empty: it did not)
+    gaits: tuple[tuple[float, str], ...] = ()  # (start time s, gait) of each gait in turn,
+    # when a gait selector ran (empty: one behaviour throughout)
+
+    def gait_at(self, t_s: np.ndarray) -> np.ndarray:
+        """The gait under way at each time (s) of `t_s` ("" where no selector ran)."""
+        t_s = np.asarray(t_s, dtype=float)
+        if not self.gaits:
+            return np.full(t_s.shape, "", dtype=object)
+        starts = np.array([t for t, _ in self.gaits])
+        names = np.array([g for _, g in self.gaits], dtype=object)
+        return names[np.clip(np.searchsorted(starts, t_s, side="right") - 1, 0, None)]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,6 +48,34 @@ class CycleRecord:
     plan_clock_s: float  # the plan's clock after the cycle
     moving_leg: int | None  # the leg in swing, if any (0..3, FL FR BL BR)
     recoveries: int  # so far
+    gait: str = ""  # the gait under way, when a gait selector runs
+
+
+def merged(parts: list[Telemetry], *, gaits: tuple[tuple[float, str], ...]) -> Telemetry:
+    """One account of a run made of several behaviours in turn (`parts`, in order): counts
+    and times summed, footholds concatenated, the tracking error weighted by steps, the route
+    and the reason for stopping those of the last."""
+    last = parts[-1]
+    errors = [(p.foot_tracking_error_m, max(p.steps, 1)) for p in parts]
+    errors = [(e, w) for e, w in errors if e is not None]
+    phases: dict[str, float] = {}
+    for p in parts:
+        for name, t in p.time_by_phase_s.items():
+            phases[name] = phases.get(name, 0.0) + t
+    return Telemetry(
+        recoveries=sum(p.recoveries for p in parts),
+        steps=sum(p.steps for p in parts),
+        foot_tracking_error_m=(
+            sum(e * w for e, w in errors) / sum(w for _, w in errors) if errors else None
+        ),
+        footholds_planned_W=np.vstack([p.footholds_planned_W for p in parts]),
+        footholds_executed_W=np.vstack([p.footholds_executed_W for p in parts]),
+        route_xy=last.route_xy,
+        route_replans=sum(p.route_replans for p in parts),
+        time_by_phase_s=phases,
+        stopped_for=last.stopped_for,
+        gaits=gaits,
+    )
 
 
 def points(rows) -> np.ndarray:
@@ -44,4 +83,4 @@ def points(rows) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 3)
 
 
-__all__ = ["CycleRecord", "Telemetry", "points"]
+__all__ = ["CycleRecord", "Telemetry", "merged", "points"]

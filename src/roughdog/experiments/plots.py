@@ -104,12 +104,32 @@ def plot_crossing(course: HeightMap, rollout, telemetry: Telemetry, path: str | 
             ms=6,
             label="executed footholds",
         )
-    ax.plot(rollout.p_WB[:, 0], rollout.p_WB[:, 1], "-", color="k", lw=1.5, label="body")
+    _body_path(ax, rollout, telemetry)
     ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, path)
 
 
 LEG_COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")  # FL, FR, BL, BR
+GAIT_COLOURS = {"walk": "k", "trot": "tab:red"}
+
+
+def _body_path(ax, rollout, telemetry: Telemetry) -> None:
+    """The body's path: black, or coloured by gait where a gait selector ran."""
+    xy = rollout.p_WB[:, :2]
+    if not telemetry.gaits:
+        ax.plot(xy[:, 0], xy[:, 1], "-", color="k", lw=1.5, label="body")
+        return
+    gait = telemetry.gait_at(rollout.t_s)
+    cuts = np.flatnonzero(gait[1:] != gait[:-1]) + 1
+    labelled = set()
+    for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(xy)]):
+        name = str(gait[a])
+        seg = xy[a : min(b + 1, len(xy))]  # joined to the next segment's first point
+        label = None if name in labelled else f"body ({name})"
+        labelled.add(name)
+        ax.plot(
+            seg[:, 0], seg[:, 1], "-", color=GAIT_COLOURS.get(name, "tab:gray"), lw=1.5, label=label
+        )
 
 
 def plot_previews(

@@ -24,6 +24,7 @@ class SummaryRow:
     realtime_factor: float
     errors: int = 0  # trials whose simulation blew up: not results, so not in n or the rates
     stopped_pct: float = 0.0  # stopped short of the goal, e.g. at a gap that needs a maneuver
+    trot_pct: float | None = None  # share of the time trotting, where a gait selector ran
 
 
 def summarize(
@@ -54,9 +55,20 @@ def summarize(
                 sum(r.realtime_factor for r in rs) / len(rs) if rs else float("nan"),
                 len(all_rs) - len(rs),
                 rate([bool(r.stopped_for) for r in rs]),
+                _trot_pct(rs),
             )
         )
     return rows
+
+
+def _trot_pct(rs: Sequence[TrialResult]) -> float | None:
+    """The mean share (%) of a run's time spent trotting, over the runs a selector made."""
+    shares = [
+        100.0 * r.time_by_gait_s.get("trot", 0.0) / sum(r.time_by_gait_s.values())
+        for r in rs
+        if r.time_by_gait_s and sum(r.time_by_gait_s.values()) > 0
+    ]
+    return sum(shares) / len(shares) if shares else None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -163,7 +175,9 @@ HEADER = (
 )
 
 
-def _cells(row: SummaryRow, errors: bool = False, stopped: bool = False) -> tuple[str, ...]:
+def _cells(
+    row: SummaryRow, errors: bool = False, stopped: bool = False, trot: bool = False
+) -> tuple[str, ...]:
     cells = (
         row.terrain,
         row.config,
@@ -177,27 +191,35 @@ def _cells(row: SummaryRow, errors: bool = False, stopped: bool = False) -> tupl
         _num(row.realtime_factor, 1),
     )
     cells += (_num(row.stopped_pct, 0),) if stopped else ()
+    cells += ("-" if row.trot_pct is None else _num(row.trot_pct, 0),) if trot else ()
     return cells + (str(row.errors),) if errors else cells
 
 
-def _header(rows: Sequence[SummaryRow]) -> tuple[tuple[str, ...], bool, bool]:
-    """The columns; a "stopped %" column (stopped short, e.g. at a gap that needs a
-    maneuver) and an "errors" one (blown-up runs, not results) only when there are any."""
+def _header(rows: Sequence[SummaryRow]) -> tuple[tuple[str, ...], tuple[bool, bool, bool]]:
+    """The columns and which optional ones there are: "stopped %" (stopped short, e.g. at a
+    gap that needs a maneuver), "trot %" (time trotting, where a gait selector ran) and
+    "errors" (blown-up runs, not results), each only when a row has one."""
     errors, stopped = any(r.errors for r in rows), any(r.stopped_pct > 0 for r in rows)
-    header = HEADER + (("stopped %",) if stopped else ()) + (("errors",) if errors else ())
-    return header, errors, stopped
+    trot = any(r.trot_pct is not None for r in rows)
+    header = (
+        HEADER
+        + (("stopped %",) if stopped else ())
+        + (("trot %",) if trot else ())
+        + (("errors",) if errors else ())
+    )
+    return header, (errors, stopped, trot)
 
 
 def markdown_table(rows: Sequence[SummaryRow]) -> str:
-    header, errors, stopped = _header(rows)
+    header, flags = _header(rows)
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(_cells(r, errors, stopped)) + " |" for r in rows]
+    lines += ["| " + " | ".join(_cells(r, *flags)) + " |" for r in rows]
     return "\n".join(lines)
 
 
 def text_table(rows: Sequence[SummaryRow]) -> str:
-    header, errors, stopped = _header(rows)
-    table = [header] + [_cells(r, errors, stopped) for r in rows]
+    header, flags = _header(rows)
+    table = [header] + [_cells(r, *flags) for r in rows]
     widths = [max(len(r[i]) for r in table) for i in range(len(header))]
     fmt = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths))  # noqa: E731
     return "\n".join(

@@ -13,7 +13,9 @@ import numpy as np
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.registry import get_behaviour, make_behaviour_config
 from roughdog.control.telemetry import CycleRecord, Telemetry
+from roughdog.conventions import GAIT_CHOICES
 from roughdog.experiments.metrics import progress_m
+from roughdog.planning.gait_model import SHIPPED
 from roughdog.sim.profiles import Profile, get_profile, profile_variant
 from roughdog.sim.simulator import Outcome, Rollout, Simulator
 from roughdog.sim.start import check_start
@@ -39,7 +41,20 @@ class TrialConfig:
         value is checked for its type and range (errors name `where`)."""
         try:
             table = dict(table)
-            behaviour = table.pop("behaviour", "stand")
+            behaviour = table.pop("behaviour", None)
+            gait = table.pop("gait", None)
+            if gait is not None:  # a gait names its behaviour: auto (the selector), walk, trot
+                if gait not in GAIT_CHOICES:
+                    raise RoughdogError(
+                        f"'gait' must be one of {', '.join(GAIT_CHOICES)}, got {show_value(gait)}"
+                    )
+                if behaviour is not None and behaviour != gait:
+                    raise RoughdogError(
+                        f"'gait' {gait!r} and 'behaviour' {show_value(behaviour)} disagree: "
+                        "give one"
+                    )
+                behaviour = gait
+            behaviour = "stand" if behaviour is None else behaviour
             if not isinstance(behaviour, str):
                 raise RoughdogError(f"'behaviour' must be a name, got {show_value(behaviour)}")
             profile = table.pop("profile", "ideal")
@@ -70,7 +85,7 @@ class TrialConfig:
     def resolved(self) -> dict[str, Any]:
         """Everything that decides a trial besides its course and seed, defaults filled in:
         the behaviour's whole config, the whole profile, the time limit (and the contents of
-        a costs file it names)."""
+        a costs file it names, or of the gait model the selector reads)."""
         behaviour = make_behaviour_config(self.behaviour, dict(self.options))
         flat = behaviour.flat() if hasattr(behaviour, "flat") else dataclasses.asdict(behaviour)
         doc = {
@@ -82,6 +97,8 @@ class TrialConfig:
         costs = doc["config"].get("costs")
         if costs:
             doc["costs_sha256"] = _file_sha256(costs)
+        if "gait_model" in doc["config"]:  # the selector: the model it reads decides too
+            doc["gait_model_sha256"] = _file_sha256(doc["config"]["gait_model"] or SHIPPED)
         return json.loads(json.dumps(doc))  # tuples as lists, as read back from a file
 
 
@@ -129,6 +146,8 @@ class TrialResult:
     error: str = ""  # not a result: the simulation blew up (NaN, Inf, a MuJoCo warning)
     identity: str = ""  # `trial_identity` of its course and configuration
     stopped_for: str = ""  # why the behaviour stopped short of the goal (not a fall)
+    time_by_gait_s: dict[str, float] = dataclasses.field(default_factory=dict)  # time in
+    # each gait, when a gait selector ran (empty: one behaviour throughout)
     analyses: dict[str, Any] = dataclasses.field(default_factory=dict)  # name -> summary of
     # the per-trial analyses its campaign named (`experiments.analyses`)
 
@@ -168,7 +187,16 @@ _FIELD_KINDS = {
     "float": (int, float),
     "float | None": (int, float, type(None)),
     "dict[str, Any]": (dict,),
+    "dict[str, float]": (dict,),
 }
+
+
+def time_by_gait_s(gaits: tuple[tuple[float, str], ...], end_s: float) -> dict[str, float]:
+    """Seconds spent in each gait of a selector's run ((start time s, gait) in turn)."""
+    out: dict[str, float] = {}
+    for (t0, gait), t1 in zip(gaits, [t for t, _ in gaits[1:]] + [end_s]):
+        out[gait] = round(out.get(gait, 0.0) + max(0.0, t1 - t0), 3)
+    return out
 
 
 class TrialRun(NamedTuple):
@@ -250,5 +278,6 @@ def run_trial(
         realtime_factor=round(rollout.realtime_factor, 2),
         error=rollout.error,
         stopped_for=telemetry.stopped_for if not crossed else "",
+        time_by_gait_s=time_by_gait_s(telemetry.gaits, rollout.time_s),
     )
     return TrialRun(result, rollout, telemetry, tuple(driven.cycles) if record_cycles else ())

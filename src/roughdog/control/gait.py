@@ -1,0 +1,244 @@
+"""The gait selector (paper sec. 3.2): before every step, rules choose the walk or the trot.
+
+At each step boundary of the gait under way (its `can_hand_over`), the rules read the
+terrain class the course carries and the ground under the next strides: a class the trot is
+not trusted on always walks; otherwise the trot is chosen where the terrain under the present
+footholds and the next two strides departs from its best plane by at most `max_roughness_m`
+(`planning.gait_model.ground_features`: a uniform slope is smooth, rocks and steps are rough),
+the walk elsewhere. A course with no class (or one the rules do not know) is judged by the roughness
+alone: by a model learned from trot runs (`planning.gait_model`, the shipped one unless
+`gait_model` names another file; `roughdog learn-gait` retrains it), which trots where the chance
+of failing under the next strides is at most `max_trot_risk`. A trot that stops after a failure
+hands over to the walk, which then keeps going for `walk_after_failure_m` before the trot is
+tried again. Each switch starts the next gait from
+the four-foot stance the last one left; every switch is in the telemetry (`gaits`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, ClassVar
+
+import numpy as np
+
+from roughdog import RoughdogError
+from roughdog.control.base import Driven
+from roughdog.control.telemetry import CycleRecord, Telemetry, merged
+from roughdog.control.trot import TrotConfig, TrotController
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.controller import WalkController
+from roughdog.conventions import CONTROL_DT_S, GAITS
+from roughdog.planning.gait_model import FEATURES, SHIPPED, GaitModel, ground_features
+from roughdog.planning.stance import home_offsets_B
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.terrain import HeightMap
+
+TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
+SHARED = ("costs", "route")  # options the walk and the trot take together
+
+
+@dataclasses.dataclass(frozen=True)
+class GaitRules:
+    """When the selector trots (lengths in m)."""
+
+    # Classes the trot is used on (paper Table 8: side slope, V-ditch, modular rocks; flat
+    # ground and plain slopes besides); every other known class walks.
+    trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch", "modular_rocks")
+    max_roughness_m: float = 0.03  # trot where the ground ahead is at most this rough ...
+    resume_roughness_m: float = 0.02  # ... and, once walking, go back to it below this
+    ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
+    walk_after_failure_m: float = 0.2  # after the trot stops for a failure, walk this far
+    min_segment_s: float = 0.5  # a gait runs at least this long before the next switch
+    gait_model: str = ""  # the learned model for courses with no class ("": the shipped one)
+    max_trot_risk: float = 0.05  # ... trots where its chance of failing is at most this ...
+    resume_trot_risk: float = 0.025  # ... and, once walking, goes back to it below this
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "max_roughness_m": (0.0, 0.2),
+        "resume_roughness_m": (0.0, 0.2),
+        "ahead_m": (0.01, 0.5),
+        "walk_after_failure_m": (0.0, 5.0),
+        "min_segment_s": (0.0, 10.0),
+        "max_trot_risk": (0.0, 1.0),
+        "resume_trot_risk": (0.0, 1.0),
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class GaitConfig:
+    """The selector: its rules, the walk and the trot it switches between. Flat option names:
+    the rules' fields, the walk's options as the walk names them, the trot's with a `trot_`
+    prefix; `costs` and `route` go to both gaits unless `trot_costs` / `trot_route` say
+    otherwise."""
+
+    rules: GaitRules = GaitRules()
+    walk: WalkConfig = WalkConfig()
+    trot: TrotConfig = TrotConfig()
+
+    @classmethod
+    def options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
+        """Every flat option: name -> (default, range or None)."""
+        rules = GaitRules()
+        out = {
+            f.name: (getattr(rules, f.name), GaitRules.RANGES.get(f.name))
+            for f in dataclasses.fields(GaitRules)
+            if f.name != "trot_classes"
+        }
+        out.update(WalkConfig.options())
+        trot = TrotConfig()
+        for f in dataclasses.fields(TrotConfig):
+            out[TROT_PREFIX + f.name] = (getattr(trot, f.name), TrotConfig.RANGES.get(f.name))
+        return out
+
+    @classmethod
+    def of(cls, **options: Any) -> GaitConfig:
+        """The default selector with `options` (flat names) replaced."""
+        rule_names = {f.name for f in dataclasses.fields(GaitRules)}
+        rules = {k: v for k, v in options.items() if k in rule_names}
+        trot = {k[len(TROT_PREFIX) :]: v for k, v in options.items() if k.startswith(TROT_PREFIX)}
+        walk = {
+            k: v for k, v in options.items() if k not in rules and not k.startswith(TROT_PREFIX)
+        }
+        for name in SHARED:
+            if name in walk:
+                trot.setdefault(name, walk[name])
+        return cls(
+            dataclasses.replace(GaitRules(), **rules),
+            WalkConfig.of(**walk),
+            dataclasses.replace(TrotConfig(), **trot),
+        )
+
+    def flat(self) -> dict[str, Any]:
+        """Every option by its flat name: what identifies the selector in a campaign."""
+        out = dataclasses.asdict(self.rules)
+        out.update(self.walk.flat())
+        out.update({TROT_PREFIX + k: v for k, v in dataclasses.asdict(self.trot).items()})
+        return out
+
+    def validate(self) -> None:
+        r = self.rules
+        if r.gait_model:
+            GaitModel.load(r.gait_model)  # refused now, not in the first trial
+        if r.resume_trot_risk > r.max_trot_risk:
+            raise RoughdogError(
+                f"resume_trot_risk ({r.resume_trot_risk:g}) must not exceed "
+                f"max_trot_risk ({r.max_trot_risk:g})"
+            )
+        if r.resume_roughness_m > r.max_roughness_m:
+            raise RoughdogError(
+                f"resume_roughness_m ({r.resume_roughness_m:g}) must not exceed "
+                f"max_roughness_m ({r.max_roughness_m:g})"
+            )
+        self.walk.validate()
+        self.trot.validate()
+
+
+@dataclasses.dataclass(eq=False)
+class GaitState:
+    """The selector's run: the gait under way and its own state, and the gaits before it."""
+
+    gait: str
+    inner: Any  # the state of the gait under way
+    t_s: float = 0.0  # control time so far
+    segment_start_s: float = 0.0
+    gaits: list = dataclasses.field(default_factory=list)  # (start time s, gait) of each
+    finished: list = dataclasses.field(default_factory=list)  # Telemetry of each gait before
+    failed_at_xy: np.ndarray | None = None  # where the trot last stopped for a failure
+
+
+class GaitSelector(Driven):
+    """Walk and trot over one course, switching between them at step boundaries."""
+
+    def __init__(
+        self, config: GaitConfig, course: HeightMap, *, params: LittleDogParams = LITTLEDOG
+    ):
+        config.validate()
+        self.config, self.course = config, course
+        self.behaviours = {
+            "walk": WalkController(config.walk, course, params=params),
+            "trot": TrotController(config.trot, course, params=params),
+        }
+        self._home_xy = home_offsets_B(params)[:, :2]
+        self.model = GaitModel.load(config.rules.gait_model or SHIPPED)
+        self.state: GaitState | None = None
+
+    @property
+    def done(self) -> bool:
+        """The gait under way gave up short of the goal (a gap that needs a maneuver)."""
+        return self.state is not None and self.behaviours[self.state.gait].done
+
+    def start(self, estimate: StateEstimate) -> GaitState:
+        gait = self.choose(estimate.p_W_feet, current=None)
+        state = GaitState(gait, self.behaviours[gait].start(estimate))
+        state.gaits.append((0.0, gait))
+        return state
+
+    def step(self, state: GaitState, estimate: StateEstimate) -> tuple[GaitState, JointCommand]:
+        current = self.behaviours[state.gait]
+        if state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
+            self._maybe_switch(state, estimate)
+        state.inner, command = self.behaviours[state.gait].step(state.inner, estimate)
+        state.t_s += CONTROL_DT_S
+        return state, command
+
+    def can_hand_over(self, state: GaitState, estimate: StateEstimate) -> bool:
+        return self.behaviours[state.gait].can_hand_over(state.inner, estimate)
+
+    def telemetry_of(self, state: GaitState) -> Telemetry:
+        now = self.behaviours[state.gait].telemetry_of(state.inner)
+        return merged([*state.finished, now], gaits=tuple(state.gaits))
+
+    def cycle_record(self, state: GaitState) -> CycleRecord:
+        record = self.behaviours[state.gait].cycle_record(state.inner)
+        return dataclasses.replace(record, gait=state.gait)
+
+    # ----- the rules -----
+    def choose(self, p_W_feet: np.ndarray, *, current: str | None) -> str:
+        """The gait for the next strides from this stance (`current`: the one under way)."""
+        rules = self.config.rules
+        terrain = self.course.terrain_id
+        known = terrain in _KNOWN_CLASSES
+        if known and terrain not in rules.trot_classes:
+            return "walk"
+        route = self.behaviours["walk"].planner.route
+        x = ground_features(self.course, route, p_W_feet, self._home_xy, rules.ahead_m)
+        if not known:
+            risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
+            return "trot" if self.model.p_fail(x) <= risk else "walk"
+        rough_m = x[FEATURES.index("roughness_cm")] / 100.0
+        limit = rules.max_roughness_m if current == "trot" else rules.resume_roughness_m
+        return "trot" if rough_m <= limit else "walk"
+
+    def _maybe_switch(self, state: GaitState, estimate: StateEstimate) -> None:
+        rules = self.config.rules
+        inner = state.inner
+        failed = state.gait == "trot" and inner.handover_wanted
+        if failed:
+            state.failed_at_xy = estimate.p_W_feet[:, :2].mean(axis=0)
+            wanted = "walk"
+        elif state.t_s - state.segment_start_s < rules.min_segment_s:
+            return
+        else:
+            wanted = self.choose(estimate.p_W_feet, current=state.gait)
+            if wanted == "trot" and state.failed_at_xy is not None:
+                moved = np.linalg.norm(estimate.p_W_feet[:, :2].mean(axis=0) - state.failed_at_xy)
+                if moved < rules.walk_after_failure_m:
+                    wanted = "walk"
+        if wanted == state.gait:
+            return
+        state.finished.append(self.behaviours[state.gait].telemetry_of(inner))
+        state.gait, state.segment_start_s = wanted, state.t_s
+        state.inner = self.behaviours[wanted].start(estimate)
+        state.gaits.append((round(state.t_s, 6), wanted))
+
+
+def _known_classes() -> frozenset[str]:
+    from roughdog.terrain.generators import TERRAIN_CLASSES
+
+    return frozenset(TERRAIN_CLASSES)
+
+
+_KNOWN_CLASSES = _known_classes()
+
+__all__ = ["GAITS", "GaitConfig", "GaitRules", "GaitSelector", "GaitState"]

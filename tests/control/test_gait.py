@@ -1,0 +1,122 @@
+"""The gait selector: its options, its rules on known ground, and a run the rules keep walking
+that is the walk's own, cycle for cycle."""
+
+import numpy as np
+import pytest
+
+from roughdog import RoughdogError
+from roughdog.control.gait import GaitConfig, GaitSelector
+from roughdog.control.registry import make_behaviour_config
+from roughdog.control.telemetry import Telemetry, merged
+from roughdog.control.walk.config import WalkConfig
+from roughdog.control.walk.controller import WalkController
+from roughdog.experiments.trial import TrialConfig, run_trial
+from roughdog.planning.stance import home_offsets_B
+from roughdog.sim.simulator import Simulator
+from roughdog.terrain import HeightMap, make_course
+
+
+def stance_at(course, x_m: float) -> np.ndarray:
+    """The home stance (4, 3) centred at (x, 0), the feet on the ground."""
+    xy = home_offsets_B()[:, :2] + [x_m, 0.0]
+    return np.column_stack([xy, course.height(xy[:, 0], xy[:, 1])])
+
+
+def test_options_name_the_rules_the_walk_and_the_trot_apart():
+    cfg = make_behaviour_config(
+        "auto", {"max_roughness_m": 0.05, "trot_step_s": 0.3, "alpha": 0.4, "route": "straight"}
+    )
+    assert cfg.rules.max_roughness_m == 0.05 and cfg.trot.step_s == 0.3
+    assert cfg.walk.execution.alpha == 0.4
+    assert cfg.walk.footsteps.route == "straight" and cfg.trot.route == "straight"  # shared
+    flat = cfg.flat()
+    assert flat["trot_step_s"] == 0.3 and flat["alpha"] == 0.4 and flat["max_roughness_m"] == 0.05
+
+
+@pytest.mark.parametrize(
+    "options, words",
+    [
+        ({"trot_nonsense": 1.0}, "unknown option"),
+        ({"max_roughness_m": -1.0}, "max_roughness_m"),
+        ({"max_roughness_m": 0.01, "resume_roughness_m": 0.02}, "resume_roughness_m"),
+        ({"trot_step_s": 0.0}, "trot_step_s"),
+    ],
+)
+def test_bad_options_are_refused_in_one_line(options, words):
+    with pytest.raises(RoughdogError, match=words) as info:
+        make_behaviour_config("auto", options)
+    assert "\n" not in str(info.value)
+
+
+def test_the_rules_walk_where_the_class_says_and_trot_on_smooth_ground():
+    rocks = make_course("rocks", height_m=0.078, seed=0, family="A")
+    flat = make_course("flat", height_m=0.05, seed=0, family="A")
+    assert GaitSelector(GaitConfig(), rocks).choose(stance_at(rocks, 0.25), current=None) == "walk"
+    assert GaitSelector(GaitConfig(), flat).choose(stance_at(flat, 1.0), current=None) == "trot"
+
+
+def test_a_course_with_no_class_is_judged_by_its_roughness_alone():
+    mixed = make_course("mixed", height_m=0.078, seed=0, family="A")
+    assert mixed.terrain_id == ""
+    selector = GaitSelector(GaitConfig(), mixed)
+    assert selector.choose(stance_at(mixed, 0.3), current=None) == "trot"  # the start platform
+    x = mixed.x_m
+    rocks = x[np.argmax(mixed.heights.max(axis=0))]  # the tallest rock's x
+    assert selector.choose(stance_at(mixed, rocks), current="trot") == "walk"
+
+
+def test_where_the_rules_walk_the_run_is_the_walks_own():
+    course = make_course("rocks", height_m=0.078, seed=1, family="A")
+    runs = []
+    for controller in (
+        GaitSelector(GaitConfig(), course),
+        WalkController(WalkConfig(), course),
+    ):
+        rollout = Simulator(course, profile="hw", seed=3).run(controller, time_limit_s=3.0)
+        runs.append((rollout.qpos, controller.telemetry()))
+    (q_auto, tel_auto), (q_walk, tel_walk) = runs
+    np.testing.assert_array_equal(q_auto, q_walk)
+    assert tel_auto.gaits == ((0.0, "walk"),) and tel_walk.gaits == ()
+    assert tel_auto.steps == tel_walk.steps > 0
+
+
+def test_accounts_of_gaits_in_turn_add_up():
+    a = Telemetry(recoveries=1, steps=4, foot_tracking_error_m=0.01, time_by_phase_s={"swing": 1.0})
+    b = Telemetry(
+        recoveries=2, steps=12, foot_tracking_error_m=0.03, time_by_phase_s={"swing": 2.0}
+    )
+    m = merged([a, b], gaits=((0.0, "walk"), (5.0, "trot")))
+    assert (m.recoveries, m.steps) == (3, 16)
+    assert m.foot_tracking_error_m == pytest.approx((0.01 * 4 + 0.03 * 12) / 16)
+    assert m.time_by_phase_s == {"swing": 3.0}
+    assert list(m.gait_at([0.0, 4.99, 5.0, 9.0])) == ["walk", "walk", "trot", "trot"]
+
+
+def _flat_with_rocks(x0_m: float, x1_m: float) -> HeightMap:
+    """A flat course (class "flat") but for a patch of 5 cm rocks over x in [x0, x1)."""
+    rocks = make_course("rocks", height_m=0.05, seed=0, family="A")
+    patch = (rocks.x_m >= x0_m) & (rocks.x_m < x1_m)
+    heights = np.where(patch[None, :], rocks.heights, 0.0)
+    return HeightMap(
+        heights, rocks.resolution, rocks.origin, rocks.start, rocks.goal, terrain_id="flat"
+    )
+
+
+def test_it_walks_the_rough_patch_of_a_flat_course_and_trots_on_at_step_boundaries():
+    course = _flat_with_rocks(0.9, 1.2)
+    selector = GaitSelector(GaitConfig(), course)
+    run = run_trial(course, seed=0, config=TrialConfig("auto", "auto", "ideal"), record_cycles=True)
+    gaits = [g for _, g in run.telemetry.gaits]
+    assert run.result.success and gaits[:3] == ["trot", "walk", "trot"]
+    switches = [
+        i for i in range(1, len(run.cycles)) if run.cycles[i].gait != run.cycles[i - 1].gait
+    ]
+    assert len(switches) == len(gaits) - 1
+    for i in switches:  # on four feet, where the last gait's step had ended
+        assert run.rollout.contact[i - 1].all()
+    walked = run.rollout.p_WB[[i for i, c in enumerate(run.cycles) if c.gait == "walk"], 0]
+    assert walked.min() < 0.9 + 0.1 and walked.max() > 1.2 - 0.1  # the walk had the rocks
+    assert (
+        run.result.time_by_gait_s["trot"] > 0
+        and selector.choose(stance_at(course, 0.4), current=None) == "trot"
+    )
