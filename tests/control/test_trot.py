@@ -10,7 +10,7 @@ from roughdog import RoughdogError
 from roughdog.control.registry import get_behaviour, make_behaviour_config
 from roughdog.control.trot import TrotConfig, TrotController, TrotPhase
 from roughdog.control.trot.arcs import BodyLine, arc_over
-from roughdog.control.trot.cadence import choose, roughness_m
+from roughdog.control.trot.cadence import choose, ground_ahead, roughness_m
 from roughdog.control.trot.planner import TrotPlanner
 from roughdog.conventions import TROT_PAIRS
 from roughdog.experiments.trial import TrialConfig, run_trial
@@ -103,7 +103,7 @@ def test_a_body_stop_leaves_at_its_speed_and_comes_to_rest():
     assert v_start[0] == pytest.approx(0.3, abs=1e-3) and abs(v_end[0]) < 1e-3
 
 
-def test_rough_ground_gets_a_shorter_slower_step_than_a_slope():
+def test_rough_ground_gets_a_shorter_slower_step_than_slopes_and_ditches():
     cfg = TrotConfig()
     route = TrotPlanner(FLAT, cfg).route
     home = home_offsets_B()[:, :2]
@@ -112,10 +112,46 @@ def test_rough_ground_gets_a_shorter_slower_step_than_a_slope():
     slope = roughness_m(tilted, route, stance_at(tilted, 0.3), home, 0.1)
     rough = roughness_m(ROCKS, route, stance_at(ROCKS, 0.6), home, 0.1)
     assert flat < 1e-9 and slope < 1e-6 and rough > 0.02
+    # A side slope, its twisted blend-in and a V-ditch are smooth, each foot on its own plane;
+    # the side slope is the rise across the route under the feet.
+    for terrain, x, side in (
+        ("side_slope", 1.0, 0.27),
+        ("side_slope", 0.65, None),
+        ("v_ditch", 1.0, 0.34),
+    ):
+        course = make_course(terrain, height_m=0.108, seed=0)
+        r, s = ground_ahead(course, route, stance_at(course, x), home, 0.1)
+        assert r < cfg.smooth_height_m
+        if side is not None:
+            assert s == pytest.approx(side, abs=0.02)
     fast, slow = choose(cfg, flat), choose(cfg, rough)
     assert (fast.d_body_m, fast.step_s) == (cfg.d_body_m, cfg.step_s)
     assert slow.d_body_m < fast.d_body_m and slow.step_s > fast.step_s
     assert slow.swing_s == pytest.approx(cfg.swing_fraction * slow.step_s)
+
+
+def test_a_foot_landed_short_is_held_where_it_landed_on_a_side_slope_only():
+    # Near its foothold on level ground a foot counts as on it (steps stay long and even);
+    # across a slope the errors would add up and tip the body, so it stands where it landed.
+    held = {}
+    for terrain in ("flat", "side_slope"):
+        course = make_course(terrain, height_m=0.108, seed=0)
+        ctrl = TrotController(TrotConfig(), course)
+        feet = stance_at(course, 1.0)
+        step = ctrl.planner.pair_step(feet, 0, ctrl.planner.pose_over(feet))
+        state = ctrl.start(Simulator(course, profile="ideal", seed=0).estimate())
+        state.begin(step)
+        leg, target = step.legs[0], step.targets_W[0]
+        landed = target - [0.02, 0.0, 0.0]
+        est = Simulator(course, profile="ideal", seed=0).estimate()
+        est.p_W_feet[leg] = landed
+        est.contact[leg] = True
+        ctrl._touchdown(state, est, leg)
+        held[terrain] = (state.stance_W[leg][:2], target[:2], landed[:2])
+    at, planned, _ = held["flat"]
+    np.testing.assert_allclose(at, planned)
+    at, _, short = held["side_slope"]
+    np.testing.assert_allclose(at, short)
 
 
 def test_a_failing_trot_stops_on_four_feet_and_asks_to_hand_over():

@@ -20,7 +20,7 @@ class TrotConfig:
 
     Each pair step lasts `step_s`: its feet swing for `swing_fraction` of it, then all four
     feet stand. Step length and pace come from the ground ahead (`cadence`): where the
-    terrain under the next footholds departs from a plane by `smooth_height_m` or less the
+    terrain under the next footholds departs from its local planes by `smooth_height_m` or less the
     `d_body_m` / `step_s` pair applies, from `rough_height_m` on the `_rough` pair, and in
     between a linear blend."""
 
@@ -47,7 +47,9 @@ class TrotConfig:
     tilt_gain: float = StanceConfig.tilt_gain  # body roll/pitch: this share of the feet plane's
     preload_m: float = 0.002  # stance feet commanded this far into the ground
     foothold_tolerance_m: float = 0.04  # a foot down this close to its planned foothold is
-    # taken to stand there (the next pair is planned from the plan), else where it landed
+    # taken to stand there (the next pair is planned from the plan), else where it landed ...
+    level_side_slope: float = 0.05  # ... where the side slope is at most this; on ground
+    # tilted across the route, where it landed (errors there add up and tip the body)
     # The footstep search (paper: smaller box than the walk's, one step deep).
     half_fore_m: float = FootstepConfig.trot_half_fore_m
     half_lat_m: float = FootstepConfig.trot_half_lat_m
@@ -88,6 +90,7 @@ class TrotConfig:
         "tilt_gain": (0.0, 1.0),
         "preload_m": (0.0, 0.02),
         "foothold_tolerance_m": (0.0, 0.2),
+        "level_side_slope": (0.0, 2.0),
         "half_fore_m": (0.0, 0.06),
         "half_lat_m": (0.0, 0.05),
         "top_k": (1, 50),

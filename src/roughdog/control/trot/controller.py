@@ -192,14 +192,17 @@ class TrotController(Driven):
         return _PHASE_OF_KIND[kind]
 
     def _touchdown(self, s: TrotState, est: StateEstimate, leg: int) -> None:
-        """The foot is down: held where it landed, or where it was meant to land if that is
-        within `foothold_tolerance_m` (the feet land a little short of the plan as the body
-        lags its set-points; planning on from there shortens and unevens the steps)."""
+        """The foot is down: held where it landed, or, on ground level across the route, where
+        it was meant to land if that is within `foothold_tolerance_m` (the feet land a little
+        short of the plan as the body lags its set-points; planning on from there shortens
+        and unevens the steps, but on a side slope the errors add up and tip the body)."""
         s.touched.add(leg)
         planned = s.step.targets_W[s.step.legs.index(leg)]
         landed = self.planner.on_ground(est.p_W_feet[leg]) if est.contact[leg] else planned
         off = float(np.linalg.norm(landed[:2] - planned[:2]))
-        s.stance_W[leg] = planned if off <= self.config.foothold_tolerance_m else landed
+        cad, cfg = s.step.cadence, self.config
+        level = cad is None or cad.side_slope <= cfg.level_side_slope
+        s.stance_W[leg] = planned if level and off <= cfg.foothold_tolerance_m else landed
         s.touchdowns_W.append(landed.copy())
         if s.step.kind == "trot":
             s.steps += 1

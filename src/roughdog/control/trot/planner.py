@@ -101,10 +101,10 @@ class TrotPlanner:
         gradually from `previous`; None if the search finds no feasible pair."""
         cfg = self.config
         self._follow_route(stance_W)
-        rough = cadence.roughness_m(
+        rough, side = cadence.ground_ahead(
             self.course, self.route, stance_W, self._home_xy, max(cfg.d_body_m, 0.02)
         )
-        cad = cadence.limited(cfg, cadence.choose(cfg, rough, ramp), previous)
+        cad = cadence.limited(cfg, cadence.choose(cfg, rough, ramp, side), previous)
         pair = TROT_PAIRS[pair_index % 2]
         for shorter in SHORTER:  # a shorter step, then one under the feet's centre
             d = shorter * cad.d_body_m
