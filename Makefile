@@ -31,6 +31,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_motion.py
 	$(BIN)/python benchmarks/bench_footsteps.py
 	$(BIN)/python benchmarks/bench_walk.py
+	$(BIN)/python benchmarks/bench_gaits.py
 	$(BIN)/python benchmarks/bench_route.py
 
 format: $(STAMP)

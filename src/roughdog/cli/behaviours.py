@@ -29,9 +29,12 @@ def finish_trial(args, result, rollout, course) -> int:
         state = f"stopped ({result.stopped_for})"
     else:
         state = "fell" if result.fell else "timeout"
+    gaits = result.time_by_gait_s
+    split = ", ".join(f"{g} {t:.1f} s" for g, t in gaits.items() if t > 0) if gaits else ""
     print(
         f"{state}: {result.time_s:.1f} s, {result.speed_cm_s:.2f} cm/s, "
         f"{result.recoveries} recoveries, realtime x{result.realtime_factor:.1f}"
+        + (f" ({split})" if split else "")
         + (f" ({rollout.fall_reason})" if rollout.fall_reason else "")
     )
     if args.json:
