@@ -44,7 +44,8 @@ class TrotConfig:
     # lagging its servos or a body pitched up still meets the ground on time; touchdown
     # (contact) ends the arc where the foot is
     body_height_m: float = 0.12  # body origin above the feet's centre
-    tilt_gain: float = StanceConfig.tilt_gain  # body roll/pitch: this share of the feet plane's
+    tilt_gain: float = 0.2  # body roll/pitch: this share of the feet plane's (less than the
+    # walk's 0.5: a trotting body rolled further over a side slope tipped over downhill)
     preload_m: float = 0.002  # stance feet commanded this far into the ground
     foothold_tolerance_m: float = 0.04  # a foot down this close to its planned foothold is
     # taken to stand there (the next pair is planned from the plan), else where it landed ...
