@@ -24,21 +24,22 @@ def stance_at(course, x_m: float) -> np.ndarray:
 
 def test_options_name_the_rules_the_walk_and_the_trot_apart():
     cfg = make_behaviour_config(
-        "auto", {"max_roughness_m": 0.05, "trot_step_s": 0.3, "alpha": 0.4, "route": "straight"}
+        "auto", {"max_trot_risk": 0.2, "trot_step_s": 0.3, "alpha": 0.4, "route": "straight"}
     )
-    assert cfg.rules.max_roughness_m == 0.05 and cfg.trot.step_s == 0.3
+    assert cfg.rules.max_trot_risk == 0.2 and cfg.trot.step_s == 0.3
     assert cfg.walk.execution.alpha == 0.4
     assert cfg.walk.footsteps.route == "straight" and cfg.trot.route == "straight"  # shared
     flat = cfg.flat()
-    assert flat["trot_step_s"] == 0.3 and flat["alpha"] == 0.4 and flat["max_roughness_m"] == 0.05
+    assert flat["trot_step_s"] == 0.3 and flat["alpha"] == 0.4 and flat["max_trot_risk"] == 0.2
 
 
 @pytest.mark.parametrize(
     "options, words",
     [
         ({"trot_nonsense": 1.0}, "unknown option"),
-        ({"max_roughness_m": -1.0}, "max_roughness_m"),
-        ({"max_roughness_m": 0.01, "resume_roughness_m": 0.02}, "resume_roughness_m"),
+        ({"max_trot_risk": -1.0}, "max_trot_risk"),
+        ({"max_trot_risk": 0.01, "resume_trot_risk": 0.02}, "resume_trot_risk"),
+        ({"gait_model": "/nonexistent/model.json"}, "not a gait model"),
         ({"trot_step_s": 0.0}, "trot_step_s"),
     ],
 )
@@ -55,7 +56,7 @@ def test_the_rules_walk_where_the_class_says_and_trot_on_smooth_ground():
     assert GaitSelector(GaitConfig(), flat).choose(stance_at(flat, 1.0), current=None) == "trot"
 
 
-def test_a_course_with_no_class_is_judged_by_its_roughness_alone():
+def test_a_course_with_no_class_is_judged_by_its_ground_alone():
     mixed = make_course("mixed", height_m=0.078, seed=0, family="A")
     assert mixed.terrain_id == ""
     selector = GaitSelector(GaitConfig(), mixed)

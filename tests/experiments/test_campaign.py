@@ -393,6 +393,15 @@ def test_paper_tables_are_set_beside_ours():
     assert "| rocks-B0-11.7cm | hal | 100 | 30.00 ± 0.00 | 33.46 |" in text6
     assert "| rocks-B0-11.7cm | uniform | 0 | fell | fell |" in text6
     assert "| rocks-B0-11.7cm | hand-set | 0 | fell | n/a |" in text6
+    rs8 = [
+        dataclasses.replace(
+            r, terrain="v_ditch-Bx10-10.8cm", max_height_cm=10.8, config="auto",
+            time_by_gait_s={"trot": 30.0},
+        )
+        for r in rs
+    ]  # fmt: skip
+    text8 = campaign_report("table8_trot", summarize(rs8), command="x", results=rs8)
+    assert "| v_ditch | 10.8 | auto | 100 | 5.00 ± 0.00 | 100 | 16.8 (3 of 3) |" in text8
 
 
 def test_trials_run_seed_major_so_a_stopped_campaign_is_balanced():

@@ -1,17 +1,16 @@
 """The gait selector (paper sec. 3.2): before every step, rules choose the walk or the trot.
 
-At each step boundary of the gait under way (its `can_hand_over`), the rules read the
-terrain class the course carries and the ground under the next strides: a class the trot is
-not trusted on always walks; otherwise the trot is chosen where the terrain under the present
-footholds and the next two strides departs from its best plane by at most `max_roughness_m`
-(`planning.gait_model.ground_features`: a uniform slope is smooth, rocks and steps are rough),
-the walk elsewhere. A course with no class (or one the rules do not know) is judged by the roughness
-alone: by a model learned from trot runs (`planning.gait_model`, the shipped one unless
-`gait_model` names another file; `roughdog learn-gait` retrains it), which trots where the chance
-of failing under the next strides is at most `max_trot_risk`. A trot that stops after a failure
-hands over to the walk, which then keeps going for `walk_after_failure_m` before the trot is
-tried again. Each switch starts the next gait from
-the four-foot stance the last one left; every switch is in the telemetry (`gaits`).
+At each step boundary of the gait under way (its `can_hand_over`), a class the trot is not
+trusted on (known, but not in `trot_classes`) always walks. Elsewhere, and on a course with
+no class, the ground under the present footholds and the next two strides decides: a model
+learned from trot runs (`planning.gait_model`: the shipped one unless `gait_model` names
+another file; `roughdog learn-gait` retrains it) gives the chance that the trot fails there
+from four features of the height map (among them the paper's height differential of the
+legs), and the selector trots where that is at most `max_trot_risk` (once walking, below
+`resume_trot_risk`). A trot that stops after a failure hands over to the walk, which then
+keeps going for `walk_after_failure_m` before the trot is tried again. Each switch starts the
+next gait from the four-foot stance the last one left; every switch is in the telemetry
+(`gaits`).
 """
 
 from __future__ import annotations
@@ -28,7 +27,7 @@ from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.conventions import CONTROL_DT_S, GAITS
-from roughdog.planning.gait_model import FEATURES, SHIPPED, GaitModel, ground_features
+from roughdog.planning.gait_model import SHIPPED, GaitModel, ground_features
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
@@ -45,18 +44,14 @@ class GaitRules:
     # Classes the trot is used on (paper Table 8: side slope, V-ditch, modular rocks; flat
     # ground and plain slopes besides); every other known class walks.
     trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch", "modular_rocks")
-    max_roughness_m: float = 0.03  # trot where the ground ahead is at most this rough ...
-    resume_roughness_m: float = 0.02  # ... and, once walking, go back to it below this
     ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
     walk_after_failure_m: float = 0.2  # after the trot stops for a failure, walk this far
     min_segment_s: float = 0.5  # a gait runs at least this long before the next switch
-    gait_model: str = ""  # the learned model for courses with no class ("": the shipped one)
-    max_trot_risk: float = 0.05  # ... trots where its chance of failing is at most this ...
-    resume_trot_risk: float = 0.025  # ... and, once walking, goes back to it below this
+    gait_model: str = ""  # the learned model of where the trot fails ("": the shipped one)
+    max_trot_risk: float = 0.05  # trot where its chance of failing is at most this ...
+    resume_trot_risk: float = 0.025  # ... and, once walking, go back to it below this
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
-        "max_roughness_m": (0.0, 0.2),
-        "resume_roughness_m": (0.0, 0.2),
         "ahead_m": (0.01, 0.5),
         "walk_after_failure_m": (0.0, 5.0),
         "min_segment_s": (0.0, 10.0),
@@ -124,11 +119,6 @@ class GaitConfig:
             raise RoughdogError(
                 f"resume_trot_risk ({r.resume_trot_risk:g}) must not exceed "
                 f"max_trot_risk ({r.max_trot_risk:g})"
-            )
-        if r.resume_roughness_m > r.max_roughness_m:
-            raise RoughdogError(
-                f"resume_roughness_m ({r.resume_roughness_m:g}) must not exceed "
-                f"max_roughness_m ({r.max_roughness_m:g})"
             )
         self.walk.validate()
         self.trot.validate()
@@ -203,12 +193,8 @@ class GaitSelector(Driven):
             return "walk"
         route = self.behaviours["walk"].planner.route
         x = ground_features(self.course, route, p_W_feet, self._home_xy, rules.ahead_m)
-        if not known:
-            risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
-            return "trot" if self.model.p_fail(x) <= risk else "walk"
-        rough_m = x[FEATURES.index("roughness_cm")] / 100.0
-        limit = rules.max_roughness_m if current == "trot" else rules.resume_roughness_m
-        return "trot" if rough_m <= limit else "walk"
+        risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
+        return "trot" if self.model.p_fail(x) <= risk else "walk"
 
     def _maybe_switch(self, state: GaitState, estimate: StateEstimate) -> None:
         rules = self.config.rules

@@ -52,3 +52,30 @@ TABLE7_SPEED_CM_S: dict[str, float] = {
     "gap": 5.9,
 }
 TABLE7_AVERAGE_CM_S = 6.3
+
+# Table 8 (Phase III, the trot and maneuvers where possible): speed (cm/s) and successes of 3
+# on each class's test board, obstacles up to 10.8 cm. The optional boards side slope, V-ditch
+# and scaled steps were trotted or walked as the gait selector chose.
+TABLE8_SPEED_CM_S: dict[str, float] = {
+    "gap": 13.1,
+    "barrier": 13.2,
+    "sloped_rocks": 5.7,
+    "modular_rocks": 11.3,
+    "logs": 4.8,
+    "steps": 6.2,
+    "side_slope": 23.7,
+    "v_ditch": 16.8,
+    "scaled_steps": 6.6,
+}
+TABLE8_SUCCESSES_OF_3: dict[str, int] = {
+    "gap": 3,
+    "barrier": 3,
+    "sloped_rocks": 3,
+    "modular_rocks": 3,
+    "logs": 3,
+    "steps": 3,
+    "side_slope": 2,
+    "v_ditch": 3,
+    "scaled_steps": 2,
+}
+TABLE8_AVERAGE_CM_S = 9.7  # of the six required boards

@@ -303,6 +303,19 @@ def _table6_line(row: SummaryRow, h: float, paper) -> str | None:
     return f"| {row.terrain} | {row.config} | {row.success_pct:.0f} | {ours} | {ref_txt} |"
 
 
+def _table8_line(row: SummaryRow, h: float, paper) -> str | None:
+    terrain_class = row.terrain.split("-")[0]
+    ref = paper.TABLE8_SPEED_CM_S.get(terrain_class)
+    ref_txt = (
+        "-" if ref is None else (f"{ref:.1f} ({paper.TABLE8_SUCCESSES_OF_3[terrain_class]} of 3)")
+    )
+    return (
+        f"| {terrain_class} | {h:g} | {row.config} | {row.success_pct:.0f} | "
+        f"{_pm(row.speed_cm_s)} | {_num(row.trot_pct, 0) if row.trot_pct is not None else '-'} "
+        f"| {ref_txt} |"
+    )
+
+
 # campaign name -> (header lines, one line per summary row or None to leave the row out)
 _PAPER_TABLES = {
     "table2": (
@@ -324,6 +337,14 @@ _PAPER_TABLES = {
             "|---|---|---|---|---|",
         ],
         _table6_line,
+    ),
+    "table8_trot": (
+        [
+            "| class | max height cm | gait | success % (ours) | speed cm/s (ours) | trot % "
+            "| speed cm/s (paper, Phase III) |",
+            "|---|---|---|---|---|---|---|",
+        ],
+        _table8_line,
     ),
 }
 

@@ -2,11 +2,12 @@
 learned from outcomes): from the height map under the next strides alone, the chance that the
 trot fails there.
 
-The ground under a stance is read as in the trot's cadence: squares round the present
-footholds and the home spots of the next two strides (`ground_patch`). Four numbers describe
-it (`FEATURES`): its peak-to-peak departure from its best plane, that plane's slope, the legs'
-height differential (peak to peak of the footholds' heights), and the 90th percentile of the
-local slope over the squares (edges and risers). A logistic model of those, fitted to trot
+The ground under a stance is read as the trot's cadence reads it: 4 cm squares round the
+present footholds and the home spots of the next two strides (`ground_squares`). Four numbers
+describe it (`FEATURES`): the largest departure of a square from its own plane (`roughness_m`),
+the slope of one plane over all the squares, the legs' height differential (peak to peak of
+the footholds' heights), and the 90th percentile of the local slope over the squares (edges
+and risers). A logistic model of those, fitted to trot
 runs on development boards (`experiments.gait_data`, `learning.gait_fit`), gives P(the trot
 fails within the next strides); the selector trots where that is at most its
 `max_trot_risk`. The shipped
@@ -33,32 +34,41 @@ _SQUARE = _SQUARE.reshape(-1, 2)  # offsets (25, 2) of a 4 cm square's samples
 SHIPPED = Path(__file__).with_name("gait_model.json")
 
 
-def ground_patch(
+def ground_squares(
     course: HeightMap,
     route: Route,
     stance_W: np.ndarray,
     home_B_xy: np.ndarray,
     ahead_m: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """(xy (N, 2), z (N,)): samples of the terrain over 4 cm squares round the footholds
-    (4, 3) and the home spots (offsets `home_B_xy` (4, 2)) about the route's points `ahead_m`
-    and twice that ahead of the feet's centre."""
+) -> tuple[np.ndarray, np.ndarray, float]:
+    """(xy (12, 25, 2), z (12, 25), the route's heading at the feet): the terrain sampled over
+    4 cm squares round the footholds (4, 3), then round the home spots (offsets `home_B_xy`
+    (4, 2)) about the route's points `ahead_m` and twice that ahead of the feet's centre."""
     s0, _ = route.nearest(stance_W[:, :2].mean(axis=0))
     spots = [stance_W[:, :2]]
     for k in (1, 2):
-        s = s0 + k * ahead_m
+        c, s = route.point_at(s0 + k * ahead_m), s0 + k * ahead_m
         yaw = route.heading_at(s)
-        R2 = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
-        spots.append(route.point_at(s) + home_B_xy @ R2.T)
-    xy = (np.vstack(spots)[:, None, :] + _SQUARE[None]).reshape(-1, 2)
-    return xy, course.height(xy[:, 0], xy[:, 1])
+        R2 = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+        spots.append(c + home_B_xy @ R2.T)
+    xy = np.vstack(spots)[:, None, :] + _SQUARE[None]
+    z = course.height(xy[..., 0].ravel(), xy[..., 1].ravel()).reshape(xy.shape[:2])
+    return xy, z, route.heading_at(s0)
 
 
-def best_plane(xy: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(residuals (N,), gradient (2,)) of the least-squares plane through the samples."""
-    A = np.column_stack([np.ones(len(xy)), xy - xy.mean(axis=0)])
-    coef, *_ = np.linalg.lstsq(A, z, rcond=None)
-    return z - A @ coef, coef[1:]
+def square_planes(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each square's own least-squares plane: (coefficients (3, 12): z at the square's centre,
+    dz/dx, dz/dy; departures (12, 25) of the samples from it)."""
+    A = np.column_stack([np.ones(len(_SQUARE)), _SQUARE])  # (25, 3), the same for each square
+    coef, *_ = np.linalg.lstsq(A, z.T, rcond=None)
+    return coef, (z.T - A @ coef).T
+
+
+def roughness_m(z: np.ndarray) -> float:
+    """The largest peak-to-peak departure (m) of a square's terrain from that square's own
+    plane: a uniform or twisted slope, or a V-ditch's crease between the feet, is smooth; a
+    rock edge or a riser under a foot is rough."""
+    return float(np.ptp(square_planes(z)[1], axis=1).max())
 
 
 def ground_features(
@@ -69,13 +79,15 @@ def ground_features(
     ahead_m: float,
 ) -> np.ndarray:
     """The `FEATURES` (4,) of the ground under a stance and its next two strides."""
-    xy, z = ground_patch(course, route, stance_W, home_B_xy, ahead_m)
-    residual, grad = best_plane(xy, z)
-    local = np.linalg.norm(course.gradient(xy[:, 0], xy[:, 1]), axis=-1)
+    xy, z, _ = ground_squares(course, route, stance_W, home_B_xy, ahead_m)
+    flat_xy, flat_z = xy.reshape(-1, 2), z.ravel()
+    A = np.column_stack([np.ones(len(flat_xy)), flat_xy - flat_xy.mean(axis=0)])
+    coef, *_ = np.linalg.lstsq(A, flat_z, rcond=None)  # one plane over every square
+    local = np.linalg.norm(course.gradient(flat_xy[:, 0], flat_xy[:, 1]), axis=-1)
     return np.array(
         [
-            100.0 * float(np.ptp(residual)),
-            math.degrees(math.atan(float(np.linalg.norm(grad)))),
+            100.0 * roughness_m(z),
+            math.degrees(math.atan(float(np.linalg.norm(coef[1:])))),
             100.0 * float(np.ptp(stance_W[:, 2])),
             math.degrees(math.atan(float(np.percentile(local, 90)))),
         ]
@@ -126,4 +138,12 @@ class GaitModel:
         return model
 
 
-__all__ = ["FEATURES", "SHIPPED", "GaitModel", "best_plane", "ground_features", "ground_patch"]
+__all__ = [
+    "FEATURES",
+    "SHIPPED",
+    "GaitModel",
+    "ground_features",
+    "ground_squares",
+    "roughness_m",
+    "square_planes",
+]
