@@ -170,6 +170,23 @@ def test_a_failing_trot_stops_on_four_feet_and_asks_to_hand_over():
     assert ctrl.telemetry().stopped_for == s.stopped_for
 
 
+def test_brought_to_rest_it_stands_on_four_feet_without_counting_a_failure():
+    ctrl = TrotController(TrotConfig(), FLAT)
+    sim = Simulator(FLAT, profile="hw", seed=0)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(150):  # 1.5 s of trotting
+        est = sim.cycle(ctrl(est))
+    x_asked = est.p_WB[0]
+    ctrl.come_to_rest(ctrl.state, est)
+    for _ in range(60):  # its stop (0.4 s) and a little standing
+        est = sim.cycle(ctrl(est))
+    s = ctrl.state
+    assert s.phase is TrotPhase.STOPPED and s.stops == 0 and not s.handover_wanted
+    assert est.contact.all() and ctrl.can_hand_over(s, est)
+    assert np.linalg.norm(est.v_WB[:2]) < 0.05 and est.p_WB[0] - x_asked < 0.12
+
+
 def test_it_can_hand_over_only_at_a_pair_boundary_on_four_feet():
     ctrl = TrotController(TrotConfig(), FLAT)
     sim = Simulator(FLAT, profile="ideal", seed=0)

@@ -45,6 +45,8 @@ class GaitRules:
     # ground and plain slopes besides); every other known class walks.
     trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch", "modular_rocks")
     ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
+    stopping_m: float = 0.15  # ... and the ground read again this much further on, where a
+    # trot coming to rest would stand
     walk_after_failure_m: float = 0.2  # after the trot stops for a failure, walk this far
     min_segment_s: float = 0.5  # a gait runs at least this long before the next switch
     gait_model: str = ""  # the learned model of where the trot fails ("": the shipped one)
@@ -53,6 +55,7 @@ class GaitRules:
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "ahead_m": (0.01, 0.5),
+        "stopping_m": (0.0, 1.0),
         "walk_after_failure_m": (0.0, 5.0),
         "min_segment_s": (0.0, 10.0),
         "max_trot_risk": (0.0, 1.0),
@@ -168,6 +171,8 @@ class GaitSelector(Driven):
         current = self.behaviours[state.gait]
         if state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             self._maybe_switch(state, estimate)
+        elif state.gait == "trot" and self._trot_should_rest(state):
+            current.come_to_rest(state.inner, estimate)  # then hand over once it stands
         state.inner, command = self.behaviours[state.gait].step(state.inner, estimate)
         state.t_s += CONTROL_DT_S
         return state, command
@@ -192,9 +197,27 @@ class GaitSelector(Driven):
         if known and terrain not in rules.trot_classes:
             return "walk"
         route = self.behaviours["walk"].planner.route
-        x = ground_features(self.course, route, p_W_feet, self._home_xy, rules.ahead_m)
         risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
-        return "trot" if self.model.p_fail(x) <= risk else "walk"
+        s0, _ = route.nearest(p_W_feet[:, :2].mean(axis=0))
+        for d in (0.0, rules.stopping_m):  # here, and where a trot stopping now would stand
+            shift = route.point_at(s0 + d) - route.point_at(s0)
+            stance = p_W_feet + np.array([shift[0], shift[1], 0.0])
+            if d > 0:
+                stance[:, 2] = self.course.height(stance[:, 0], stance[:, 1])
+            x = ground_features(self.course, route, stance, self._home_xy, rules.ahead_m)
+            if self.model.p_fail(x) > risk:
+                return "walk"
+        return "trot"
+
+    def _trot_should_rest(self, state: GaitState) -> bool:
+        """At a pair step's start where four feet are not all down (so no hand-over now): is
+        the ground ahead of the trot's footholds the walk's?"""
+        inner = state.inner
+        if inner.t_step != 0.0 or inner.step.kind != "trot":
+            return False
+        if state.t_s - state.segment_start_s < self.config.rules.min_segment_s:
+            return False
+        return self.choose(inner.stance_W, current="trot") == "walk"
 
     def _maybe_switch(self, state: GaitState, estimate: StateEstimate) -> None:
         rules = self.config.rules

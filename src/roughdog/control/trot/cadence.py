@@ -15,11 +15,9 @@ import dataclasses
 import numpy as np
 
 from roughdog.control.trot.config import TrotConfig
+from roughdog.planning.gait_model import ground_squares, square_planes
 from roughdog.planning.route import Route
 from roughdog.terrain import HeightMap
-
-_SQUARE = np.stack(np.meshgrid(np.linspace(-0.02, 0.02, 5), np.linspace(-0.02, 0.02, 5)), -1)
-_SQUARE = _SQUARE.reshape(-1, 2)  # offsets (25, 2) of a 4 cm square's samples
 
 
 @dataclasses.dataclass(frozen=True)
@@ -33,22 +31,6 @@ class Cadence:
     side_slope: float = 0.0  # rise per metre across the route under the feet
 
 
-def _spots(
-    route: Route, stance_W: np.ndarray, home_B_xy: np.ndarray, ahead_m: float
-) -> tuple[np.ndarray, float]:
-    """The centres (12, 2) of the squares (the footholds, then the home spots about the
-    centres `ahead_m` and twice that along the route) and the route's heading there."""
-    centre = stance_W[:, :2].mean(axis=0)
-    s0, _ = route.nearest(centre)
-    spots = [stance_W[:, :2]]
-    for k in (1, 2):
-        c, s = route.point_at(s0 + k * ahead_m), s0 + k * ahead_m
-        yaw = route.heading_at(s)
-        R2 = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
-        spots.append(c + home_B_xy @ R2.T)
-    return np.vstack(spots), route.heading_at(s0)
-
-
 def ground_ahead(
     course: HeightMap,
     route: Route,
@@ -57,18 +39,15 @@ def ground_ahead(
     ahead_m: float,
 ) -> tuple[float, float]:
     """(roughness m, side slope) of the ground under the footholds (4, 3) and the home spots
-    (offsets `home_B_xy` (4, 2)) of the next two pair steps: the largest peak-to-peak
-    departure of a square's terrain from that square's own best plane (a twisted blend or
-    the crease of a V-ditch between the feet is not rough, a rock edge under a foot is), and
-    the mean rise across the route per metre of the squares' planes."""
-    spots, yaw = _spots(route, stance_W, home_B_xy, ahead_m)
-    xy = spots[:, None, :] + _SQUARE[None]  # (12, 25, 2)
-    z = course.height(xy[..., 0].ravel(), xy[..., 1].ravel()).reshape(xy.shape[:2])
-    A = np.column_stack([np.ones(len(_SQUARE)), _SQUARE])  # (25, 3), the same for each square
-    coef, *_ = np.linalg.lstsq(A, z.T, rcond=None)  # (3, 12)
-    rough = float(np.max(np.ptp(z.T - A @ coef, axis=0)))
+    (offsets `home_B_xy` (4, 2)) of the next two pair steps (`planning.gait_model`): the
+    largest peak-to-peak departure of a 4 cm square's terrain from that square's own best
+    plane (a twisted blend or the crease of a V-ditch between the feet is not rough, a rock
+    edge under a foot is), and the mean rise across the route per metre of the squares'
+    planes."""
+    _, z, yaw = ground_squares(course, route, stance_W, home_B_xy, ahead_m)
+    coef, departures = square_planes(z)
     side = np.array([-np.sin(yaw), np.cos(yaw)])
-    return rough, float(np.mean(np.abs(side @ coef[1:])))
+    return float(np.ptp(departures, axis=1).max()), float(np.mean(np.abs(side @ coef[1:])))
 
 
 def roughness_m(

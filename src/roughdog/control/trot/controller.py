@@ -238,10 +238,22 @@ class TrotController(Driven):
         s.footholds_W.extend(nxt.targets_W)
         s.cadences.append(nxt.cadence)
 
+    def come_to_rest(self, state: TrotState, estimate: StateEstimate) -> None:
+        """Stop on four feet now, not for a failure (none is counted, no hand-over is asked
+        for): a gait selector that wants another gait where the trot's pair boundaries seldom
+        find four feet down waits for it to stand (`can_hand_over`)."""
+        if state.step.kind not in ("stop", "stopped"):
+            self._rest(state, estimate)
+
     def _stop(self, s: TrotState, est: StateEstimate, reason: str) -> None:
-        """Put the feet in the air down below where they are, and come to rest on four feet."""
+        """Come to rest after a failure, and ask to hand over."""
         s.stops += 1
-        s.handover_wanted, s.stopped_for, s.stopped_s = True, f"trot stopped: {reason}", 0.0
+        s.handover_wanted, s.stopped_for = True, f"trot stopped: {reason}"
+        self._rest(s, est)
+
+    def _rest(self, s: TrotState, est: StateEstimate) -> None:
+        """Put the feet in the air down below where they are, and come to rest on four feet."""
+        s.stopped_s = 0.0
         down = {g: est.p_W_feet[g].copy() for g in s.step.legs if g not in s.touched}
         pose = (est.p_WB.copy(), est.R_WB.copy())
         v0 = est.v_WB.copy()
