@@ -51,6 +51,22 @@ class CycleRecord:
     gait: str = ""  # the gait under way, when a gait selector runs
 
 
+def account(state, planner, *, recoveries: int) -> Telemetry:
+    """A gait's account from its run state (steps, tracking sums, footholds, touchdowns,
+    phase times, why it stopped) and its planner (route, replans)."""
+    return Telemetry(
+        recoveries=recoveries,
+        steps=state.steps,
+        foot_tracking_error_m=state.err_sum / state.err_n if state.err_n else None,
+        footholds_planned_W=points(state.footholds_W),
+        footholds_executed_W=points(state.touchdowns_W),
+        route_xy=planner.route.waypoints_xy.copy(),
+        route_replans=planner.route_replans,
+        time_by_phase_s=dict(state.time_s),
+        stopped_for=state.stopped_for,
+    )
+
+
 def merged(parts: list[Telemetry], *, gaits: tuple[tuple[float, str], ...]) -> Telemetry:
     """One account of a run made of several behaviours in turn (`parts`, in order): counts
     and times summed, footholds concatenated, the tracking error weighted by steps, the route
@@ -83,4 +99,4 @@ def points(rows) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 3)
 
 
-__all__ = ["CycleRecord", "Telemetry", "merged", "points"]
+__all__ = ["CycleRecord", "Telemetry", "account", "merged", "points"]

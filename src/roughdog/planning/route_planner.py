@@ -98,6 +98,15 @@ class RoutePlanner:
             )
         return self.features.centre_of(cells[:, 0], cells[:, 1])
 
+    def replanned(self, route: Route, stance_W: np.ndarray) -> Route | None:
+        """A new descent from the feet's centre where it has drifted more than
+        `replan_drift_m` off `route`; None while it is on it."""
+        centre = stance_W[:, :2].mean(axis=0)
+        _, nearest = route.nearest(centre)
+        if np.linalg.norm(centre - nearest) > self.config.replan_drift_m:
+            return self.route_from(centre)
+        return None
+
     def route_from(self, p_xy: np.ndarray) -> Route:
         """The route from body position p: the descent, rounded, run on past the goal. The
         rounding is halved until it no longer cuts through a cell of infinite cost."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from roughdog.control.base import Driven
 from roughdog.control.feedforward import gravity_torques
-from roughdog.control.telemetry import CycleRecord, Telemetry, points
+from roughdog.control.telemetry import CycleRecord, Telemetry, account
 from roughdog.control.trot.config import TrotConfig
 from roughdog.control.trot.planner import TrotPlanner
 from roughdog.control.trot.state import TrotPhase, TrotState
@@ -104,17 +104,7 @@ class TrotController(Driven):
         return boundary and not state.touched and bool(np.all(estimate.contact))
 
     def telemetry_of(self, state: TrotState) -> Telemetry:
-        return Telemetry(
-            recoveries=state.stops,
-            steps=state.steps,
-            foot_tracking_error_m=state.err_sum / state.err_n if state.err_n else None,
-            footholds_planned_W=points(state.footholds_W),
-            footholds_executed_W=points(state.touchdowns_W),
-            route_xy=self.planner.route.waypoints_xy.copy(),
-            route_replans=self.planner.route_replans,
-            time_by_phase_s=dict(state.time_s),
-            stopped_for=state.stopped_for,
-        )
+        return account(state, self.planner, recoveries=state.stops)
 
     def cycle_record(self, state: TrotState) -> CycleRecord:
         leg = state.moving_legs[0] if state.moving_legs else None

@@ -80,12 +80,13 @@ class TrotPlanner:
 
     def _follow_route(self, stance_W: np.ndarray) -> None:
         """Descend the value function anew when the feet's centre has drifted off the route."""
-        if self.route_planner is None:
-            return
-        centre = stance_W[:, :2].mean(axis=0)
-        _, nearest = self.route.nearest(centre)
-        if np.linalg.norm(centre - nearest) > self.route_planner.config.replan_drift_m:
-            self.route = self.footsteps.route = self.route_planner.route_from(centre)
+        new = (
+            None
+            if self.route_planner is None
+            else self.route_planner.replanned(self.route, stance_W)
+        )
+        if new is not None:
+            self.route = self.footsteps.route = new
             self.route_replans += 1
 
     # ----- steps -----

@@ -14,7 +14,7 @@ import numpy as np
 from roughdog.control.base import Driven
 from roughdog.control.feedforward import gravity_torques
 from roughdog.control.support import polygon_margin_m, project_into_polygon
-from roughdog.control.telemetry import CycleRecord, Telemetry, points
+from roughdog.control.telemetry import CycleRecord, Telemetry, account
 from roughdog.control.walk import loads, recovery
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.filter import PoseFilter
@@ -86,17 +86,7 @@ class WalkController(Driven):
         )
 
     def telemetry_of(self, state: WalkState) -> Telemetry:
-        return Telemetry(
-            recoveries=state.recoveries,
-            steps=state.steps,
-            foot_tracking_error_m=state.err_sum / state.err_n if state.err_n else None,
-            footholds_planned_W=points(state.footholds_W),
-            footholds_executed_W=points(state.touchdowns_W),
-            route_xy=self.planner.route.waypoints_xy.copy(),
-            route_replans=self.planner.route_replans,
-            time_by_phase_s=dict(state.time_s),
-            stopped_for=state.stopped_for,
-        )
+        return account(state, self.planner, recoveries=state.recoveries)
 
     def cycle_record(self, state: WalkState) -> CycleRecord:
         return CycleRecord(state.phase.value, state.t_plan, state.moving_leg, state.recoveries)
