@@ -94,16 +94,16 @@ def test_accounts_of_gaits_in_turn_add_up():
 
 
 def _flat_with_rocks(x0_m: float, x1_m: float) -> HeightMap:
-    """A flat course (class "flat") but for a patch of 5 cm rocks over x in [x0, x1)."""
+    """A flat course of no class but for a patch of 5 cm rocks over x in [x0, x1)."""
     rocks = make_course("rocks", height_m=0.05, seed=0, family="A")
     patch = (rocks.x_m >= x0_m) & (rocks.x_m < x1_m)
     heights = np.where(patch[None, :], rocks.heights, 0.0)
     return HeightMap(
-        heights, rocks.resolution, rocks.origin, rocks.start, rocks.goal, terrain_id="flat"
+        heights, rocks.resolution, rocks.origin, rocks.start, rocks.goal, terrain_id=""
     )
 
 
-def test_it_walks_the_rough_patch_of_a_flat_course_and_trots_on_at_step_boundaries():
+def test_it_walks_the_rough_patch_of_unclassed_ground_and_trots_on_at_step_boundaries():
     course = _flat_with_rocks(0.9, 1.2)
     selector = GaitSelector(GaitConfig(), course)
     run = run_trial(course, seed=0, config=TrialConfig("auto", "auto", "ideal"), record_cycles=True)

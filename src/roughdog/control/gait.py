@@ -1,16 +1,18 @@
 """The gait selector (paper sec. 3.2): before every step, rules choose the walk or the trot.
 
-At each step boundary of the gait under way (its `can_hand_over`), a class the trot is not
-trusted on (known, but not in `trot_classes`) always walks. Elsewhere, and on a course with
-no class, the ground under the present footholds and the next two strides decides: a model
-learned from trot runs (`planning.gait_model`: the shipped one unless `gait_model` names
-another file; `roughdog learn-gait` retrains it) gives the chance that the trot fails there
-from four features of the height map (among them the paper's height differential of the
-legs), and the selector trots where that is at most `max_trot_risk` (once walking, below
-`resume_trot_risk`). A trot that stops after a failure hands over to the walk, which then
-keeps going for `walk_after_failure_m` before the trot is tried again. Each switch starts the
-next gait from the four-foot stance the last one left; every switch is in the telemetry
-(`gaits`).
+At each step boundary of the gait under way (its `can_hand_over`), a course of a known class
+trots if the class is one the trot is trusted on (`trot_classes`, those it crossed on every
+development board) and walks otherwise. On a course with no class (or one the rules do not
+know) the ground under the present footholds and the next two strides decides, the paper's
+"preliminary result" of a learned selector: a model fitted to where the trot failed
+(`planning.gait_model`: the shipped one unless `gait_model` names another file; `roughdog
+learn-gait` retrains it) gives the chance that the trot fails there from four features of the
+height map (among them the paper's height differential of the legs), and the selector trots
+where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where
+a trot stopping now would stand. A trot that stops after a failure hands over to the walk,
+which then keeps going for `walk_after_failure_m` before the trot is tried again. Each switch
+starts the next gait from the four-foot stance the last one left (a trot whose pair boundaries
+find no four feet down is first brought to rest); every switch is in the telemetry (`gaits`).
 """
 
 from __future__ import annotations
@@ -41,9 +43,9 @@ SHARED = ("costs", "route")  # options the walk and the trot take together
 class GaitRules:
     """When the selector trots (lengths in m)."""
 
-    # Classes the trot is used on (paper Table 8: side slope, V-ditch, modular rocks; flat
-    # ground and plain slopes besides); every other known class walks.
-    trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch", "modular_rocks")
+    # Classes the trot is used on: those whose every development board it crossed at 7.8 and
+    # 10.8 cm (experiments/gait_dev.toml); every other known class walks.
+    trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch")
     ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
     stopping_m: float = 0.15  # ... and the ground read again this much further on, where a
     # trot coming to rest would stand
@@ -193,9 +195,8 @@ class GaitSelector(Driven):
         """The gait for the next strides from this stance (`current`: the one under way)."""
         rules = self.config.rules
         terrain = self.course.terrain_id
-        known = terrain in _KNOWN_CLASSES
-        if known and terrain not in rules.trot_classes:
-            return "walk"
+        if terrain in _KNOWN_CLASSES:  # the paper's rule: the terrain's class decides
+            return "trot" if terrain in rules.trot_classes else "walk"
         route = self.behaviours["walk"].planner.route
         risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
         s0, _ = route.nearest(p_W_feet[:, :2].mean(axis=0))

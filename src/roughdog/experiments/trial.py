@@ -277,7 +277,7 @@ def run_trial(
         wall_s=round(rollout.wall_s, 3),
         realtime_factor=round(rollout.realtime_factor, 2),
         error=rollout.error,
-        stopped_for=telemetry.stopped_for if not crossed else "",
+        stopped_for="" if crossed or rollout.outcome is Outcome.FELL else telemetry.stopped_for,
         time_by_gait_s=time_by_gait_s(telemetry.gaits, rollout.time_s),
     )
     return TrialRun(result, rollout, telemetry, tuple(driven.cycles) if record_cycles else ())
