@@ -400,7 +400,9 @@ def test_paper_tables_are_set_beside_ours():
         )
         for r in rs
     ]  # fmt: skip
-    text8 = campaign_report("table8_trot", summarize(rs8), command="x", results=rs8)
+    rs8 = [dataclasses.replace(r, terrain=f"v_ditch-B{r.seed}-10.8cm") for r in rs8]
+    pool = {r.terrain: "v_ditch-Bx10-10.8cm" for r in rs8}  # boards pooled into one row
+    text8 = campaign_report("table8_trot", summarize(rs8, pool), command="x", results=rs8)
     assert "| v_ditch | 10.8 | auto | 100 | 5.00 ± 0.00 | 100 | 16.8 (3 of 3) |" in text8
 
 

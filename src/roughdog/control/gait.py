@@ -52,8 +52,10 @@ class GaitRules:
     walk_after_failure_m: float = 0.2  # after the trot stops for a failure, walk this far
     min_segment_s: float = 0.5  # a gait runs at least this long before the next switch
     gait_model: str = ""  # the learned model of where the trot fails ("": the shipped one)
-    max_trot_risk: float = 0.05  # trot where its chance of failing is at most this ...
-    resume_trot_risk: float = 0.025  # ... and, once walking, go back to it below this
+    max_trot_risk: float = 0.1  # trot where its chance of failing is at most this ...
+    resume_trot_risk: float = 0.05  # ... and, once walking, go back to it below this
+    # (experiments/gait_risk_dev.toml: 0.1 crossed 5 of 6 development mixed courses against
+    # 3 of 6 at 0.05 and at 0.02, which never trotted)
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "ahead_m": (0.01, 0.5),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Sequence
 
 from roughdog.experiments.metrics import mcnemar_p, mean_ci95, rate
@@ -274,7 +275,14 @@ def analysis_section(name: str, results: Sequence[TrialResult], pool: dict[str, 
 
 
 def _height_of(results: Sequence[TrialResult], terrain: str) -> float:
-    return next(r.max_height_cm for r in results if r.terrain == terrain)
+    """A row's obstacle height (cm): its trials', or its label's for a pooled row."""
+    for r in results:
+        if r.terrain == terrain:
+            return r.max_height_cm
+    match = re.search(r"-([0-9.]+)cm$", terrain)
+    if match is None:
+        raise ValueError(f"no trial and no height in the row label {terrain!r}")
+    return float(match.group(1))
 
 
 def _table2_line(row: SummaryRow, h: float, paper) -> str | None:
