@@ -132,7 +132,7 @@ def add_parsers(sub) -> None:
         "--heights-cm",
         type=number_type(0.5, 30.0),
         nargs="+",
-        default=[4.0, 7.8, 10.8],
+        default=[1.5, 2.5, 4.0, 7.8, 10.8],
         help="board heights to run (cm)",
     )
     gait.add_argument(

@@ -54,8 +54,8 @@ class GaitRules:
     gait_model: str = ""  # the learned model of where the trot fails ("": the shipped one)
     max_trot_risk: float = 0.1  # trot where its chance of failing is at most this ...
     resume_trot_risk: float = 0.05  # ... and, once walking, go back to it below this
-    # (experiments/gait_risk_dev.toml: 0.1 crossed 5 of 6 development mixed courses against
-    # 3 of 6 at 0.05 and at 0.02, which never trotted)
+    # (experiments/gait_risk_dev.toml, 6 development mixed courses: 0.1 crossed 6, 0.05 and
+    # the walk alone 3, 0.03 5, 0.02 2)
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "ahead_m": (0.01, 0.5),
