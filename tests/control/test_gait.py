@@ -1,6 +1,8 @@
 """The gait selector: its options, its rules on known ground, and a run the rules keep walking
 that is the walk's own, cycle for cycle."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -121,3 +123,22 @@ def test_it_walks_the_rough_patch_of_unclassed_ground_and_trots_on_at_step_bound
         run.result.time_by_gait_s["trot"] > 0
         and selector.choose(stance_at(course, 0.4), current=None) == "trot"
     )
+
+
+def test_from_a_trot_stance_the_walk_first_lifts_the_back_leg_with_the_roomier_triangle():
+    from roughdog.control.gait import roomier_back_leg
+    from roughdog.conventions import Leg
+
+    flat = make_course("flat", height_m=0.05, seed=0)
+    est = Simulator(flat, profile="ideal", seed=0).estimate()
+    picks = []
+    for ahead in ((Leg.FL, Leg.BR), (Leg.FR, Leg.BL)):  # one diagonal pair 4 cm ahead
+        feet = stance_at(flat, 0.5)
+        feet[[int(g) for g in ahead], 0] += 0.04
+        picks.append(roomier_back_leg(dataclasses.replace(est, p_W_feet=feet)))
+    # With FL and BR 4 cm ahead the feet's centre is 2 cm ahead of the FR-BL diagonal, so
+    # inside FL-FR-BL (lift BR) and 2 cm behind the FL-BR one, outside FL-FR-BR (lift BL).
+    assert picks == [int(Leg.BR), int(Leg.BL)]
+    walk = WalkController(WalkConfig(), flat)
+    state = walk.start(est, lift_first=int(Leg.BL))
+    assert state.plan.legs[0] == int(Leg.BL)

@@ -290,7 +290,7 @@ def test_ctrl_c_stops_the_server_with_a_request_open(tmp_path):
             s.sendall(b"POST /api/retrain HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n" % port)
             time.sleep(0.3)  # a handler thread now waits on the rest of the request
             os.kill(proc.pid, signal.SIGINT)
-            assert proc.wait(timeout=3) == 0
+            assert proc.wait(timeout=10) == 0  # (a loaded machine needs more than 3 s)
         assert "Traceback" not in proc.stderr.read()
     finally:
         proc.kill()

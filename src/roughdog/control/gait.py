@@ -24,11 +24,12 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
+from roughdog.control.support import polygon_margin_m
 from roughdog.control.telemetry import CycleRecord, Telemetry, merged
 from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
-from roughdog.conventions import CONTROL_DT_S, GAITS
+from roughdog.conventions import CONTROL_DT_S, GAITS, Leg
 from roughdog.planning.gait_model import SHIPPED, GaitModel, ground_features
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -241,8 +242,25 @@ class GaitSelector(Driven):
             return
         state.finished.append(self.behaviours[state.gait].telemetry_of(inner))
         state.gait, state.segment_start_s = wanted, state.t_s
-        state.inner = self.behaviours[wanted].start(estimate)
+        behaviour = self.behaviours[wanted]
+        if wanted == "walk":  # from a trot's stance: lift first the back leg that leaves
+            state.inner = behaviour.start(estimate, lift_first=roomier_back_leg(estimate))
+        else:
+            state.inner = behaviour.start(estimate)
         state.gaits.append((round(state.t_s, 6), wanted))
+
+
+def roomier_back_leg(estimate: StateEstimate) -> int:
+    """The back leg whose lift leaves the feet's centre deeper inside the other three feet's
+    triangle (a trot's stance has one diagonal pair ahead of the other, so one back leg's
+    triangle is much narrower than the other's)."""
+    feet = estimate.p_W_feet[:, :2]
+    centre = feet.mean(axis=0)
+    margins = {
+        int(leg): polygon_margin_m(centre, feet[[k for k in range(4) if k != int(leg)]])
+        for leg in (Leg.BR, Leg.BL)
+    }
+    return max(margins, key=margins.get)
 
 
 def _known_classes() -> frozenset[str]:
@@ -253,4 +271,4 @@ def _known_classes() -> frozenset[str]:
 
 _KNOWN_CLASSES = _known_classes()
 
-__all__ = ["GAITS", "GaitConfig", "GaitRules", "GaitSelector", "GaitState"]
+__all__ = ["GAITS", "GaitConfig", "GaitRules", "GaitSelector", "GaitState", "roomier_back_leg"]

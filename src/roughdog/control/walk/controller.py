@@ -21,7 +21,7 @@ from roughdog.control.walk.filter import PoseFilter
 from roughdog.control.walk.plan import StepPlan
 from roughdog.control.walk.planner import WalkPlanner
 from roughdog.control.walk.state import Phase, WalkState
-from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2
+from roughdog.conventions import CONTROL_DT_S, GRAVITY_M_S2, WALK_CYCLE, Leg
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -53,15 +53,17 @@ class WalkController(Driven):
         """The walk stopped short of the goal (`WalkState.stopped_for` says why)."""
         return self.state is not None and bool(self.state.stopped_for)
 
-    def start(self, estimate: StateEstimate) -> WalkState:
+    def start(self, estimate: StateEstimate, *, lift_first: int | None = None) -> WalkState:
         """A new walk's state from a standing estimate: the feet held where they are, the
-        first plan made from there."""
+        first plan made from there, its first leg `lift_first` (default: the cycle's first,
+        BR)."""
         pose_filter = PoseFilter(self.config.execution.pose_filter_s)
         pose_filter.reset(estimate.p_WB, estimate.R_WB)
         self._s = WalkState(
             stance_W=estimate.p_W_feet.copy(),
             q_prev=estimate.q.copy(),
             pose_filter=pose_filter,
+            cycle_index=0 if lift_first is None else WALK_CYCLE.index(Leg(lift_first)),
         )
         self.planner.reset()
         p_WB, R_WB = estimate.p_WB.copy(), estimate.R_WB.copy()
