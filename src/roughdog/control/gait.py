@@ -55,8 +55,8 @@ class GaitRules:
     gait_model: str = ""  # the learned model of where the trot fails ("": the shipped one)
     max_trot_risk: float = 0.1  # trot where its chance of failing is at most this ...
     resume_trot_risk: float = 0.05  # ... and, once walking, go back to it below this
-    # (experiments/gait_risk_dev.toml, 6 development mixed courses: 0.1 crossed 6, 0.05 and
-    # the walk alone 3, 0.03 5, 0.02 2)
+    # (experiments/gait_risk_dev.toml, 6 development mixed courses: 0.1 crossed 5 at 11.6
+    # cm/s, 0.05 4, 0.03 5 at 8.9, 0.02 none, the walk alone 3)
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "ahead_m": (0.01, 0.5),

@@ -13,6 +13,7 @@ import dataclasses
 
 import numpy as np
 
+from roughdog.control.route_following import FollowsRoute
 from roughdog.control.trot import cadence
 from roughdog.control.trot.arcs import BodyLine, FootArc, arc_over
 from roughdog.control.trot.config import TrotConfig
@@ -30,7 +31,7 @@ HOLD_S = 0.2  # stand this long before retrying when no pair step is feasible
 SHORTER = (1.0, 0.5, 0.0)  # shares of the cadence's d_body_m tried in turn
 
 
-class TrotPlanner:
+class TrotPlanner(FollowsRoute):
     """Plans pair steps over one course; keeps the route it follows."""
 
     def __init__(
@@ -77,17 +78,6 @@ class TrotPlanner:
         s0, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
         p, R = self.footsteps.body_poses(stance_W[None], self.route.heading_at(s0))
         return p[0], R[0]
-
-    def _follow_route(self, stance_W: np.ndarray) -> None:
-        """Descend the value function anew when the feet's centre has drifted off the route."""
-        new = (
-            None
-            if self.route_planner is None
-            else self.route_planner.replanned(self.route, stance_W)
-        )
-        if new is not None:
-            self.route = self.footsteps.route = new
-            self.route_replans += 1
 
     # ----- steps -----
     def pair_step(

@@ -13,6 +13,7 @@ import dataclasses
 
 import numpy as np
 
+from roughdog.control.route_following import FollowsRoute
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.plan import CogBody, MinJerkLine, ShiftedBody, StepPlan, Trajectory
 from roughdog.conventions import Leg
@@ -39,7 +40,7 @@ BOX_SHIFT_S = 0.8  # the older method moves the COG in a straight line, stopping
 # given the cubic spline plan's 0.45 s it overshoots and tips; this is its slower pace
 
 
-class WalkPlanner:
+class WalkPlanner(FollowsRoute):
     def __init__(
         self,
         course: HeightMap,
@@ -197,7 +198,8 @@ class WalkPlanner:
         `in_place`: a step to the leg's spot under the feet's present centre if one is
         feasible, not one `d_body_m` ahead."""
         self._settle()
-        self._follow_route(stance_W)
+        if self._follow_route(stance_W):
+            self._gaps = self._wide_gaps()
         targets = self._footholds(stance_W, legs, horizon, fresh, in_place)
         legs = legs[: len(targets)]
         if not legs:
@@ -251,18 +253,6 @@ class WalkPlanner:
             body=CogBody(cog),
             duration_s=float(cog.knots[-1]),
         )
-
-    def _follow_route(self, stance_W: np.ndarray) -> None:
-        """Descend the value function anew when the feet's centre has drifted off the route."""
-        new = (
-            None
-            if self.route_planner is None
-            else self.route_planner.replanned(self.route, stance_W)
-        )
-        if new is not None:
-            self.route = self.footsteps.route = new
-            self._gaps = self._wide_gaps()
-            self.route_replans += 1
 
     def on_ground(self, p_W_foot: np.ndarray) -> np.ndarray:
         """A foothold at a measured xy, on the known terrain (the estimate's z is noisy)."""
