@@ -282,6 +282,10 @@ def test_ctrl_c_stops_the_server_with_a_request_open(tmp_path):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        env={**os.environ, "PYTHONFAULTHANDLER": "1"},
+        # Ctrl-C as from a terminal, even when the suite runs as a background job (which
+        # starts with SIGINT ignored, and Python then never raises KeyboardInterrupt)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         port = int(re.search(r"127\.0\.0\.1:(\d+)/", proc.stdout.readline()).group(1))
@@ -290,7 +294,13 @@ def test_ctrl_c_stops_the_server_with_a_request_open(tmp_path):
             s.sendall(b"POST /api/retrain HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n" % port)
             time.sleep(0.3)  # a handler thread now waits on the rest of the request
             os.kill(proc.pid, signal.SIGINT)
-            assert proc.wait(timeout=10) == 0  # (a loaded machine needs more than 3 s)
+            try:
+                code = proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:  # say where it hangs: every thread's stack
+                proc.send_signal(signal.SIGABRT)
+                proc.wait(timeout=10)
+                raise AssertionError("teach did not stop:\n" + proc.stderr.read()) from None
+            assert code == 0
         assert "Traceback" not in proc.stderr.read()
     finally:
         proc.kill()
