@@ -29,12 +29,13 @@ from roughdog.control.telemetry import CycleRecord, Telemetry, merged
 from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
-from roughdog.conventions import CONTROL_DT_S, GAITS, Leg
+from roughdog.conventions import CONTROL_DT_S, Leg
 from roughdog.planning.gait_model import SHIPPED, GaitModel, ground_features
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.terrain import HeightMap
+from roughdog.terrain.generators import TERRAIN_CLASSES
 
 TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
 SHARED = ("costs", "route")  # options the walk and the trot take together
@@ -198,7 +199,7 @@ class GaitSelector(Driven):
         """The gait for the next strides from this stance (`current`: the one under way)."""
         rules = self.config.rules
         terrain = self.course.terrain_id
-        if terrain in _KNOWN_CLASSES:  # the paper's rule: the terrain's class decides
+        if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
         route = self.behaviours["walk"].planner.route
         risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
@@ -263,12 +264,4 @@ def roomier_back_leg(estimate: StateEstimate) -> int:
     return max(margins, key=margins.get)
 
 
-def _known_classes() -> frozenset[str]:
-    from roughdog.terrain.generators import TERRAIN_CLASSES
-
-    return frozenset(TERRAIN_CLASSES)
-
-
-_KNOWN_CLASSES = _known_classes()
-
-__all__ = ["GAITS", "GaitConfig", "GaitRules", "GaitSelector", "GaitState", "roomier_back_leg"]
+__all__ = ["GaitConfig", "GaitRules", "GaitSelector", "GaitState", "roomier_back_leg"]

@@ -70,17 +70,13 @@ def trot_patches(board: Board, *, profile: str = "hw") -> tuple[np.ndarray, np.n
     return np.array(X).reshape(-1, 4), np.array(failed, dtype=bool)
 
 
-def _patches(board: Board) -> tuple[np.ndarray, np.ndarray]:
-    return trot_patches(board)
-
-
 def collect(boards: Sequence[Board], *, workers: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Every board's patches, stacked (run in `workers` processes)."""
     if workers > 1:
         with multiprocessing.get_context("spawn").Pool(workers) as pool:
-            parts = pool.map(_patches, boards, chunksize=1)
+            parts = pool.map(trot_patches, boards, chunksize=1)
     else:
-        parts = [_patches(b) for b in boards]
+        parts = [trot_patches(b) for b in boards]
     return np.vstack([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
 
 
