@@ -108,8 +108,56 @@ def cmd_learn_gait(args) -> int:
     return 0
 
 
+def cmd_learn_jump(args) -> int:
+    from roughdog.experiments.jump_learning import curve_markdown, learn_jump, policy_json
+    from roughdog.experiments.paper import PGSD_PAPER
+    from roughdog.experiments.plots import plot_learning_curve
+    from roughdog.files import check_output, write_text_atomic
+
+    out = check_output(args.out, what="-o", suffixes=(".json",))
+    report = (
+        None if args.report is None else check_output(args.report, what="--report", directory=True)
+    )
+
+    def progress(k, episode, theta):
+        if args.verbose:
+            print(f"  trial {k + 1}: {'landed' if episode.success else 'failed'}")
+
+    run = learn_jump(
+        trials=args.trials,
+        alpha=args.alpha,
+        seed=args.seed,
+        eval_trials=args.eval,
+        on_trial=progress,
+    )
+    curve = run.curve
+    first, conv = curve.failures_before_first_success, curve.failures_until_converged()
+    print(
+        f"{args.trials} trials: first success after {first if first is not None else '-'} "
+        f"failures, converged after {conv if conv is not None else '-'}; learned policy "
+        f"{sum(t.success for t in run.evaluation)} of {len(run.evaluation)} on fresh starts"
+    )
+    command = (
+        f"roughdog learn-jump -o {out} --trials {args.trials} --alpha {args.alpha:g} "
+        f"--seed {args.seed} --eval {args.eval}"
+    )
+    write_text_atomic(out, policy_json(run, command))
+    print(f"wrote {out}")
+    if report is not None:
+        report.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(report / "curve.md", curve_markdown(run, PGSD_PAPER))
+        plot_learning_curve(
+            [t.shift_m for t in run.trials],
+            [t.outcome for t in run.trials],
+            report / "curve.png",
+            title=f"PGSD, front-leg jump (alpha {args.alpha:g}, seed {args.seed})",
+        )
+        print(f"wrote {report / 'curve.md'} and {report / 'curve.png'}")
+    return 0
+
+
 def add_parsers(sub) -> None:
-    """The `learn-costs`, `learn-gait` and `teach` subcommands."""
+    """The `learn-costs`, `learn-gait`, `learn-jump` and `teach` subcommands."""
     learn = sub.add_parser("learn-costs", help="learn footstep and route cost weights (HAL)")
     learn.add_argument("demos", help="DEMOS.json: route and footstep advice")
     learn.add_argument("-o", "--out", required=True, help="weights file to write (JSON)")
@@ -149,6 +197,22 @@ def add_parsers(sub) -> None:
         help="parallel worker processes",
     )
     gait.set_defaults(func=cmd_learn_gait)
+
+    jump = sub.add_parser(
+        "learn-jump", help="learn the front-leg jump's shift back by PGSD (simulated trials)"
+    )
+    jump.add_argument("-o", "--out", required=True, help="policy file to write (JSON)")
+    jump.add_argument("--trials", type=integer_type(1, 10000), default=60, help="learning trials")
+    jump.add_argument(
+        "--alpha", type=number_type(0.0, 1.0, lo_open=True), default=0.005, help="learning rate"
+    )
+    jump.add_argument("--seed", type=integer_type(0, 2**31 - 1), default=0, help="random seed")
+    jump.add_argument(
+        "--eval", type=integer_type(0, 10000), default=20, help="fresh starts to test it on"
+    )
+    jump.add_argument("--report", help="folder for the learning curve (curve.md, curve.png)")
+    jump.add_argument("-v", "--verbose", action="store_true", help="print every trial")
+    jump.set_defaults(func=cmd_learn_jump)
 
     teach = sub.add_parser("teach", help="a local web page to demonstrate routes and footsteps")
     add_course_args(teach, optional=True)

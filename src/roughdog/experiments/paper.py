@@ -79,3 +79,14 @@ TABLE8_SUCCESSES_OF_3: dict[str, int] = {
     "scaled_steps": 2,
 }
 TABLE8_AVERAGE_CM_S = 9.7  # of the six required boards
+
+# Sec. 7.2: PGSD learning the front-leg jump up three steps on the real robot.
+PGSD_FAILURES_BEFORE_FIRST_SUCCESS = 28
+PGSD_FAILURES_UNTIL_CONVERGED = 59
+PGSD_SUCCESSES_ONCE_LEARNED = (13, 20)
+PGSD_PAPER = (
+    "The paper (sec. 7.2), on the real LittleDog jumping up three steps: the first success after "
+    f"{PGSD_FAILURES_BEFORE_FIRST_SUCCESS} failures, converged after "
+    f"{PGSD_FAILURES_UNTIL_CONVERGED}, then {PGSD_SUCCESSES_ONCE_LEARNED[0]} of "
+    f"{PGSD_SUCCESSES_ONCE_LEARNED[1]} immediate successes."
+)

@@ -168,3 +168,31 @@ def plot_previews(
         ax.set_xticks([])
         ax.set_yticks([])
     save_figure(fig, path)
+
+
+def plot_learning_curve(shifts_m, outcomes, path: str | Path, *, title: str = "") -> None:
+    """A PGSD learning curve: each trial's shift back, marked by how the jump went."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    marks = {
+        "landed": ("o", "tab:green"),
+        "short": ("v", "tab:orange"),
+        "flipped": ("^", "tab:red"),
+        "fell": ("x", "tab:purple"),
+        "error": ("s", "k"),
+    }
+    fig, ax = plt.subplots(figsize=(6.4, 3.2))
+    t = np.arange(1, len(shifts_m) + 1)
+    ax.plot(t, 100 * np.asarray(shifts_m), color="0.7", lw=1, zorder=1)
+    for name, (m, col) in marks.items():
+        on = np.array([o == name for o in outcomes], dtype=bool)
+        if on.any():
+            ax.scatter(t[on], 100 * np.asarray(shifts_m)[on], marker=m, color=col, label=name)
+    ax.set_xlabel("trial")
+    ax.set_ylabel("shift back (cm)")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    save_figure(fig, path)

@@ -1,0 +1,168 @@
+"""The front-leg jump (paper sec. 3.5.1): both front legs onto a step, or across a gap, at once.
+
+The robot cannot push its front legs off the ground; instead the body is shifted back until
+the front legs unload and it starts to fall back, then shifted forward fast while the front
+legs are raised and carried onto the step, landing together as the body falls forward. How
+far back to shift decides the jump (too little: the front legs never leave the ground; too
+much: the robot flips over backwards) and depends on the state it starts from, so the shift
+is a policy, linear in five features of that state (`jump_features`): the paper's
+`u = theta^T phi(s)`, learned by PGSD (`learning.pgsd`, `roughdog learn-jump`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+
+from roughdog import RoughdogError
+from roughdog.control.base import Driven
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.conventions import Leg
+from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.robot.cog import cog_B
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.state import StateEstimate
+from roughdog.terrain import HeightMap
+
+SHIPPED_POLICY = Path(__file__).with_name("front_jump_policy.json")
+N_FEATURES = 5
+FRONT = (int(Leg.FL), int(Leg.FR))
+# Each feature in units of its typical spread over the starting states, so that one PGSD
+# step moves each feature's weight alike: 1 cm, 5 cm/s, 0.02 rad, 0.1 rad/s, 1.
+FEATURE_SCALE = np.array([0.01, 0.05, 0.02, 0.1, 1.0])
+
+
+def jump_features(estimate: StateEstimate, params: LittleDogParams = LITTLEDOG) -> np.ndarray:
+    """phi(s) (5,): the COG's shift ahead of the feet's centre along the heading, the forward
+    velocity, the pitch (nose down positive), the pitch rate, and 1, each over its
+    `FEATURE_SCALE`."""
+    yaw = estimate.rpy[2]
+    heading = np.array([np.cos(yaw), np.sin(yaw)])
+    cog_W = estimate.p_WB + estimate.R_WB @ cog_B(estimate.q, params)
+    shift = float((cog_W[:2] - estimate.p_W_feet[:, :2].mean(axis=0)) @ heading)
+    raw = [shift, float(estimate.v_WB[:2] @ heading), estimate.rpy[1], estimate.w_B[1], 1.0]
+    return np.array(raw) / FEATURE_SCALE
+
+
+def load_policy(path: str | Path) -> np.ndarray:
+    """theta (5,) from a policy file written by `roughdog learn-jump`."""
+    try:
+        theta = np.asarray(json.loads(Path(path).read_text())["theta"], dtype=float)
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise RoughdogError(f"jump policy {path}: cannot read it ({err})") from None
+    if theta.shape != (N_FEATURES,) or not np.all(np.isfinite(theta)):
+        raise RoughdogError(f"jump policy {path}: 'theta' must be {N_FEATURES} finite numbers")
+    return theta
+
+
+@dataclasses.dataclass(frozen=True)
+class FrontJumpConfig:
+    """The jump's timing and geometry; its shift back comes from the policy."""
+
+    shift_back_s: float = 0.3  # the body moved back by the policy's shift
+    lift_s: float = 0.4  # front feet up, over the edge and down; body forward again
+    settle_s: float = 0.8  # body centred and levelled over the new stance
+    clearance_m: float = 0.06  # front feet travel this far above the landing
+    land_past_m: float = 0.05  # front feet land this far past the edge they cross
+    forward_m: float = 0.03  # body this far ahead of where it started, at landing
+    catch_pitch_rad: float = 0.0  # body pitch (nose down) commanded during the lift
+    max_shift_m: float = 0.12  # the policy's shift is clipped to [0, this]
+    reach_m: float = 0.3  # the obstacle's near edge at most this far ahead of the front feet
+    policy: str = ""  # a policy file (`roughdog learn-jump`); "": the shipped one
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "shift_back_s": (0.05, 2.0),
+        "lift_s": (0.05, 2.0),
+        "settle_s": (0.05, 5.0),
+        "clearance_m": (0.0, 0.1),
+        "land_past_m": (0.02, 0.15),
+        "forward_m": (-0.05, 0.15),
+        "catch_pitch_rad": (-0.5, 0.5),
+        "max_shift_m": (0.0, 0.2),
+        "reach_m": (0.05, 1.0),
+    }
+
+    def validate(self) -> None:
+        if self.policy:
+            load_policy(self.policy)
+
+
+class FrontJump(ScriptedManeuver, Driven):
+    """Front legs onto a step up or across a gap, by a policy's shift back."""
+
+    name = "front_jump"
+
+    def __init__(
+        self,
+        config: FrontJumpConfig,
+        course: HeightMap,
+        *,
+        params: LittleDogParams = LITTLEDOG,
+        theta: np.ndarray | None = None,
+    ):
+        super().__init__(params)
+        config.validate()
+        self.config, self.course = config, course
+        self.theta = (
+            np.asarray(theta, dtype=float)
+            if theta is not None
+            else load_policy(config.policy or SHIPPED_POLICY)
+        )
+
+    def shift_m(self, phi: np.ndarray) -> float:
+        """The policy's shift back for features `phi`, clipped to what the legs allow."""
+        return float(np.clip(self.theta @ phi, 0.0, self.config.max_shift_m))
+
+    def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
+        c = self.config
+        feet = estimate.p_W_feet
+        front_mid = feet[list(FRONT), :2].mean(axis=0)
+        found = find_obstacle(
+            self.course, front_mid - 0.02 * self.course.direction, look_m=c.reach_m
+        )
+        if found is None or found.kind not in ("step_up", "gap"):
+            what = "nothing" if found is None else found.describe()
+            return (
+                f"needs a step up or a gap within {c.reach_m:g} m of the front feet, found {what}"
+            )
+        phi = jump_features(estimate, self.params)
+        u = self.shift_m(phi)
+        self._last = (phi, u, found)
+        yaw = float(estimate.rpy[2])
+        heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        body0 = estimate.p_WB.copy()
+        level = np.array([0.0, 0.0, yaw])
+        back = keyframe(c.shift_back_s, body0 - u * heading, level, feet, label="shift back")
+        landing = feet.copy()
+        for leg in FRONT:
+            landing[leg, :2], landing[leg, 2] = self._landing_xy(found, feet[leg, :2])
+        top = float(np.max(landing[list(FRONT), 2])) + c.clearance_m
+        ahead = body0 + c.forward_m * heading
+        ahead[2] = body0[2] + 0.5 * (
+            np.mean(landing[list(FRONT), 2]) - np.mean(feet[list(FRONT), 2])
+        )
+        pitch = -np.arctan2(
+            np.mean(landing[list(FRONT), 2]) - np.mean(feet[[2, 3], 2]),
+            float(
+                (landing[list(FRONT), :2].mean(axis=0) - feet[[2, 3], :2].mean(axis=0))
+                @ heading[:2]
+            ),
+        )
+        catch = [0.0, c.catch_pitch_rad, yaw]
+        lift = keyframe(c.lift_s, ahead, catch, landing, swing=FRONT, clear_z_m=top, label="lift")
+        settle = keyframe(c.settle_s, ahead, [0.0, pitch, yaw], landing, label="land")
+        return [back, lift, settle]
+
+    def _landing_xy(self, found: Obstacle, foot_xy: np.ndarray) -> tuple[np.ndarray, float]:
+        """A front foot's landing: `land_past_m` beyond the edge it crosses, on its own line."""
+        s, lateral = found.frame(foot_xy)
+        edge = found.far_s_at(lateral) if found.kind == "gap" else found.near_s_at(lateral)
+        xy = found.point(float(edge) + self.config.land_past_m, float(lateral))
+        return xy, float(self.course.height(xy[0], xy[1]))
+
+
+__all__ = ["FrontJump", "FrontJumpConfig", "SHIPPED_POLICY", "jump_features", "load_policy"]
