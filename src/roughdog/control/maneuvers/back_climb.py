@@ -1,0 +1,297 @@
+"""`back_climb`: a static climb up (or down) a tall step on the feet alone.
+
+From a four-foot stance in front of a step the script walks the feet up to the edge, puts the
+front feet over it one at a time, brings the back feet up to the riser and then over it one
+at a time (the back-leg climb), and levels the body at the nominal height over the four feet
+on the far level. The same script run on a step down lowers the robot off a block.
+
+Each key frame's body height and pitch are chosen on a grid: nearest the feet's own plane at
+the nominal height such that the trunk's belly clears the height map everywhere under it (the
+referee counts any trunk contact as a fall) and every foot, stance or at a swing's top, lies
+within the leg's reach. Before each swing the body moves the COG the least way into the other
+three feet's support triangle, `cog_margin_m` inside it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import ClassVar
+
+import numpy as np
+
+from roughdog.control.base import Driven
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
+from roughdog.planning.obstacles import find_obstacle
+from roughdog.robot.cog import cog_B
+from roughdog.robot.kinematics import feet_ik_W, leg_constants
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.state import StateEstimate
+from roughdog.robot.transforms import rpy_to_R
+from roughdog.terrain.heightmap import HeightMap
+
+TRUNK_HALF_M = (0.12, 0.045, 0.035)  # the referee's trunk box, about the body origin
+SWING_ORDER = (3, 1, 2, 0)  # BR, FR, BL, FL: the walk's cycle
+_AROUND = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=float)
+BACK_ORDER = (1, 3, 0, 2)  # FR, BR, FL, BL: stepping backwards
+
+
+@dataclasses.dataclass(frozen=True)
+class BackClimbConfig:
+    shift_s: float = 1.0  # move the COG over the next support triangle
+    swing_s: float = 0.8  # one foot's swing
+    level_s: float = 1.2  # the last blend to the level stance
+    look_m: float = 0.3  # the step's edge must lie within this ahead of the feet
+    min_rise_m: float = 0.04  # climbed (or descended) step heights
+    max_rise_m: float = 0.115
+    edge_m: float = 0.04  # foot centres placed this far past an edge
+    approach_m: float = 0.05  # front foot centres at least (at most 3 cm more) this far
+    # short of the edge before crossing
+    riser_m: float = 0.07  # back foot centres this far short of the edge before crossing
+    stride_m: float = 0.08  # longest step
+    min_step_m: float = 0.015  # shorter moves are not stepped
+    lead_m: float = 0.03  # the front feet this far past their first footholds while the back
+    # feet cross
+    spread_m: float = 0.134  # front to back foot centres (the home stance's)
+    half_width_m: float = 0.074  # foot lines either side of the centre line
+    clear_m: float = 0.025  # a swing's travel height above the higher foothold
+    trunk_clear_m: float = 0.02  # the trunk's belly this far above the ground
+    reach_margin_m: float = 0.006  # hip to foot this far inside the leg's reach
+    height_m: float = 0.12  # the nominal body height over the mean foot centre
+    max_pitch_rad: float = 0.5
+    leg_m: float = 0.13  # the hip-to-foot length loaded legs are held near ...
+    bend_weight: float = 1.0  # ... with this weight against the height's and pitch's
+    shin_tries: int = 300  # the best poses tried for the shins' clearance
+    cog_margin_m: float = 0.025  # the COG this far inside each swing's support triangle
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "shift_s": (0.1, 5.0),
+        "swing_s": (0.1, 5.0),
+        "level_s": (0.1, 5.0),
+        "look_m": (0.0, 1.0),
+        "min_rise_m": (0.0, 0.2),
+        "max_rise_m": (0.0, 0.2),
+        "edge_m": (0.0, 0.1),
+        "approach_m": (0.0, 0.2),
+        "riser_m": (0.0, 0.2),
+        "stride_m": (0.02, 0.15),
+        "min_step_m": (0.0, 0.05),
+        "lead_m": (0.0, 0.2),
+        "spread_m": (0.08, 0.2),
+        "half_width_m": (0.04, 0.1),
+        "clear_m": (0.0, 0.08),
+        "trunk_clear_m": (0.0, 0.08),
+        "reach_margin_m": (0.0, 0.05),
+        "height_m": (0.08, 0.16),
+        "max_pitch_rad": (0.0, 0.8),
+        "leg_m": (0.06, 0.17),
+        "bend_weight": (0.0, 10.0),
+        "cog_margin_m": (0.0, 0.05),
+    }
+
+
+class BackClimb(ScriptedManeuver, Driven):
+    """Up (or down) a step, one foot at a time, the body kept clear of the edge."""
+
+    name = "back_climb"
+
+    def __init__(
+        self,
+        config: BackClimbConfig = BackClimbConfig(),
+        course: HeightMap | None = None,
+        *,
+        params: LittleDogParams = LITTLEDOG,
+    ):
+        super().__init__(params)
+        self.config = config
+        self.course = course
+
+    # ----- the script -----
+    def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
+        c, course = self.config, self.course
+        feet0 = np.asarray(estimate.p_W_feet, dtype=float)
+        ob = find_obstacle(course, feet0[:, :2].mean(axis=0), look_m=1.0)
+        if ob is None or ob.kind not in ("step_up", "step_down"):
+            return f"no step ahead ({'nothing' if ob is None else ob.describe()})"
+        s0, lat0 = ob.frame(feet0[:, :2])
+        lead = float(np.min(ob.near_s_m) - np.max(s0[:2]))
+        if lead > c.look_m:
+            return f"{ob.describe()} is {100 * lead:.0f} cm ahead, beyond {100 * c.look_m:.0f} cm"
+        if not c.min_rise_m <= abs(ob.rise_m) <= c.max_rise_m:
+            return f"{ob.describe()}: only {100 * c.min_rise_m:.0f}-{100 * c.max_rise_m:.1f} cm"
+        centre = float(np.mean(lat0))
+        lat = centre + c.half_width_m * np.array([1.0, -1.0, 1.0, -1.0])
+        edge = ob.near_s_at(lat)  # the edge on each foot's line
+        # Room on the far level: up to the next edge beyond this one.
+        s_past = float(np.max(ob.near_s_m)) + 0.02
+        nxt = find_obstacle(course, ob.point(s_past, centre), look_m=0.5)
+        far = np.full(4, np.inf)
+        if nxt is not None:
+            far = s_past + nxt.near_s_at(lat - centre) - c.edge_m
+            if np.min(far - edge) < c.edge_m + c.spread_m - 0.03:
+                return f"{ob.describe()}: the far level is too short for the four feet"
+        self._ob, self._lat = ob, lat
+        s = s0.copy()
+        front = np.clip(s[:2], edge[:2] - c.approach_m - 0.03, edge[:2] - c.approach_m)
+        front = np.concatenate([front, front])
+        frames: list[Keyframe] = []
+        targets = [  # (s per leg), in stages
+            np.where(np.arange(4) < 2, front, front - c.spread_m),
+            None,  # front feet over the edge
+            np.concatenate(
+                [np.minimum(edge[:2] + c.edge_m + c.lead_m, far[:2]), edge[2:] - c.riser_m]
+            ),
+            None,  # back feet over the edge
+            np.concatenate([np.minimum(edge[:2] + c.edge_m + c.spread_m, far[:2]), s[2:]]),
+        ]
+        try:
+            for stage, goal in enumerate(targets):
+                if goal is not None:
+                    back = np.sum(goal - s) < 0  # backwards: the front legs lead
+                    if stage == 4:
+                        goal[2:] = s[2:]
+                    while np.max(np.abs(goal - s)) > c.min_step_m:
+                        for leg in BACK_ORDER if back else SWING_ORDER:
+                            step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
+                            if abs(step) > c.min_step_m or abs(lat0[leg] - lat[leg]) > 0.01:
+                                s[leg] += step
+                                lat0[leg] = lat[leg]
+                                frames += self._step(frames, estimate, s, leg)
+                    continue
+                for leg in (1, 0) if stage == 1 else (3, 2):
+                    s[leg] = edge[leg] + c.edge_m
+                    frames += self._step(frames, estimate, s, leg, "over the edge")
+        except ValueError as e:
+            return f"{ob.describe()}: {e}"
+        feet = self._feet(s)
+        body = feet.mean(axis=0) + np.array([0.0, 0.0, c.height_m])
+        frames.append(keyframe(c.level_s, body, [0.0, 0.0, self._yaw], feet, label="level"))
+        return frames
+
+    @property
+    def _yaw(self) -> float:
+        return float(np.arctan2(self._ob.direction[1], self._ob.direction[0]))
+
+    def _feet(self, s: np.ndarray) -> np.ndarray:
+        """World foot centres at distances `s` on the foot lines, on the ground."""
+        xy = self._ob.point(s, self._lat)
+        z = np.asarray(self.course.height(xy[:, 0], xy[:, 1]), dtype=float)
+        return np.column_stack([xy, z + self.params.foot_radius_m])
+
+    def _step(self, frames, estimate, s, leg: int, what: str = "step") -> list[Keyframe]:
+        """Shift the COG over the other three feet, then swing `leg` to its foothold `s`."""
+        c = self.config
+        before = frames[-1].p_W_feet if frames else np.asarray(estimate.p_W_feet, dtype=float)
+        after = before.copy()
+        after[leg] = self._feet(s)[leg]
+        clear_z = max(before[leg, 2], after[leg, 2]) + c.clear_m
+        hold = [i for i in range(4) if i != leg]
+        tri = before[hold, :2]
+        inset = min(c.cog_margin_m, 0.8 * triangle_margin_m(incenter(tri), tri))
+        stances = [before]
+        for foot, z in (
+            (before, 0.5 * (before[leg, 2] + clear_z)),
+            (before, clear_z),
+            (after, clear_z),
+            (after, 0.5 * (after[leg, 2] + clear_z)),
+        ):
+            stances.append(foot.copy())
+            stances[-1][leg, 2] = z
+        p_WB, rpy = self._pose(stances, tri, inset)
+        label = f"{'FL FR BL BR'.split()[leg]} {what}"
+        return [
+            keyframe(c.shift_s, p_WB, rpy, before, label=f"shift for {label}"),
+            keyframe(c.swing_s, p_WB, rpy, after, swing=(leg,), clear_z_m=clear_z, label=label),
+        ]
+
+    def _pose(self, stances, tri=None, inset=0.0) -> tuple[np.ndarray, np.ndarray]:
+        """The body pose for key frames whose feet are `stances` (the first on the ground):
+        the COG `inset` inside the triangle `tri` (else over the feet's centre) the least way
+        from the feet's centre, the height and pitch nearest the feet's plane at the nominal
+        height, such that the trunk clears the ground and every foot lies in reach."""
+        c, feet = self.config, stances[0]
+        front, back = feet[:2].mean(axis=0), feet[2:].mean(axis=0)
+        pitch0 = -np.arctan2(front[2] - back[2], float(np.linalg.norm(front[:2] - back[:2])))
+        z_nom = float(np.mean(feet[:, 2])) + c.height_m
+        centre = feet[:, :2].mean(axis=0)
+        cog = centre if tri is None else project_into_polygon(centre, tri, inset_m=inset)
+        rpy = np.array([0.0, pitch0, self._yaw])
+        z = z_nom
+        for _ in range(2):  # the COG's offset from the body at the pose found
+            R = rpy_to_R(*rpy)
+            q, _ = feet_ik_W(np.array([*cog, z]), R, feet, self.params)
+            offset = (R @ cog_B(q, self.params))[:2]
+            xy, z, pitch = self._search(cog - offset, offset, z_nom, pitch0, stances, tri, inset)
+            rpy = np.array([0.0, pitch, self._yaw])
+        return np.array([*xy, z]), rpy
+
+    def _search(self, xy0, offset, z_nom, pitch0, stances, tri, inset):
+        c = self.config
+        u = self._ob.direction
+        ds = np.arange(-0.05, 0.0501, 0.01)  # body moves along the course
+        zs = z_nom + np.arange(-0.03, 0.1001, 0.005)
+        ps = np.unique(
+            np.clip(pitch0 + np.arange(-0.4, 0.401, 0.05), -c.max_pitch_rad, c.max_pitch_rad)
+        )
+        D, Z, P = (a.ravel() for a in np.meshgrid(ds, zs, ps, indexing="ij"))
+        X, Y = xy0[0] + D * u[0], xy0[1] + D * u[1]
+        ok = np.ones(D.shape, dtype=bool)
+        if tri is not None:
+            cog = np.column_stack([X, Y]) + offset
+            ok &= (
+                np.array([triangle_margin_m(p, tri) for p in cog[:: len(zs) * len(ps)]]).repeat(
+                    len(zs) * len(ps)
+                )
+                >= inset - 0.002
+            )
+        cy, sy = np.cos(self._yaw), np.sin(self._yaw)
+        cp, sp = np.cos(P)[:, None], np.sin(P)[:, None]
+        hx, hy, hz = TRUNK_HALF_M  # the trunk's belly, sampled
+        bx, by = (a.ravel() for a in np.meshgrid(np.linspace(-hx, hx, 17), [-hy, 0.0, hy]))
+        wx, wz = cp * bx - sp * hz, -sp * bx - cp * hz  # pitched, in the yawed frame
+        px, py = X[:, None] + cy * wx - sy * by, Y[:, None] + sy * wx + cy * by
+        ground = np.asarray(self.course.height(px.ravel(), py.ravel())).reshape(px.shape)
+        ok &= np.min(Z[:, None] + wz - ground, axis=1) >= c.trunk_clear_m
+        lc = leg_constants(self.params)
+        hip = lc.p_B_hip
+        bend = np.zeros(D.shape)
+        for n, feet in enumerate(stances):
+            dx, dy = feet[:, 0] - X[:, None], feet[:, 1] - Y[:, None]
+            fx, fy, fz = cy * dx + sy * dy, -sy * dx + cy * dy, feet[:, 2] - Z[:, None]
+            bxf, bzf = cp * fx - sp * fz, sp * fx + cp * fz  # in the body frame
+            r = np.sqrt((bxf - hip[:, 0]) ** 2 + (fy - hip[:, 1]) ** 2 + bzf**2)
+            m = c.reach_margin_m
+            ok &= np.all((r <= lc.r_max - m) & (r >= lc.r_min + m) & (bzf < -0.01), axis=1)
+            if n == 0:  # loaded legs neither folded nor straight
+                bend = np.sum(((r - c.leg_m) / 0.03) ** 2, axis=1)
+        cost = ((Z - z_nom) / 0.03) ** 2 + ((P - pitch0) / 0.15) ** 2 + (D / 0.02) ** 2
+        cost += c.bend_weight * bend
+        cost[~ok] = np.inf
+        for i in np.argsort(cost)[: c.shin_tries]:
+            if not np.isfinite(cost[i]):
+                break
+            p_WB, rpy = np.array([X[i], Y[i], Z[i]]), np.array([0.0, P[i], self._yaw])
+            if all(self._shins_clear(p_WB, rpy, feet) for feet in stances):
+                return p_WB[:2], float(Z[i]), float(P[i])
+        raise ValueError("no body pose clears the trunk and shins with the feet in reach")
+
+    def _shins_clear(self, p_WB, rpy, feet) -> bool:
+        """Whether every lower leg (knee to foot) keeps its radius off the ground."""
+        lc = leg_constants(self.params)
+        R = rpy_to_R(*rpy)
+        q, _ = feet_ik_W(p_WB, R, feet, self.params)
+        ang = lc.a1 - q[:, 1]
+        ux, uz = lc.l1 * np.sin(ang), -lc.l1 * np.cos(ang)
+        s0, c0 = np.sin(q[:, 0]), np.cos(q[:, 0])
+        knee_B = lc.p_B_hip + np.column_stack([ux, c0 * lc.dy - s0 * uz, s0 * lc.dy + c0 * uz])
+        knee = p_WB + knee_B @ R.T
+        f = np.array([0.0, 0.25, 0.5])[:, None, None]  # the knee's half of the lower leg
+        pts = (knee + f * (feet - knee)).reshape(-1, 3)
+        r = self.params.shin_capsule_radius_m + 0.004
+        ground = np.max(  # the highest ground within the capsule's radius (a riser's face)
+            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in _AROUND * r], axis=0
+        )
+        return bool(np.all(pts[:, 2] - ground >= r))
+
+
+__all__ = ["BackClimb", "BackClimbConfig"]

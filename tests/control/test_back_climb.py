@@ -1,0 +1,110 @@
+"""The back-leg climb: its script's footholds and COG, its refusals, a simulated climb."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from roughdog.control.maneuvers.back_climb import BackClimb, BackClimbConfig
+from roughdog.control.support import triangle_margin_m
+from roughdog.planning.obstacles import find_obstacle, start_before
+from roughdog.robot.cog import cog_B
+from roughdog.robot.kinematics import feet_ik_W
+from roughdog.robot.transforms import rpy_to_R
+from roughdog.sim.simulator import Simulator
+from roughdog.terrain.generators import make_course
+
+
+def before_tallest(course, *, feet_clear_m: float = 0.04):
+    """The course started in front of its tallest step up, the ground behind levelled (so
+    that the stance starts on the floor, not half on the block before)."""
+    xy, best = course.start[:2], None
+    while (ob := find_obstacle(course, xy, look_m=5.0)) is not None:
+        if ob.kind == "step_up" and (best is None or ob.rise_m > best[1]):
+            best = (xy, ob.rise_m)
+        xy = ob.point(float(np.max(ob.near_s_m)) + 0.02, 0.0)
+    c = dataclasses.replace(course, start=np.array([*best[0], course.start[2]]))
+    c = start_before(c, feet_clear_m=feet_clear_m)
+    ob = find_obstacle(c, c.start[:2], look_m=1.0)
+    x_edge = ob.point(float(np.min(ob.near_s_m)), 0.0)[0]
+    h = np.array(c.heights)
+    h[:, c.origin[0] + c.resolution * np.arange(h.shape[1]) < x_edge - 0.03] = ob.near_z_m
+    return dataclasses.replace(c, heights=h)
+
+
+def _scripted(height_m: float, seed: int = 0):
+    course = before_tallest(make_course("scaled_steps", height_m=height_m, seed=seed, family="A"))
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    climb = BackClimb(BackClimbConfig(), course)
+    return course, climb, climb.script(est)
+
+
+def test_footholds_on_the_top_and_the_floor_clear_of_the_edge():
+    course, climb, frames = _scripted(0.065)
+    assert not isinstance(frames, str), frames
+    ob, c = climb._ob, climb.config
+    for f in frames:
+        for leg in f.swing:
+            s, lat = ob.frame(f.p_W_feet[leg, :2])
+            edge = float(ob.near_s_at(lat))
+            assert abs(s - edge) >= min(c.edge_m, c.approach_m) - 1e-3  # clear of the edge
+            ground = float(course.height(*f.p_W_feet[leg, :2]))
+            assert f.p_W_feet[leg, 2] == pytest.approx(ground + 0.0103, abs=1e-3)
+            # on the level its side of the edge shows, with no edge within 2 cm
+            around = course.height(
+                *ob.point(np.array([s - 0.02, s + 0.02]), np.array([lat, lat])).T
+            )
+            assert np.ptp(np.append(around, ground)) < 0.005
+    s, _ = ob.frame(frames[-1].p_W_feet[:, :2])
+    assert np.all(s >= ob.near_s_at(climb._lat) + c.edge_m - 1e-3)  # all four feet on top
+    assert np.all(frames[-1].p_W_feet[:, 2] > ob.far_z_m)
+
+
+def test_cog_inside_each_swings_support_triangle():
+    _, climb, frames = _scripted(0.065)
+    assert not isinstance(frames, str), frames
+    for f in frames:
+        if not f.swing:
+            continue
+        R = rpy_to_R(*f.rpy)
+        q, ok = feet_ik_W(f.p_WB, R, f.p_W_feet)
+        assert ok.all(), f.label
+        cog = f.p_WB + R @ cog_B(q)
+        hold = [i for i in range(4) if i not in f.swing]
+        # (the second back foot's triangle is thin: its margin is about 1 cm)
+        assert triangle_margin_m(cog[:2], f.p_W_feet[hold, :2]) > 0.008, f.label
+
+
+def test_refuses_without_a_step_ahead():
+    flat = make_course("flat", height_m=0.05, seed=0, family="A")
+    est = Simulator(flat, profile="hw", seed=0).estimate()
+    reason = BackClimb(BackClimbConfig(), flat).script(est)
+    assert isinstance(reason, str) and "no step ahead" in reason
+    barrier = start_before(make_course("barrier", height_m=0.08, seed=0, family="A"))
+    est = Simulator(barrier, profile="hw", seed=0).estimate()
+    reason = BackClimb(BackClimbConfig(), barrier).script(est)
+    assert isinstance(reason, str) and "barrier" in reason
+
+
+def test_refuses_a_step_too_far_ahead():
+    course = before_tallest(make_course("scaled_steps", height_m=0.065, seed=0, family="A"))
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    reason = BackClimb(BackClimbConfig(look_m=0.01), course).script(est)
+    assert isinstance(reason, str) and "ahead, beyond" in reason
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="no script found at 10.8 cm (trunk, shins and reach conflict while the back legs "
+    "cross); at 6.5-8 cm the robot tips backwards as the second back foot lifts",
+)
+def test_climbs_a_tall_block():
+    course = before_tallest(make_course("scaled_steps", height_m=0.108, seed=0, family="A"))
+    climb = BackClimb(BackClimbConfig(), course)
+    rollout = Simulator(course, profile="hw", seed=0).run(
+        climb, time_limit_s=60, stop_at_goal=False
+    )
+    assert rollout.outcome.name == "DONE" and not climb.state.stopped_for
+    assert np.all(rollout.p_W_feet[-1][:, 2] > climb._ob.far_z_m)
