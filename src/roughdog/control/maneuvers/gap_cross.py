@@ -1,0 +1,314 @@
+"""`gap_cross`: a static crossing of a gap too wide for the walk's steps, one foot at a time,
+on the feet only.
+
+From a four-foot stance before the gap the feet first close up to the near lip, the back feet
+near the front ones and the second front foot drawn in towards the centre line, so that the
+COG can sit just behind the lip while the first front foot reaches across. The second front
+foot follows, the back feet come up to the near lip, the front feet step on to their final
+spread on the far side, and the back feet cross, one at a time, with the body far forward
+over the far side. Every body pose is searched for (on a grid, coarse then fine): the COG at
+least `cog_margin_m` inside the support triangle all through the swing, every leg in reach of
+its foothold with the joint limits kept, the trunk clear of the ground; among those, the most
+reach slack, then the most COG margin. Footholds follow each foot line's own lips (a slanted
+gap's too), at least `lip_margin_m` from either.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import ClassVar
+
+import numpy as np
+
+from roughdog.control.base import Driven
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.control.support import triangle_margin_m
+from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.robot.cog import cog_B
+from roughdog.robot.kinematics import feet_ik_B, leg_constants
+from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.state import StateEstimate
+from roughdog.robot.transforms import rpy_to_R
+from roughdog.terrain.heightmap import HeightMap
+
+FL, FR, BL, BR = 0, 1, 2, 3
+SIDE = np.array([1.0, -1.0, 1.0, -1.0])  # left +, right -
+
+
+@dataclasses.dataclass(frozen=True)
+class GapCrossConfig:
+    max_ahead_m: float = 0.3  # refuse a gap whose near lip is farther from the feet's centre
+    lip_margin_m: float = 0.02  # a foothold's centre from either lip, along the course
+    pre_span_m: float = 0.12  # back feet this far behind the front feet before the reach
+    inner_y_m: float = 0.02  # the second front foot's lateral offset while the first reaches
+    back_inner_y_m: float = 0.02  # the first back foot across lands here (left +), then out
+    foot_y_m: float = 0.074  # the feet's lateral offset elsewhere (home spread)
+    far_span_m: float = 0.08  # front feet this far ahead of the back feet's far footholds
+    approach_step_m: float = 0.08  # longest step while closing up to the lip
+    cog_margin_m: float = 0.025  # COG inside each swing's support triangle by this much ...
+    cog_min_m: float = 0.01  # ... where it can be, and never by less than this
+    slack_m: float = 0.02  # each leg this far inside its reach where it can be
+    trunk_clear_m: float = 0.015  # trunk box above the ground by this much
+    clear_m: float = 0.03  # a swing's travel height above the higher foothold
+    body_low_m: float = 0.06  # body heights searched, above the feet's mean
+    body_high_m: float = 0.14
+    pitch_up_rad: float = 0.3  # nose-up pitches searched, from level up to this
+    yaw_max_rad: float = 0.25  # body yaws searched, either way from the course's heading
+    roll_max_rad: float = 0.2  # body rolls searched, either way
+    tilt_cost_m: float = 0.02  # a pose's score lost per rad of pitch or yaw off the course
+    body_height_m: float = 0.12  # the final stance's body height
+    shift_s: float = 1.0  # four-foot body shift before each swing
+    swing_s: float = 0.8
+    reach_s: float = 1.1  # a swing across the gap
+    settle_s: float = 1.0
+
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
+        "max_ahead_m": (0.05, 1.0),
+        "lip_margin_m": (0.0, 0.06),
+        "pre_span_m": (0.03, 0.2),
+        "inner_y_m": (-0.02, 0.1),
+        "back_inner_y_m": (-0.06, 0.1),
+        "foot_y_m": (0.03, 0.12),
+        "far_span_m": (0.05, 0.2),
+        "approach_step_m": (0.02, 0.15),
+        "cog_margin_m": (0.0, 0.05),
+        "cog_min_m": (0.0, 0.05),
+        "slack_m": (0.0, 0.05),
+        "trunk_clear_m": (0.0, 0.05),
+        "clear_m": (0.005, 0.1),
+        "body_low_m": (0.05, 0.15),
+        "body_high_m": (0.05, 0.16),
+        "pitch_up_rad": (0.0, 0.6),
+        "yaw_max_rad": (0.0, 0.5),
+        "roll_max_rad": (0.0, 0.4),
+        "tilt_cost_m": (0.0, 0.2),
+        "body_height_m": (0.08, 0.15),
+        "shift_s": (0.1, 5.0),
+        "swing_s": (0.1, 5.0),
+        "reach_s": (0.1, 5.0),
+        "settle_s": (0.1, 5.0),
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class Swing:
+    """One foot's move: where to, how high, and the body pose held while it swings."""
+
+    leg: int
+    p_W_foot: np.ndarray
+    clear_z_m: float
+    p_WB: np.ndarray
+    rpy: np.ndarray
+    cog_margin_m: float
+    slack_m: float  # the least reach slack of any leg along the swing
+    label: str
+
+
+class GapCross(ScriptedManeuver, Driven):
+    """Across a gap statically, front feet first, back feet last, body between."""
+
+    name = "gap_cross"
+
+    def __init__(
+        self,
+        config: GapCrossConfig = GapCrossConfig(),
+        course: HeightMap | None = None,
+        *,
+        params: LittleDogParams = LITTLEDOG,
+    ):
+        super().__init__(params)
+        self.config = config
+        self.course = course
+        self.swings: list[Swing] = []
+        self.obstacle: Obstacle | None = None
+        self.yaw0 = 0.0  # the course's heading
+
+    def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
+        c, course = self.config, self.course
+        centre = estimate.p_W_feet[:, :2].mean(axis=0)
+        o = find_obstacle(course, centre, look_m=max(0.6, c.max_ahead_m))
+        if o is None:
+            return "no obstacle ahead"
+        if o.kind != "gap":
+            return f"the obstacle ahead is not a gap but {o.describe()}"
+        if float(np.min(o.near_s_m)) > c.max_ahead_m:
+            return f"the gap is {np.min(o.near_s_m):.2f} m ahead, more than {c.max_ahead_m} m"
+        self.obstacle = o
+        feet = estimate.p_W_feet.copy()
+        yaw = self.yaw0 = float(np.arctan2(o.direction[1], o.direction[0]))
+        swings = []
+        for leg, target, label in self.plan(o, feet):
+            found = self.pose_for(feet, leg, target, yaw)
+            if found is None:
+                return f"no statically stable pose in reach for {label}"
+            swings.append(dataclasses.replace(found, label=label))
+            feet[leg] = target
+        self.swings = swings
+        frames = []
+        for sw in swings:
+            stance = frames[-1].p_W_feet if frames else estimate.p_W_feet
+            long = sw.label.endswith("across")
+            frames.append(keyframe(c.shift_s, sw.p_WB, sw.rpy, stance, label="shift"))
+            feet = stance.copy()
+            feet[sw.leg] = sw.p_W_foot
+            frames.append(
+                keyframe(
+                    c.reach_s if long else c.swing_s,
+                    sw.p_WB,
+                    sw.rpy,
+                    feet,
+                    swing=(sw.leg,),
+                    clear_z_m=sw.clear_z_m,
+                    label=sw.label,
+                )
+            )
+        feet = frames[-1].p_W_feet
+        p_WB = np.append(feet[:, :2].mean(axis=0), feet[:, 2].mean() + c.body_height_m)
+        frames.append(keyframe(c.settle_s, p_WB, (0.0, 0.0, yaw), feet, label="settle"))
+        return frames
+
+    # ----- footholds -----
+    def plan(self, o: Obstacle, feet: np.ndarray) -> list[tuple[int, np.ndarray, str]]:
+        """(leg, world foothold, label) for each swing in turn."""
+        c = self.config
+        m = c.lip_margin_m / np.cos(o.yaw_rad)
+        lat = SIDE * c.foot_y_m
+        near = o.near_s_at(lat) - m  # the last foothold before the gap on each foot's line
+        far = o.far_s_at(lat) + m
+        pre_lat = lat.copy()
+        pre_lat[FR] = -c.inner_y_m
+        pre_s = np.array([near[FL], o.near_s_at(pre_lat[FR]) - m, 0.0, 0.0])
+        pre_s[[BL, BR]] = np.min(pre_s[:2]) - c.pre_span_m  # behind the nearer front foot
+        s0, y0 = o.frame(feet[:, :2])
+        out = []
+        n_cycles = max(1, int(np.ceil(np.max(np.abs(pre_s - s0)) / c.approach_step_m - 1e-9)))
+        for k in range(1, n_cycles + 1):
+            w = k / n_cycles  # partway along the line from where each foot stands
+            for leg in (BL, BR, FL, FR):  # the second front foot drawn in last
+                s, y = s0[leg] + w * (pre_s[leg] - s0[leg]), y0[leg] + w * (pre_lat[leg] - y0[leg])
+                out.append((leg, (s, y), f"close up {k}"))
+        far_s = far + c.far_span_m
+        back_in = c.back_inner_y_m
+        out += [
+            (FL, (far[FL], lat[FL]), "front left across"),
+            (FR, (far[FR], lat[FR]), "front right across"),
+            (BL, (near[BL], lat[BL]), "back left to the lip"),
+            (BR, (near[BR], lat[BR]), "back right to the lip"),
+            (FL, (far_s[BL], lat[FL]), "front left on"),
+            (FR, (far_s[BR], lat[FR]), "front right on"),
+            (BL, (o.far_s_at(back_in) + m, back_in), "back left across"),
+            (BR, (far[BR], lat[BR]), "back right across"),
+            (BL, (far[BL], lat[BL]), "back left out"),
+        ]
+        result = []
+        for leg, (s, y), label in out:
+            xy = o.point(s, y)
+            z = float(self.course.height(xy[0], xy[1])) + self.params.foot_radius_m
+            target = np.array([xy[0], xy[1], z])
+            moved = np.linalg.norm(target - feet[leg]) > 0.005
+            if moved:
+                result.append((leg, target, label))
+                feet = feet.copy()
+                feet[leg] = target
+        return result
+
+    # ----- body poses -----
+    def pose_for(self, feet: np.ndarray, leg: int, target: np.ndarray, yaw: float) -> Swing | None:
+        """The best body pose to hold while `leg` swings from feet[leg] to `target`: a coarse
+        grid over the body's place and height, then a pattern search over place, height,
+        pitch and yaw; None if no pose keeps every constraint."""
+        c = self.config
+        clear_z = max(feet[leg, 2], target[2], self.ground_between(feet[leg], target)) + c.clear_m
+        top0, top1 = np.append(feet[leg, :2], clear_z), np.append(target[:2], clear_z)
+        path = [feet[leg], top0, 0.5 * (top0 + top1), top1, target]
+        stance = [k for k in range(4) if k != leg]
+        centre = feet[stance, :2].mean(axis=0)
+        z0 = float(feet[:, 2].mean()) + 0.5 * (c.body_low_m + c.body_high_m)
+        grid = np.arange(-0.09, 0.09 + 1e-9, 0.03)
+        dz = 0.5 * (c.body_high_m - c.body_low_m)
+        starts = [
+            np.array([centre[0] + gx, centre[1] + gy, z0 + gz, pitch, yaw, 0.0])
+            for gx in grid
+            for gy in grid
+            for gz in (-dz, 0.0, dz)
+            for pitch in (0.0, -0.5 * c.pitch_up_rad)
+        ]
+        scored = sorted(
+            ((self.score(x, feet, leg, path, stance)[0], i) for i, x in enumerate(starts)),
+            reverse=True,
+        )
+        lo = np.array(
+            [-np.inf, -np.inf, z0 - dz, -c.pitch_up_rad, yaw - c.yaw_max_rad, -c.roll_max_rad]
+        )
+        hi = np.array([np.inf, np.inf, z0 + dz, 0.0, yaw + c.yaw_max_rad, c.roll_max_rad])
+        best = None
+        for _, i in scored[:3]:  # a pattern search from each of the best few
+            x, got = self.climb(starts[i], feet, leg, path, stance, lo, hi)
+            if best is None or got[0] > best[1][0]:
+                best = (x, got)
+        x, best = best
+        if best[0] < 0.0:
+            return None
+        rpy = np.array([x[5], x[3], x[4]])
+        return Swing(leg, target, clear_z, x[:3].copy(), rpy, best[1], best[2], "")
+
+    def climb(self, x, feet, leg, path, stance, lo, hi):
+        """Pattern search from x: steps along each coordinate, halved when none improves."""
+        best = self.score(x, feet, leg, path, stance)
+        steps = np.array([0.01, 0.01, 0.01, 0.1, 0.1, 0.1])
+        while steps[0] > 0.0015:
+            moved = False
+            for d in range(6):
+                for sign in (1.0, -1.0):
+                    trial = x.copy()
+                    trial[d] = np.clip(trial[d] + sign * steps[d], lo[d], hi[d])
+                    got = self.score(trial, feet, leg, path, stance)
+                    if got[0] > best[0] + 1e-6:
+                        x, best, moved = trial, got, True
+            if not moved:
+                steps = steps * 0.5
+        return x, best
+
+    def score(self, x, feet, leg, path, stance) -> tuple[float, float, float]:
+        """(score, COG margin, reach slack) of holding the body at x = (position, pitch,
+        yaw) through the swing; the score is negative, by how much, where a constraint fails."""
+        c, k = self.config, leg_constants(self.params)
+        p_WB, R_WB = x[:3], rpy_to_R(x[5], x[3], x[4])
+        tri = feet[stance, :2]
+        margin, slack, limits = np.inf, np.inf, True
+        for point in path:
+            f = feet.copy()
+            f[leg] = point
+            p_B = (f - p_WB) @ R_WB
+            q, ok = feet_ik_B(p_B, self.params)
+            limits &= bool(ok.all())
+            r = np.linalg.norm(p_B - k.p_B_hip, axis=1)
+            roll = 0.1 * (self.params.q_max_front_rad[0] - np.abs(q[:, 0]))
+            slack = min(slack, float(np.min(k.r_max - r)), float(np.min(r - k.r_min)), roll.min())
+            cog = p_WB + R_WB @ cog_B(q, self.params)
+            margin = min(margin, triangle_margin_m(cog[:2], tri))
+        trunk = self.trunk_clearance(p_WB, R_WB) - c.trunk_clear_m
+        short = min(slack, 0.0) + min(margin - c.cog_min_m, 0.0) + min(trunk, 0.0)
+        if short < 0.0 or not limits:
+            return short - (0.0 if limits else 0.01) - 1.0, margin, slack
+        wanted = min(slack, c.slack_m) + min(margin, c.cog_margin_m)
+        tilt = abs(x[3]) + abs(x[4] - self.yaw0) + abs(x[5])  # level and on course unless it pays
+        return (
+            wanted + 0.2 * (min(slack, 0.04) + min(margin, 0.05)) - c.tilt_cost_m * tilt,
+            margin,
+            slack,
+        )
+
+    def trunk_clearance(self, p_WB, R_WB) -> float:
+        """The trunk box's lowest face above the ground under it (m)."""
+        hx, hy, hz = self.params.body_box_half_m
+        u, v = np.meshgrid(np.linspace(-hx, hx, 7), np.linspace(-hy, hy, 3))
+        pts = np.stack([u.ravel(), v.ravel(), np.full(u.size, -hz)], axis=1) @ R_WB.T + p_WB
+        return float(np.min(pts[:, 2] - self.course.height(pts[:, 0], pts[:, 1])))
+
+    def ground_between(self, p0, p1) -> float:
+        xy = p0[:2] + np.linspace(0.0, 1.0, 15)[:, None] * (p1[:2] - p0[:2])
+        return float(np.max(self.course.height(xy[:, 0], xy[:, 1]))) + self.params.foot_radius_m
+
+
+__all__ = ["GapCross", "GapCrossConfig", "Swing"]
