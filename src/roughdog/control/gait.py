@@ -24,6 +24,7 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
+from roughdog.control.maneuvers.selection import ManeuverRules, maneuver_for
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.telemetry import CycleRecord, Telemetry, merged
 from roughdog.control.trot import TrotConfig, TrotController
@@ -37,6 +38,8 @@ from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.terrain import HeightMap
 from roughdog.terrain.generators import TERRAIN_CLASSES
 
+STOPPED_LOOK_M = 0.3  # a gait that stopped short of an obstacle finds it this far ahead
+GAITS = ("walk", "trot")  # the selector's gaits; its other behaviours are maneuvers
 TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
 SHARED = ("costs", "route")  # options the walk and the trot take together
 
@@ -79,6 +82,7 @@ class GaitConfig:
     rules: GaitRules = GaitRules()
     walk: WalkConfig = WalkConfig()
     trot: TrotConfig = TrotConfig()
+    maneuver: ManeuverRules = ManeuverRules()
 
     @classmethod
     def options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
@@ -89,6 +93,9 @@ class GaitConfig:
             for f in dataclasses.fields(GaitRules)
             if f.name != "trot_classes"
         }
+        man = ManeuverRules()
+        for f in dataclasses.fields(ManeuverRules):
+            out[f.name] = (getattr(man, f.name), ManeuverRules.RANGES.get(f.name))
         out.update(WalkConfig.options())
         trot = TrotConfig()
         for f in dataclasses.fields(TrotConfig):
@@ -100,9 +107,13 @@ class GaitConfig:
         """The default selector with `options` (flat names) replaced."""
         rule_names = {f.name for f in dataclasses.fields(GaitRules)}
         rules = {k: v for k, v in options.items() if k in rule_names}
+        man_names = {f.name for f in dataclasses.fields(ManeuverRules)}
+        man = {k: v for k, v in options.items() if k in man_names}
         trot = {k[len(TROT_PREFIX) :]: v for k, v in options.items() if k.startswith(TROT_PREFIX)}
         walk = {
-            k: v for k, v in options.items() if k not in rules and not k.startswith(TROT_PREFIX)
+            k: v
+            for k, v in options.items()
+            if k not in rules and k not in man and not k.startswith(TROT_PREFIX)
         }
         for name in SHARED:
             if name in walk:
@@ -111,6 +122,7 @@ class GaitConfig:
             dataclasses.replace(GaitRules(), **rules),
             WalkConfig.of(**walk),
             dataclasses.replace(TrotConfig(), **trot),
+            dataclasses.replace(ManeuverRules(), **man),
         )
 
     def flat(self) -> dict[str, Any]:
@@ -118,6 +130,7 @@ class GaitConfig:
         out = dataclasses.asdict(self.rules)
         out.update(self.walk.flat())
         out.update({TROT_PREFIX + k: v for k, v in dataclasses.asdict(self.trot).items()})
+        out.update(dataclasses.asdict(self.maneuver))
         return out
 
     def validate(self) -> None:
@@ -144,6 +157,7 @@ class GaitState:
     gaits: list = dataclasses.field(default_factory=list)  # (start time s, gait) of each
     finished: list = dataclasses.field(default_factory=list)  # Telemetry of each gait before
     failed_at_xy: np.ndarray | None = None  # where the trot last stopped for a failure
+    handled_s_m: float = -np.inf  # obstacles before this (along the course) are behind us
 
 
 class GaitSelector(Driven):
@@ -157,6 +171,7 @@ class GaitSelector(Driven):
         self.behaviours = {
             "walk": WalkController(config.walk, course, params=params),
             "trot": TrotController(config.trot, course, params=params),
+            **make_maneuvers(course, params),
         }
         self._home_xy = home_offsets_B(params)[:, :2]
         self.model = GaitModel.load(config.rules.gait_model or SHIPPED)
@@ -164,8 +179,9 @@ class GaitSelector(Driven):
 
     @property
     def done(self) -> bool:
-        """The gait under way gave up short of the goal (a gap that needs a maneuver)."""
-        return self.state is not None and self.behaviours[self.state.gait].done
+        """The gait under way gave up short of the goal (a gap no maneuver takes on)."""
+        s = self.state
+        return s is not None and s.gait in GAITS and self.behaviours[s.gait].done
 
     def start(self, estimate: StateEstimate) -> GaitState:
         gait = self.choose(estimate.p_W_feet, current=None)
@@ -175,12 +191,18 @@ class GaitSelector(Driven):
 
     def step(self, state: GaitState, estimate: StateEstimate) -> tuple[GaitState, JointCommand]:
         current = self.behaviours[state.gait]
-        if state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
-            self._maybe_switch(state, estimate)
+        if state.gait not in GAITS:
+            if current.over(state.inner):  # the maneuver is over (or not possible): walk on
+                self._switch(state, estimate, "walk")
+        elif state.t_s > 0.0 and (current.can_hand_over(state.inner, estimate) or current.done):
+            if not self._maybe_maneuver(state, estimate):
+                self._maybe_switch(state, estimate)
         elif state.gait == "trot" and self._trot_should_rest(state):
             current.come_to_rest(state.inner, estimate)  # then hand over once it stands
         state.inner, command = self.behaviours[state.gait].step(state.inner, estimate)
         state.t_s += CONTROL_DT_S
+        if state.gait in GAITS and self.behaviours[state.gait].done:
+            self._maybe_maneuver(state, estimate, look_m=STOPPED_LOOK_M)  # stopped short
         return state, command
 
     def can_hand_over(self, state: GaitState, estimate: StateEstimate) -> bool:
@@ -239,16 +261,52 @@ class GaitSelector(Driven):
                 moved = np.linalg.norm(estimate.p_W_feet[:, :2].mean(axis=0) - state.failed_at_xy)
                 if moved < rules.walk_after_failure_m:
                     wanted = "walk"
-        if wanted == state.gait:
-            return
-        state.finished.append(self.behaviours[state.gait].telemetry_of(inner))
+        if wanted != state.gait:
+            self._switch(state, estimate, wanted)
+
+    def _maybe_maneuver(
+        self, state: GaitState, estimate: StateEstimate, look_m: float | None = None
+    ) -> bool:
+        """Hand over to the maneuver an obstacle just ahead calls for, if any."""
+        found = maneuver_for(
+            self.course,
+            estimate.p_W_feet,
+            self.config.maneuver,
+            after_s_m=state.handled_s_m,
+            available=self.behaviours,
+            look_m=look_m,
+        )
+        if found is None:
+            return False
+        name, obstacle = found
+        far = obstacle.point(float(np.max(obstacle.far_s_m)), 0.0)
+        state.handled_s_m = float(self.course.direction @ far) + 0.01  # tried once only
+        self._switch(state, estimate, name)
+        return True
+
+    def _switch(self, state: GaitState, estimate: StateEstimate, wanted: str) -> None:
+        state.finished.append(self.behaviours[state.gait].telemetry_of(state.inner))
         state.gait, state.segment_start_s = wanted, state.t_s
         behaviour = self.behaviours[wanted]
-        if wanted == "walk":  # from a trot's stance: lift first the back leg that leaves
+        if wanted == "walk":  # from another's stance: lift first the back leg that leaves
             state.inner = behaviour.start(estimate, lift_first=roomier_back_leg(estimate))
         else:
             state.inner = behaviour.start(estimate)
         state.gaits.append((round(state.t_s, 6), wanted))
+
+
+def make_maneuvers(course: HeightMap, params: LittleDogParams) -> dict[str, Any]:
+    """The maneuvers the selector hands over to, each with its default config."""
+    from roughdog.control.maneuvers import back_climb, barrier_cross, front_jump, gap_cross
+
+    return {
+        "front_jump": front_jump.FrontJump(front_jump.FrontJumpConfig(), course, params=params),
+        "back_climb": back_climb.BackClimb(back_climb.BackClimbConfig(), course, params=params),
+        "gap_cross": gap_cross.GapCross(gap_cross.GapCrossConfig(), course, params=params),
+        "barrier_cross": barrier_cross.BarrierCross(
+            barrier_cross.BarrierCrossConfig(), course, params=params
+        ),
+    }
 
 
 def roomier_back_leg(estimate: StateEstimate) -> int:

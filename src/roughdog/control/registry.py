@@ -1,6 +1,6 @@
 """Behaviours by name: each a frozen config class and a controller built from it.
 
-Walking gaits join this registry as they land; unknown names fail listing the known ones.
+Gaits and maneuvers join this registry as they land; unknown names fail listing the known ones.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from typing import Any, NamedTuple
 from roughdog import RoughdogError, is_finite_number, show_value
 from roughdog.control.base import Behaviour
 from roughdog.control.gait import GaitConfig, GaitSelector
+from roughdog.control.maneuvers import back_climb, barrier_cross, front_jump, gap_cross
 from roughdog.control.stand import StandConfig, StandController
 from roughdog.control.trot import TrotConfig, TrotController
 from roughdog.control.walk.config import WalkConfig
@@ -35,6 +36,13 @@ BEHAVIOURS: dict[str, Registered] = {
     ),
     "auto": Registered(
         GaitConfig, lambda config, course: GaitSelector(config, course), crosses=True
+    ),
+    # Maneuvers alone (start the robot before the obstacle): success is ending on four feet.
+    "front_jump": Registered(front_jump.FrontJumpConfig, front_jump.FrontJump, crosses=False),
+    "back_climb": Registered(back_climb.BackClimbConfig, back_climb.BackClimb, crosses=False),
+    "gap_cross": Registered(gap_cross.GapCrossConfig, gap_cross.GapCross, crosses=False),
+    "barrier_cross": Registered(
+        barrier_cross.BarrierCrossConfig, barrier_cross.BarrierCross, crosses=False
     ),
 }
 

@@ -22,7 +22,6 @@ from roughdog.control.maneuvers.front_jump import (
     FRONT,
     FrontJump,
     FrontJumpConfig,
-    jump_features,
 )
 from roughdog.control.maneuvers.keyframes import ScriptedManeuver, keyframe
 from roughdog.learning.pgsd import Episode, LearningCurve, PgsdConfig, learn
@@ -102,21 +101,27 @@ class _SwayThenJump(Driven):
     def __init__(self, sway: _Sway, jump: FrontJump, jump_after_s: float):
         self.sway, self.jump, self.after = sway, jump, jump_after_s
         self.phi: np.ndarray | None = None
-        self.t_jump_s = 0.0
+        self.started = False
+        self.t_jump_s = np.inf
 
     @property
     def done(self) -> bool:
-        return self.phi is not None and self.jump.done
+        return self.started and self.jump.done
 
     def reset(self, estimate):
         self.sway.reset(estimate)
-        self.phi, self.t = None, 0.0
+        self.phi, self.started = None, False
 
     def __call__(self, estimate):
-        if self.phi is None and estimate.t_s >= self.after:
-            self.phi, self.t_jump_s = jump_features(estimate), estimate.t_s
+        if not self.started and estimate.t_s >= self.after:
+            self.started = True
             self.jump.reset(estimate)
-        return self.jump(estimate) if self.phi is not None else self.sway(estimate)
+        if not self.started:
+            return self.sway(estimate)
+        command = self.jump(estimate)
+        if self.phi is None and self.jump.jumped:
+            self.phi, self.t_jump_s = self.jump.state.extra["phi"], estimate.t_s
+        return command
 
 
 @dataclasses.dataclass(frozen=True)

@@ -21,11 +21,14 @@ import numpy as np
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
-from roughdog.conventions import Leg
+from roughdog.control.support import incenter
+from roughdog.conventions import WALK_CYCLE, Leg
 from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.cog import cog_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import StateEstimate
+from roughdog.robot.transforms import Rz
 from roughdog.terrain import HeightMap
 
 SHIPPED_POLICY = Path(__file__).with_name("front_jump_policy.json")
@@ -72,6 +75,10 @@ class FrontJumpConfig:
     catch_pitch_rad: float = 0.0  # body pitch (nose down) commanded during the lift
     max_shift_m: float = 0.12  # the policy's shift is clipped to [0, this]
     reach_m: float = 0.3  # the obstacle's near edge at most this far ahead of the front feet
+    square_tol_m: float = 0.015  # feet farther than this from home are stepped there first
+    square_shift_s: float = 0.7
+    square_swing_s: float = 0.5
+    body_height_m: float = 0.12  # the squared-up body above the mean foot centre
     policy: str = ""  # a policy file (`roughdog learn-jump`); "": the shipped one
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
@@ -84,6 +91,10 @@ class FrontJumpConfig:
         "catch_pitch_rad": (-0.5, 0.5),
         "max_shift_m": (0.0, 0.2),
         "reach_m": (0.05, 1.0),
+        "square_tol_m": (0.0, 0.1),
+        "square_shift_s": (0.05, 5.0),
+        "square_swing_s": (0.05, 5.0),
+        "body_height_m": (0.05, 0.2),
     }
 
     def validate(self) -> None:
@@ -118,9 +129,33 @@ class FrontJump(ScriptedManeuver, Driven):
         return float(np.clip(self.theta @ phi, 0.0, self.config.max_shift_m))
 
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
+        """First the stance squared up (each foot stepped to its home place under the body),
+        then, from wherever that leaves the robot, the jump (`step`)."""
+        found = self._obstacle(estimate.p_W_feet)
+        if isinstance(found, str):
+            return found
+        frames = square_up(estimate, self.course, self.config, self.params)
+        return frames or self._jump(estimate, found)
+
+    def step(self, state, estimate):
+        if state.frames and state.k >= len(state.frames) and "phi" not in state.extra:
+            found = self._obstacle(estimate.p_W_feet)
+            if isinstance(found, str):
+                state.stopped_for = f"{self.name}: {found}"
+            else:
+                state.frames += self._jump(estimate, found)
+                state.finished = False
+        if "phi" not in state.extra and getattr(self, "_last", None) is not None:
+            state.extra["phi"], state.extra["shift_m"] = self._last[:2]
+        return super().step(state, estimate)
+
+    def start(self, estimate):
+        self._last = None
+        return super().start(estimate)
+
+    def _obstacle(self, p_W_feet: np.ndarray) -> Obstacle | str:
         c = self.config
-        feet = estimate.p_W_feet
-        front_mid = feet[list(FRONT), :2].mean(axis=0)
+        front_mid = p_W_feet[list(FRONT), :2].mean(axis=0)
         found = find_obstacle(
             self.course, front_mid - 0.02 * self.course.direction, look_m=c.reach_m
         )
@@ -129,6 +164,11 @@ class FrontJump(ScriptedManeuver, Driven):
             return (
                 f"needs a step up or a gap within {c.reach_m:g} m of the front feet, found {what}"
             )
+        return found
+
+    def _jump(self, estimate: StateEstimate, found: Obstacle) -> list[Keyframe]:
+        c = self.config
+        feet = estimate.p_W_feet
         phi = jump_features(estimate, self.params)
         u = self.shift_m(phi)
         self._last = (phi, u, found)
@@ -157,12 +197,62 @@ class FrontJump(ScriptedManeuver, Driven):
         settle = keyframe(c.settle_s, ahead, [0.0, pitch, yaw], landing, label="land")
         return [back, lift, settle]
 
+    @property
+    def jumped(self) -> bool:
+        """The jump itself (not only the squaring up) has begun."""
+        return getattr(self, "_last", None) is not None
+
     def _landing_xy(self, found: Obstacle, foot_xy: np.ndarray) -> tuple[np.ndarray, float]:
         """A front foot's landing: `land_past_m` beyond the edge it crosses, on its own line."""
         s, lateral = found.frame(foot_xy)
         edge = found.far_s_at(lateral) if found.kind == "gap" else found.near_s_at(lateral)
         xy = found.point(float(edge) + self.config.land_past_m, float(lateral))
         return xy, float(self.course.height(xy[0], xy[1]))
+
+
+def square_up(
+    estimate: StateEstimate, course: HeightMap, config: FrontJumpConfig, params: LittleDogParams
+) -> list[Keyframe]:
+    """Key frames stepping each foot farther than `square_tol_m` from its home place under
+    the body (levelled, same heading) to that place, one at a time with the COG over the
+    other three, then the body centred: the stance the jump was learned from."""
+    yaw = float(estimate.rpy[2])
+    R = Rz(yaw)
+    feet = estimate.p_W_feet.copy()
+    centre = feet[:, :2].mean(axis=0)
+    home = centre + (R[:2, :2] @ home_offsets_B(params)[:, :2].T).T
+    body_z = float(np.mean(feet[:, 2])) + config.body_height_m
+    level = np.array([0.0, 0.0, yaw])
+    offset_xy = (R @ cog_B(params.q_home_all, params))[:2]
+    frames: list[Keyframe] = []
+    for leg in WALK_CYCLE:
+        if np.linalg.norm(feet[leg, :2] - home[leg]) <= config.square_tol_m:
+            continue
+        others = [k for k in range(4) if k != leg]
+        over = incenter(feet[others, :2]) - offset_xy
+        body = np.array([over[0], over[1], body_z])
+        frames.append(keyframe(config.square_shift_s, body, level, feet, label="square up"))
+        target = feet.copy()
+        target[leg, :2] = home[leg]
+        target[leg, 2] = float(course.height(*home[leg]))
+        clear = max(feet[leg, 2], target[leg, 2]) + 0.025
+        frames.append(
+            keyframe(
+                config.square_swing_s,
+                body,
+                level,
+                target,
+                swing=(int(leg),),
+                clear_z_m=clear,
+                label="square up",
+            )
+        )
+        feet = target
+    if frames:
+        mid = feet[:, :2].mean(axis=0) - offset_xy
+        body = np.array([mid[0], mid[1], float(np.mean(feet[:, 2])) + config.body_height_m])
+        frames.append(keyframe(config.square_shift_s, body, level, feet, label="square up"))
+    return frames
 
 
 __all__ = ["FrontJump", "FrontJumpConfig", "SHIPPED_POLICY", "jump_features", "load_policy"]

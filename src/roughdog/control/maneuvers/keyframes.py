@@ -127,7 +127,12 @@ class ScriptedManeuver:
     # ----- the behaviour interface -----
     @property
     def done(self) -> bool:
-        return self.state is not None and (self.state.finished or bool(self.state.stopped_for))
+        return self.state is not None and self.over(self.state)
+
+    @staticmethod
+    def over(state: ScriptState) -> bool:
+        """The script has run out, or could not be made."""
+        return state.finished or bool(state.stopped_for)
 
     def start(self, estimate: StateEstimate) -> ScriptState:
         frames = self.script(estimate)
