@@ -180,8 +180,7 @@ class GaitSelector(Driven):
     @property
     def done(self) -> bool:
         """The gait under way gave up short of the goal (a gap no maneuver takes on)."""
-        s = self.state
-        return s is not None and s.gait in GAITS and self.behaviours[s.gait].done
+        return self.state is not None and _walk_stopped(self.state)
 
     def start(self, estimate: StateEstimate) -> GaitState:
         gait = self.choose(estimate.p_W_feet, current=None)
@@ -194,14 +193,14 @@ class GaitSelector(Driven):
         if state.gait not in GAITS:
             if current.over(state.inner):  # the maneuver is over (or not possible): walk on
                 self._switch(state, estimate, "walk")
-        elif state.t_s > 0.0 and (current.can_hand_over(state.inner, estimate) or current.done):
+        elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
                 self._maybe_switch(state, estimate)
         elif state.gait == "trot" and self._trot_should_rest(state):
             current.come_to_rest(state.inner, estimate)  # then hand over once it stands
         state.inner, command = self.behaviours[state.gait].step(state.inner, estimate)
         state.t_s += CONTROL_DT_S
-        if state.gait in GAITS and self.behaviours[state.gait].done:
+        if _walk_stopped(state):
             self._maybe_maneuver(state, estimate, look_m=STOPPED_LOOK_M)  # stopped short
         return state, command
 
@@ -293,6 +292,11 @@ class GaitSelector(Driven):
         else:
             state.inner = behaviour.start(estimate)
         state.gaits.append((round(state.t_s, 6), wanted))
+
+
+def _walk_stopped(state: GaitState) -> bool:
+    """The walk under way has stopped short (of a gap it cannot step)."""
+    return state.gait == "walk" and bool(state.inner.stopped_for)
 
 
 def make_maneuvers(course: HeightMap, params: LittleDogParams) -> dict[str, Any]:
