@@ -1,0 +1,49 @@
+"""Which maneuver the selector triggers: by obstacle, by class, and not at all when off."""
+
+import dataclasses
+
+import numpy as np
+
+from roughdog.control.maneuvers.selection import ManeuverRules, maneuver_for
+from roughdog.planning.obstacles import start_before
+from roughdog.robot.kinematics import feet_positions_B
+from roughdog.robot.params import LITTLEDOG
+from roughdog.terrain.generators import make_course
+
+
+def _feet_at_start(course):
+    feet = feet_positions_B(LITTLEDOG.q_home_all)
+    feet[:, :2] += course.start[:2]
+    return feet
+
+
+def _choice(course, **rules):
+    found = maneuver_for(course, _feet_at_start(course), ManeuverRules(**rules))
+    return None if found is None else found[0]
+
+
+def test_each_obstacle_its_maneuver():
+    gap = start_before(make_course("gap", height_m=0.042, seed=0, family="A"))
+    wall = start_before(make_course("barrier", height_m=0.108, seed=0, family="A"))
+    assert _choice(gap) == "gap_cross"
+    assert _choice(wall) == "barrier_cross"
+    assert _choice(wall, maneuvers=False) is None
+    low = start_before(make_course("barrier", height_m=0.04, seed=0, family="A"))
+    assert _choice(low) is None  # the walk steps over it
+
+
+def test_a_known_class_counts_its_own_obstacles_only():
+    wall = start_before(make_course("barrier", height_m=0.108, seed=0, family="A"))
+    as_rocks = dataclasses.replace(wall, terrain_id="rocks")
+    unclassed = dataclasses.replace(wall, terrain_id="")
+    assert _choice(as_rocks) is None
+    assert _choice(unclassed) == "barrier_cross"
+
+
+def test_far_obstacles_and_handled_ones_are_passed_by():
+    gap = make_course("gap", height_m=0.042, seed=0, family="A")
+    assert _choice(gap) is None  # the gap is far from the start
+    near = start_before(gap)
+    past = float(near.goal[0])
+    assert maneuver_for(near, _feet_at_start(near), ManeuverRules(), after_s_m=past) is None
+    assert np.isfinite(past)
