@@ -141,6 +141,7 @@ def cmd_learn_jump(args) -> int:
         f"roughdog learn-jump -o {out} --trials {args.trials} --alpha {args.alpha:g} "
         f"--seed {args.seed} --eval {args.eval}"
     )
+    out.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(out, policy_json(run, command))
     print(f"wrote {out}")
     if report is not None:
