@@ -1,12 +1,15 @@
 """`gap_cross`: a static crossing of a gap too wide for the walk's steps, one foot at a time,
 on the feet only.
 
-From a four-foot stance before the gap the feet first close up to the near lip, the back feet
-near the front ones and the second front foot drawn in towards the centre line, so that the
-COG can sit just behind the lip while the first front foot reaches across. The second front
-foot follows, the back feet come up to the near lip, the front feet step on to their final
-spread on the far side, and the back feet cross, one at a time, with the body far forward
-over the far side. Every body pose is searched for (on a grid, coarse then fine): the COG at
+From a four-foot stance before the gap the feet first close up to the near lip, in steps of
+at most `approach_step_m`, a front foot first in each round so that the stance lengthens
+before the back feet follow. In the last round the back feet come near the front ones and
+the second front foot is drawn in towards the centre line, so that the COG can sit just
+behind the lip while the first front foot reaches across. The second front foot follows, the
+back feet come up to the near lip, the front feet step on to the far side, the back feet
+cross, one at a time, with the body far forward over the far side, and the front feet step
+out to the home span for the walk to go on from. Every body pose is searched for (on a grid,
+coarse then fine, and again from where the feet really stand as each swing begins): the COG at
 least `cog_margin_m` inside the support triangle all through the swing, every leg in reach of
 its foothold with the joint limits kept, the trunk clear of the ground; among those, the most
 reach slack, then the most COG margin. Footholds follow each foot line's own lips (a slanted
@@ -21,7 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, ScriptState, keyframe
 from roughdog.control.support import triangle_margin_m
 from roughdog.planning.obstacles import Obstacle, find_obstacle
 from roughdog.robot.cog import cog_B
@@ -43,15 +46,16 @@ class GapCrossConfig:
     inner_y_m: float = 0.02  # the second front foot's lateral offset while the first reaches
     back_inner_y_m: float = 0.02  # the first back foot across lands here (left +), then out
     foot_y_m: float = 0.074  # the feet's lateral offset elsewhere (home spread)
-    far_span_m: float = 0.08  # front feet this far ahead of the back feet's far footholds
+    far_span_m: float = 0.08  # front feet this far ahead of the back feet's far footholds ...
+    end_span_m: float = 0.133  # ... and this far once the back feet are across (home span)
     approach_step_m: float = 0.08  # longest step while closing up to the lip
-    cog_margin_m: float = 0.025  # COG inside each swing's support triangle by this much ...
+    cog_margin_m: float = 0.04  # COG inside each swing's support triangle by this much ...
     cog_min_m: float = 0.01  # ... where it can be, and never by less than this
     slack_m: float = 0.02  # each leg this far inside its reach where it can be
     trunk_clear_m: float = 0.015  # trunk box above the ground by this much
     clear_m: float = 0.03  # a swing's travel height above the higher foothold
     body_low_m: float = 0.06  # body heights searched, above the feet's mean
-    body_high_m: float = 0.14
+    body_high_m: float = 0.125
     pitch_up_rad: float = 0.3  # nose-up pitches searched, from level up to this
     yaw_max_rad: float = 0.25  # body yaws searched, either way from the course's heading
     roll_max_rad: float = 0.2  # body rolls searched, either way
@@ -70,6 +74,7 @@ class GapCrossConfig:
         "back_inner_y_m": (-0.06, 0.1),
         "foot_y_m": (0.03, 0.12),
         "far_span_m": (0.05, 0.2),
+        "end_span_m": (0.05, 0.2),
         "approach_step_m": (0.02, 0.15),
         "cog_margin_m": (0.0, 0.05),
         "cog_min_m": (0.0, 0.05),
@@ -167,6 +172,36 @@ class GapCross(ScriptedManeuver, Driven):
         frames.append(keyframe(c.settle_s, p_WB, (0.0, 0.0, yaw), feet, label="settle"))
         return frames
 
+    def step(self, state: ScriptState, estimate: StateEstimate):
+        """As scripted, except that each swing's body pose is searched again, as its shift
+        begins, from where the feet really stand: a foot that landed a little short of its
+        planned foothold would otherwise leave the COG nearer the triangle's edge than
+        planned."""
+        if (
+            state.frames
+            and not state.finished
+            and state.t_phase_s == 0.0
+            and state.frames[state.k].label == "shift"
+            and all(estimate.contact)
+        ):
+            self.refit(state, state.k, estimate.p_W_feet)
+        return super().step(state, estimate)
+
+    def refit(self, state: ScriptState, k: int, p_W_feet: np.ndarray) -> None:
+        """Frames k (the shift) and k + 1 (the swing) re-posed for the stance `p_W_feet`."""
+        shift, swing = state.frames[k], state.frames[k + 1]
+        leg = swing.swing[0]
+        found = self.pose_for(p_W_feet, leg, swing.p_W_feet[leg], self.yaw0)
+        if found is None:  # keep the planned pose: the best known, if no longer proven
+            return
+        feet = p_W_feet.copy()
+        state.frames[k] = dataclasses.replace(shift, p_WB=found.p_WB, rpy=found.rpy, p_W_feet=feet)
+        feet = feet.copy()
+        feet[leg] = swing.p_W_feet[leg]
+        state.frames[k + 1] = dataclasses.replace(
+            swing, p_WB=found.p_WB, rpy=found.rpy, p_W_feet=feet, clear_z_m=found.clear_z_m
+        )
+
     # ----- footholds -----
     def plan(self, o: Obstacle, feet: np.ndarray) -> list[tuple[int, np.ndarray, str]]:
         """(leg, world foothold, label) for each swing in turn."""
@@ -184,8 +219,12 @@ class GapCross(ScriptedManeuver, Driven):
         n_cycles = max(1, int(np.ceil(np.max(np.abs(pre_s - s0)) / c.approach_step_m - 1e-9)))
         for k in range(1, n_cycles + 1):
             w = k / n_cycles  # partway along the line from where each foot stands
-            for leg in (BL, BR, FL, FR):  # the second front foot drawn in last
-                s, y = s0[leg] + w * (pre_s[leg] - s0[leg]), y0[leg] + w * (pre_lat[leg] - y0[leg])
+            last = k == n_cycles
+            y_to = pre_lat if last else lat  # the stance kept wide until the last cycle
+            # a front foot first, so that the stance lengthens before the back feet close
+            # up; in the last cycle the second front foot is drawn in last
+            for leg in (FL, BL, BR, FR) if last else (FL, FR, BL, BR):
+                s, y = s0[leg] + w * (pre_s[leg] - s0[leg]), y_to[leg]
                 out.append((leg, (s, y), f"close up {k}"))
         far_s = far + c.far_span_m
         back_in = c.back_inner_y_m
@@ -199,6 +238,8 @@ class GapCross(ScriptedManeuver, Driven):
             (BL, (o.far_s_at(back_in) + m, back_in), "back left across"),
             (BR, (far[BR], lat[BR]), "back right across"),
             (BL, (far[BL], lat[BL]), "back left out"),
+            (FL, (far[BL] + c.end_span_m, lat[FL]), "front left ahead"),
+            (FR, (far[BR] + c.end_span_m, lat[FR]), "front right ahead"),
         ]
         result = []
         for leg, (s, y), label in out:
