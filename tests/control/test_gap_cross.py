@@ -1,11 +1,14 @@
 """gap_cross: footholds on solid ground clear of the lips, the COG inside every swing's support
-triangle, a refusal where there is no gap, and one simulated crossing."""
+triangle, a stance that never shortens on the way to the lip and ends at the home span, a
+refusal where there is no gap, and simulated crossings, alone and handed over by the gait
+selector from the walk."""
 
 import numpy as np
 import pytest
 
 from roughdog.control.maneuvers.gap_cross import GapCross, GapCrossConfig
 from roughdog.control.support import triangle_margin_m
+from roughdog.experiments.trial import TrialConfig, run_trial
 from roughdog.planning.obstacles import start_before
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
@@ -14,8 +17,15 @@ from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain.generators import make_course
 
 
-def _course(terrain="gap", seed=0):
-    return start_before(make_course(terrain, height_m=0.042, seed=seed, family="A"))
+def _course(terrain="gap", seed=0, feet_clear_m=0.04):
+    board = make_course(terrain, height_m=0.042, seed=seed, family="A")
+    return start_before(board, feet_clear_m=feet_clear_m)
+
+
+def _span_m(o, p_W_feet):
+    """The stance's length along the course: the leading front foot to the farther back foot."""
+    s, _ = o.frame(p_W_feet[:, :2])
+    return float(max(s[0], s[1]) - max(s[2], s[3]))
 
 
 @pytest.fixture(scope="module")
@@ -61,6 +71,27 @@ def test_cog_inside_each_swings_support_triangle(scripted):
         assert sw.cog_margin_m >= config.cog_min_m - 1e-6, sw.label
 
 
+def test_the_stance_never_shortens_on_the_way_to_the_lip_and_ends_at_the_home_span():
+    """Each round of steps to the lip leads with a front foot: back feet first left a stance
+    7 cm long that tipped forward in `hw`."""
+    course = _course(feet_clear_m=0.12)  # three rounds of steps to the lip
+    sim = Simulator(course, profile="hw", seed=0)
+    maneuver = GapCross(GapCrossConfig(), course)
+    estimate = sim.estimate()
+    start = estimate.p_W_feet
+    frames = maneuver.script(estimate)
+    assert not isinstance(frames, str), frames
+    o, c = maneuver.obstacle, maneuver.config
+    approach = [f for f in frames if f.label.startswith("close up")]
+    assert len({f.label for f in approach}) >= 2, "more than one round of steps"
+    least = min(c.pre_span_m, _span_m(o, start))
+    for f in approach:
+        assert _span_m(o, f.p_W_feet) >= least - 1e-6, f.label
+    end = frames[-1].p_W_feet
+    s, _ = o.frame(end[:, :2])
+    assert min(s[0], s[1]) - max(s[2], s[3]) == pytest.approx(c.end_span_m, abs=0.01)
+
+
 @pytest.mark.parametrize("terrain", ["flat", "steps"])
 def test_refuses_without_a_gap_ahead(terrain):
     course = _course(terrain)
@@ -91,3 +122,13 @@ def test_crosses_a_family_a_board(scripted):
     feet_s, _ = o.frame(rollout.p_W_feet[-1][:, :2])
     assert np.all(feet_s > o.far_s_m.max() + 0.01)
     assert np.all(rollout.contact[-1])
+
+
+@pytest.mark.slow
+def test_the_selector_hands_a_gap_from_the_walk_to_the_gap_cross_and_walks_on():
+    course = make_course("gap", height_m=0.042, seed=1, family="A")
+    config = TrialConfig.from_dict("auto", {"gait": "auto", "profile": "hw", "time_limit_s": 90.0})
+    run = run_trial(course, seed=0, config=config)
+    assert run.result.success, run.result
+    gaits = [g for _, g in run.telemetry.gaits]
+    assert gaits == ["walk", "gap_cross", "walk"]
