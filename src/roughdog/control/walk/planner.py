@@ -104,13 +104,6 @@ class WalkPlanner(FollowsRoute):
         reach = f.d_body_m + self.footsteps.home_front_m + self.footsteps.config.half_fore_m
         centre = stance_W[:, :2].mean(axis=0)
         return gap_within(self._gaps, self.route, centre, reach + f.gap_stop_margin_m)
-        s_c, _ = self.route.nearest(stance_W[:, :2].mean(axis=0))
-        f = self.config.footsteps
-        reach = f.d_body_m + float(self.footsteps.home_front_m) + self.footsteps.config.half_fore_m
-        for gap in self._gaps:
-            if gap.s_m > s_c - 0.1:  # not one already behind
-                return gap if s_c + reach + f.gap_stop_margin_m >= gap.s_m else None
-        return None
 
     def reset(self) -> None:
         """Back to a new planner's state, solvers included: a run depends on its course,
