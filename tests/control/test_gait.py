@@ -93,6 +93,16 @@ def test_accounts_of_gaits_in_turn_add_up():
     assert m.foot_tracking_error_m == pytest.approx((0.01 * 4 + 0.03 * 12) / 16)
     assert m.time_by_phase_s == {"swing": 3.0}
     assert list(m.gait_at([0.0, 4.99, 5.0, 9.0])) == ["walk", "walk", "trot", "trot"]
+    assert m.stopped_for == ""
+
+
+def test_a_stop_after_a_maneuver_gave_up_names_both_reasons():
+    walk = Telemetry(stopped_for="needs a maneuver: a gap")
+    cross = Telemetry(stopped_for="gap_cross: no statically stable pose")
+    m = merged([walk, cross, walk], gaits=((0.0, "walk"), (5.0, "gap_cross"), (5.0, "walk")))
+    assert m.stopped_for == "needs a maneuver: a gap; gap_cross: no statically stable pose"
+    crossed = merged([walk, Telemetry(), Telemetry()], gaits=((0.0, "walk"),))
+    assert crossed.stopped_for == "", "a stop the run got past is not its reason"
 
 
 def _flat_with_rocks(x0_m: float, x1_m: float) -> HeightMap:

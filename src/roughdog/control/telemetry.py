@@ -70,8 +70,13 @@ def account(state, planner, *, recoveries: int) -> Telemetry:
 def merged(parts: list[Telemetry], *, gaits: tuple[tuple[float, str], ...]) -> Telemetry:
     """One account of a run made of several behaviours in turn (`parts`, in order): counts
     and times summed, footholds concatenated, the tracking error weighted by steps, the route
-    and the reason for stopping those of the last."""
+    and the reason for stopping those of the last; where the last stopped, the reason the one
+    before it gave up too, if it did (a maneuver that found no script, handing back to a walk
+    that stops again)."""
     last = parts[-1]
+    stopped_for = last.stopped_for
+    if stopped_for and len(parts) > 1 and parts[-2].stopped_for not in ("", stopped_for):
+        stopped_for = f"{stopped_for}; {parts[-2].stopped_for}"
     errors = [(p.foot_tracking_error_m, max(p.steps, 1)) for p in parts]
     errors = [(e, w) for e, w in errors if e is not None]
     phases: dict[str, float] = {}
@@ -89,7 +94,7 @@ def merged(parts: list[Telemetry], *, gaits: tuple[tuple[float, str], ...]) -> T
         route_xy=last.route_xy,
         route_replans=sum(p.route_replans for p in parts),
         time_by_phase_s=phases,
-        stopped_for=last.stopped_for,
+        stopped_for=stopped_for,
         gaits=gaits,
     )
 
