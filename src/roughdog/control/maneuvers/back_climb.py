@@ -25,10 +25,8 @@ from roughdog.control.support import incenter, project_into_polygon, triangle_ma
 from roughdog.planning.obstacles import find_obstacle
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W, leg_constants
-from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import StateEstimate
 from roughdog.robot.transforms import rpy_to_R
-from roughdog.terrain.heightmap import HeightMap
 
 TRUNK_HALF_M = (0.12, 0.045, 0.035)  # the referee's trunk box, about the body origin
 SWING_ORDER = (3, 1, 2, 0)  # BR, FR, BL, FL: the walk's cycle
@@ -94,17 +92,6 @@ class BackClimb(ScriptedManeuver, Driven):
     """Up (or down) a step, one foot at a time, the body kept clear of the edge."""
 
     name = "back_climb"
-
-    def __init__(
-        self,
-        config: BackClimbConfig = BackClimbConfig(),
-        course: HeightMap | None = None,
-        *,
-        params: LittleDogParams = LITTLEDOG,
-    ):
-        super().__init__(params)
-        self.config = config
-        self.course = course
 
     # ----- the script -----
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:

@@ -82,15 +82,9 @@ class BarrierCross(ScriptedManeuver, Driven):
     name = "barrier_cross"
 
     def __init__(
-        self,
-        config: BarrierCrossConfig = BarrierCrossConfig(),
-        course: HeightMap | None = None,
-        *,
-        params: LittleDogParams = LITTLEDOG,
+        self, config: BarrierCrossConfig, course: HeightMap, *, params: LittleDogParams = LITTLEDOG
     ):
-        super().__init__(params)
-        self.config = config
-        self.course = course
+        super().__init__(config, course, params=params)
         self.obstacle: Obstacle | None = None
         self.paths: dict[int, np.ndarray] = {}  # id(frame) -> a swing's waypoints (k, 3) W
 

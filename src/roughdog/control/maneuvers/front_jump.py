@@ -115,9 +115,8 @@ class FrontJump(ScriptedManeuver, Driven):
         params: LittleDogParams = LITTLEDOG,
         theta: np.ndarray | None = None,
     ):
-        super().__init__(params)
         config.validate()
-        self.config, self.course = config, course
+        super().__init__(config, course, params=params)
         self.theta = (
             np.asarray(theta, dtype=float)
             if theta is not None

@@ -115,15 +115,9 @@ class GapCross(ScriptedManeuver, Driven):
     name = "gap_cross"
 
     def __init__(
-        self,
-        config: GapCrossConfig = GapCrossConfig(),
-        course: HeightMap | None = None,
-        *,
-        params: LittleDogParams = LITTLEDOG,
+        self, config: GapCrossConfig, course: HeightMap, *, params: LittleDogParams = LITTLEDOG
     ):
-        super().__init__(params)
-        self.config = config
-        self.course = course
+        super().__init__(config, course, params=params)
         self.swings: list[Swing] = []
         self.obstacle: Obstacle | None = None
         self.yaw0 = 0.0  # the course's heading

@@ -24,6 +24,7 @@ from roughdog.robot.kinematics import feet_ik_W
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
 from roughdog.robot.transforms import rpy_to_R
+from roughdog.terrain.heightmap import HeightMap
 
 RISE, TRAVEL_END = 0.3, 0.7  # a swing's share of its phase: up until RISE, over until TRAVEL_END
 
@@ -116,8 +117,16 @@ class ScriptedManeuver:
 
     name = "maneuver"
 
-    def __init__(self, params: LittleDogParams = LITTLEDOG):
-        self.params = params
+    def __init__(
+        self,
+        config: object = None,
+        course: HeightMap | None = None,
+        *,
+        params: LittleDogParams = LITTLEDOG,
+    ):
+        """`config` and `course`: what a subclass's script reads (a script relative to the
+        stance it is handed needs neither)."""
+        self.config, self.course, self.params = config, course, params
         self.state: ScriptState | None = None
 
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
