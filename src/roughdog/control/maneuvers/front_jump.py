@@ -136,6 +136,12 @@ class FrontJump(ScriptedManeuver, Driven):
         frames = square_up(estimate, self.course, self.config, self.params)
         return frames or self._jump(estimate, found)
 
+    def start(self, estimate):
+        state = super().start(estimate)
+        if state.frames and state.frames[0].label == "shift back":  # square already: jump
+            self._record(state, estimate)
+        return state
+
     def step(self, state, estimate):
         if state.frames and state.k >= len(state.frames) and "phi" not in state.extra:
             found = self._obstacle(estimate.p_W_feet)
@@ -144,13 +150,13 @@ class FrontJump(ScriptedManeuver, Driven):
             else:
                 state.frames += self._jump(estimate, found)
                 state.finished = False
-        if "phi" not in state.extra and getattr(self, "_last", None) is not None:
-            state.extra["phi"], state.extra["shift_m"] = self._last[:2]
+                self._record(state, estimate)
         return super().step(state, estimate)
 
-    def start(self, estimate):
-        self._last = None
-        return super().start(estimate)
+    def _record(self, state, estimate) -> None:
+        """The jump's features and shift in the run's record (the policy search reads them)."""
+        phi = jump_features(estimate, self.params)
+        state.extra["phi"], state.extra["shift_m"] = phi, self.shift_m(phi)
 
     def _obstacle(self, p_W_feet: np.ndarray) -> Obstacle | str:
         c = self.config
@@ -170,7 +176,6 @@ class FrontJump(ScriptedManeuver, Driven):
         feet = estimate.p_W_feet
         phi = jump_features(estimate, self.params)
         u = self.shift_m(phi)
-        self._last = (phi, u, found)
         yaw = float(estimate.rpy[2])
         heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
         body0 = estimate.p_WB.copy()
@@ -199,7 +204,7 @@ class FrontJump(ScriptedManeuver, Driven):
     @property
     def jumped(self) -> bool:
         """The jump itself (not only the squaring up) has begun."""
-        return getattr(self, "_last", None) is not None
+        return self.state is not None and "phi" in self.state.extra
 
     def _landing_xy(self, found: Obstacle, foot_xy: np.ndarray) -> tuple[np.ndarray, float]:
         """A front foot's landing: `land_past_m` beyond the edge it crosses, on its own line."""
