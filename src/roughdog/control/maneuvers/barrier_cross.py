@@ -18,13 +18,13 @@ from typing import ClassVar
 import numpy as np
 
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
-from roughdog.control.support import min_jerk, triangle_margin_m
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, along, keyframe
+from roughdog.control.support import triangle_margin_m
 from roughdog.planning.obstacles import Obstacle, find_obstacle
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, leg_constants
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
-from roughdog.robot.state import JointCommand, StateEstimate
+from roughdog.robot.state import StateEstimate
 from roughdog.robot.transforms import Rz, rpy_to_R
 from roughdog.terrain.heightmap import HeightMap
 
@@ -86,20 +86,6 @@ class BarrierCross(ScriptedManeuver, Driven):
     ):
         super().__init__(config, course, params=params)
         self.obstacle: Obstacle | None = None
-        self.paths: dict[int, np.ndarray] = {}  # id(frame) -> a swing's waypoints (k, 3) W
-
-    def command(self, frame: Keyframe, before: Keyframe | None, s: float) -> JointCommand:
-        """As the engine's, but a swing with waypoints follows them (rising over the top
-        while it moves forward, so the knee need not fold the foot up beside its hip)."""
-        path = self.paths.get(id(frame))
-        if path is None or before is None:
-            return super().command(frame, before, s)
-        leg = frame.swing[0]
-        p = along(path, min_jerk(s))
-        at = dataclasses.replace(frame, p_W_feet=_with(frame.p_W_feet, leg, p), clear_z_m=None)
-        return super().command(
-            at, dataclasses.replace(before, p_W_feet=_with(before.p_W_feet, leg, p)), s
-        )
 
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
         c = self.config
@@ -114,26 +100,13 @@ class BarrierCross(ScriptedManeuver, Driven):
         if float(np.min(ob.near_s_m)) > c.max_start_m:
             return f"the barrier is {np.min(ob.near_s_m):.2f} m ahead (at most {c.max_start_m})"
         self.obstacle = ob
-        plan = _Plan(self, ob, estimate)
-        frames = plan.build()
-        self.paths = {id(f): p for f, p in plan.paths}
-        return frames
+        return _Plan(self, ob, estimate).build()
 
 
 def _with(feet: np.ndarray, leg: int, p: np.ndarray) -> np.ndarray:
     out = feet.copy()
     out[leg] = p
     return out
-
-
-def along(path: np.ndarray, u: float) -> np.ndarray:
-    """The point at fraction `u` of a polyline's length."""
-    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    d = u * seg.sum()
-    i = int(np.searchsorted(np.cumsum(seg), d, side="left"))
-    i = min(i, len(seg) - 1)
-    t = (d - seg[:i].sum()) / max(seg[i], 1e-12)
-    return path[i] + min(max(t, 0.0), 1.0) * (path[i + 1] - path[i])
 
 
 class _Plan:
@@ -151,7 +124,6 @@ class _Plan:
         self.feet = estimate.p_W_feet.copy()
         self.p_WB = estimate.p_WB.copy()
         self.frames: list[Keyframe] = []
-        self.paths: list[tuple[Keyframe, np.ndarray]] = []
         s, lat = ob.frame(self.feet[:, :2])
         self.l_feet = lat  # each foot keeps its line
         self.l_body = float(lat.mean())
@@ -260,9 +232,9 @@ class _Plan:
             swing=(leg,),
             clear_z_m=float(path[:, 2].max()),
             label=f"{name} over" if crosses else f"{name} step",
+            path=path,
         )
         self.frames.append(frame)
-        self.paths.append((frame, path))
         return True
 
     def pose_for(self, leg, path, z_body, pitch) -> np.ndarray | None:

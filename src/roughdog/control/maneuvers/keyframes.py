@@ -41,6 +41,7 @@ class Keyframe:
     clear_z_m: float | None = None  # the swinging feet's travel height (None: a blend)
     label: str = ""  # what the phase is for (telemetry, logs)
     gravity_ff: bool = True  # carry the weight on the stance legs with gravity torques
+    path: np.ndarray | None = None  # (k, 3) the one swinging foot's waypoints, start to end
 
 
 def keyframe(
@@ -53,6 +54,7 @@ def keyframe(
     clear_z_m: float | None = None,
     label: str = "",
     gravity_ff: bool = True,
+    path=None,
 ) -> Keyframe:
     """A key frame from anything array-like (copied, as floats)."""
     return Keyframe(
@@ -64,7 +66,18 @@ def keyframe(
         clear_z_m,
         label,
         gravity_ff,
+        None if path is None else np.array(path, dtype=float).reshape(-1, 3),
     )
+
+
+def along(path: np.ndarray, u: float) -> np.ndarray:
+    """The point at fraction `u` of a polyline's length."""
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    d = u * seg.sum()
+    i = int(np.searchsorted(np.cumsum(seg), d, side="left"))
+    i = min(i, len(seg) - 1)
+    t = (d - seg[:i].sum()) / max(seg[i], 1e-12)
+    return path[i] + min(max(t, 0.0), 1.0) * (path[i + 1] - path[i])
 
 
 def swing_point(p0: np.ndarray, p1: np.ndarray, clear_z_m: float | None, s: float) -> np.ndarray:
@@ -179,6 +192,9 @@ class ScriptedManeuver:
             rpy = before.rpy + b * (frame.rpy - before.rpy)
             feet = before.p_W_feet + b * (frame.p_W_feet - before.p_W_feet)
             for leg in frame.swing:
+                if frame.path is not None:
+                    feet[leg] = along(frame.path, min_jerk(s))
+                    continue
                 feet[leg] = swing_point(
                     before.p_W_feet[leg], frame.p_W_feet[leg], frame.clear_z_m, s
                 )
