@@ -20,13 +20,8 @@ from typing import ClassVar
 import numpy as np
 
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, along, keyframe
-from roughdog.control.support import (
-    incenter,
-    polygon_margin_m,
-    project_into_polygon,
-    triangle_margin_m,
-)
+from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
 from roughdog.planning.obstacles import find_obstacle
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W, leg_constants
@@ -59,12 +54,6 @@ class BackClimbConfig:
     half_width_m: float = 0.074  # foot lines either side of the centre line
     clear_m: float = 0.025  # a swing's travel height above the higher foothold
     trunk_clear_m: float = 0.02  # the trunk's belly this far above the ground
-    rest_depth_m: float = 0.005  # a back foot that cannot cross on the feet alone crosses
-    # with the belly resting on the edge, planned this far into it (so that it bears weight)
-    rest_clear_m: float = 0.008  # ... its foot passing over the edge this high (sphere bottom)
-    rest_land_m: float = 0.025  # ... and landing this far past it
-    rest_cog_margin_m: float = 0.01  # ... the COG this far inside the feet and the belly's
-    # contact (a surface, not a point: less margin than the feet alone need)
     reach_margin_m: float = 0.006  # hip to foot this far inside the leg's reach
     height_m: float = 0.12  # the nominal body height over the mean foot centre
     max_pitch_rad: float = 0.5
@@ -90,10 +79,6 @@ class BackClimbConfig:
         "half_width_m": (0.04, 0.1),
         "clear_m": (0.0, 0.08),
         "trunk_clear_m": (0.0, 0.08),
-        "rest_depth_m": (0.0, 0.02),
-        "rest_clear_m": (0.0, 0.05),
-        "rest_land_m": (0.015, 0.1),
-        "rest_cog_margin_m": (0.0, 0.05),
         "reach_margin_m": (0.0, 0.05),
         "height_m": (0.08, 0.16),
         "max_pitch_rad": (0.0, 0.8),
@@ -101,12 +86,6 @@ class BackClimbConfig:
         "bend_weight": (0.0, 10.0),
         "cog_margin_m": (0.0, 0.05),
     }
-
-
-def _with(feet: np.ndarray, leg: int, p: np.ndarray) -> np.ndarray:
-    out = feet.copy()
-    out[leg] = p
-    return out
 
 
 class BackClimb(ScriptedManeuver, Driven):
@@ -164,20 +143,11 @@ class BackClimb(ScriptedManeuver, Driven):
                             if abs(step) > c.min_step_m or abs(lat0[leg] - lat[leg]) > 0.01:
                                 s[leg] += step
                                 lat0[leg] = lat[leg]
-                                resting = bool(frames) and frames[-1].rest
-                                frames += self._step(frames, estimate, s, leg, may_rest=resting)
+                                frames += self._step(frames, estimate, s, leg)
                     continue
                 for leg in (1, 0) if stage == 1 else (3, 2):
                     s[leg] = edge[leg] + c.edge_m
-                    try:
-                        frames += self._step(frames, estimate, s, leg, "over the edge")
-                    except ValueError:
-                        if stage == 1:
-                            raise
-                        s[leg] = edge[leg] + c.rest_land_m  # the COG can then be ahead of it
-                        frames += self._step(frames, estimate, s, leg, "over the edge", True)
-            if frames[-1].rest:  # off the belly: over the four feet before rising
-                frames.append(self._off_the_rest(frames[-1]))
+                    frames += self._step(frames, estimate, s, leg, "over the edge")
         except ValueError as e:
             return f"{ob.describe()}: {e}"
         feet = self._feet(s)
@@ -195,14 +165,8 @@ class BackClimb(ScriptedManeuver, Driven):
         z = np.asarray(self.course.height(xy[:, 0], xy[:, 1]), dtype=float)
         return np.column_stack([xy, z + self.params.foot_radius_m])
 
-    def _step(
-        self, frames, estimate, s, leg: int, what: str = "step", may_rest: bool = False
-    ) -> list[Keyframe]:
-        """Shift the COG over the other three feet, then swing `leg` to its foothold `s`. If
-        no pose does it on the feet alone and `may_rest`, the trunk's belly rests on the
-        ground (widening the support), with the COG ahead of where the back feet will stand
-        (so that the front feet can step out past it and the body rise off), and a back foot
-        crossing the edge goes over it low (`_rest_path`)."""
+    def _step(self, frames, estimate, s, leg: int, what: str = "step") -> list[Keyframe]:
+        """Shift the COG over the other three feet, then swing `leg` to its foothold `s`."""
         c = self.config
         before = frames[-1].p_W_feet if frames else np.asarray(estimate.p_W_feet, dtype=float)
         after = before.copy()
@@ -220,103 +184,46 @@ class BackClimb(ScriptedManeuver, Driven):
         ):
             stances.append(foot.copy())
             stances[-1][leg, 2] = z
-        path, rest = None, False
-        try:
-            p_WB, rpy = self._pose(stances, tri, inset)
-        except ValueError:
-            if not may_rest:
-                raise
-            rest, edge = True, float(self._ob.near_s_at(self._lat[leg]))
-            s_from, s_to = (float(self._ob.frame(p[:2])[0]) for p in (before[leg], after[leg]))
-            if leg >= 2 and s_from < edge < s_to:
-                path = self._rest_path(before[leg], after[leg])
-                points = [along(path, u) for u in np.linspace(0.0, 1.0, 9)[1:-1]]
-                stances = [before] + [_with(before, leg, p) for p in [*path[1:-1], *points]]
-            p_WB, rpy = self._pose(stances, tri, c.rest_cog_margin_m, rest=after[2:, :2])
-        label = f"{'FL FR BL BR'.split()[leg]} {what}" + (" (resting)" if rest else "")
+        p_WB, rpy = self._pose(stances, tri, inset)
+        label = f"{'FL FR BL BR'.split()[leg]} {what}"
         return [
-            keyframe(c.shift_s, p_WB, rpy, before, label=f"shift for {label}", rest=rest),
-            keyframe(
-                c.swing_s,
-                p_WB,
-                rpy,
-                after,
-                swing=(leg,),
-                clear_z_m=clear_z,
-                label=label,
-                rest=rest,
-                path=path,
-            ),
+            keyframe(c.shift_s, p_WB, rpy, before, label=f"shift for {label}"),
+            keyframe(c.swing_s, p_WB, rpy, after, swing=(leg,), clear_z_m=clear_z, label=label),
         ]
 
-    def _rest_path(self, start, end) -> np.ndarray:
-        """A back foot's way up while the belly rests: straight up where it stands, over the
-        edge, down, as low as the edge allows (the rest holds the hips low)."""
-        clear_z = max(start[2], end[2]) + self.config.rest_clear_m
-        return np.array([start, [*start[:2], clear_z], [*end[:2], clear_z], end])
-
-    def _off_the_rest(self, last: Keyframe) -> Keyframe:
-        """The body slid forward at the height where its belly just touches, until the COG
-        stands over the four feet's centre: rising straight from the rest would leave the
-        COG behind the back feet, which have just landed past the edge."""
-        feet = last.p_W_feet
-        p_WB = np.array([*feet[:, :2].mean(axis=0), last.p_WB[2] + self.config.rest_depth_m])
-        return keyframe(
-            self.config.shift_s, p_WB, last.rpy, feet, label="forward off the rest", rest=True
-        )
-
-    def _rest_points(self) -> np.ndarray:
-        """Where the belly meets the edge (2, 2): the edge at the trunk's sides."""
-        centre = float(np.mean(self._lat))
-        lat = centre + 0.8 * TRUNK_HALF_M[1] * np.array([1.0, -1.0])
-        return self._ob.point(self._ob.near_s_at(lat), lat)
-
-    def _pose(self, stances, tri=None, inset=0.0, rest=None) -> tuple[np.ndarray, np.ndarray]:
+    def _pose(self, stances, tri=None, inset=0.0) -> tuple[np.ndarray, np.ndarray]:
         """The body pose for key frames whose feet are `stances` (the first on the ground):
-        the COG `inset` inside the triangle `tri` (else over the feet's centre; `rest`, the
-        back feet's places after the swing: inside the triangle and where the belly rests, and
-        `inset` ahead of those places) the least way from the feet's centre, the
-        height and pitch nearest the feet's plane at the nominal height, such that the trunk
-        clears the ground (`rest`: rests on it, `rest_depth_m` into it) and every foot lies
-        in reach."""
+        the COG `inset` inside the triangle `tri` (else over the feet's centre) the least way
+        from the feet's centre, the height and pitch nearest the feet's plane at the nominal
+        height, such that the trunk clears the ground and every foot lies in reach."""
         c, feet = self.config, stances[0]
         front, back = feet[:2].mean(axis=0), feet[2:].mean(axis=0)
         pitch0 = -np.arctan2(front[2] - back[2], float(np.linalg.norm(front[:2] - back[:2])))
         z_nom = float(np.mean(feet[:, 2])) + c.height_m
         centre = feet[:, :2].mean(axis=0)
-        support = tri if rest is None else np.vstack([tri, self._rest_points()])
-        cog = centre if tri is None else project_into_polygon(centre, support, inset_m=inset)
+        cog = centre if tri is None else project_into_polygon(centre, tri, inset_m=inset)
         rpy = np.array([0.0, pitch0, self._yaw])
         z = z_nom
         for _ in range(2):  # the COG's offset from the body at the pose found
             R = rpy_to_R(*rpy)
             q, _ = feet_ik_W(np.array([*cog, z]), R, feet, self.params)
             offset = (R @ cog_B(q, self.params))[:2]
-            xy, z, pitch = self._search(
-                cog - offset, offset, z_nom, pitch0, stances, tri, inset, rest
-            )
+            xy, z, pitch = self._search(cog - offset, offset, z_nom, pitch0, stances, tri, inset)
             rpy = np.array([0.0, pitch, self._yaw])
         return np.array([*xy, z]), rpy
 
-    def _search(self, xy0, offset, z_nom, pitch0, stances, tri, inset, rest=None):
+    def _search(self, xy0, offset, z_nom, pitch0, stances, tri, inset):
         c = self.config
         u = self._ob.direction
-        if rest is not None:  # the COG `inset` ahead of the line through the back feet
-            normal = np.array([-(rest[1] - rest[0])[1], (rest[1] - rest[0])[0]])
-            normal *= np.sign(normal @ u) / np.linalg.norm(normal)
-            ahead = float(normal @ rest[0]) + inset
-        rest = rest is not None
-        ds = np.arange(-0.05, 0.1501 if rest else 0.0501, 0.01)  # body moves along the course
-        # resting, each (move, pitch) has one height: the belly `rest_depth_m` into the ground
-        zs = np.zeros(1) if rest else z_nom + np.arange(-0.03, 0.1001, 0.005)
-        around = pitch0 + np.arange(-0.4, 0.401, 0.05)
-        if rest:  # resting, the body lies near level whatever the feet's plane
-            around = np.arange(-0.3, 0.301, 0.05)
-        ps = np.unique(np.clip(around, -c.max_pitch_rad, c.max_pitch_rad))
+        ds = np.arange(-0.05, 0.0501, 0.01)  # body moves along the course
+        zs = z_nom + np.arange(-0.03, 0.1001, 0.005)
+        ps = np.unique(
+            np.clip(pitch0 + np.arange(-0.4, 0.401, 0.05), -c.max_pitch_rad, c.max_pitch_rad)
+        )
         D, Z, P = (a.ravel() for a in np.meshgrid(ds, zs, ps, indexing="ij"))
         X, Y = xy0[0] + D * u[0], xy0[1] + D * u[1]
         ok = np.ones(D.shape, dtype=bool)
-        if tri is not None and not rest:  # resting: checked below, with the belly's contact
+        if tri is not None:
             cog = np.column_stack([X, Y]) + offset
             ok &= (
                 np.array([triangle_margin_m(p, tri) for p in cog[:: len(zs) * len(ps)]]).repeat(
@@ -331,11 +238,7 @@ class BackClimb(ScriptedManeuver, Driven):
         wx, wz = cp * bx - sp * hz, -sp * bx - cp * hz  # pitched, in the yawed frame
         px, py = X[:, None] + cy * wx - sy * by, Y[:, None] + sy * wx + cy * by
         ground = np.asarray(self.course.height(px.ravel(), py.ravel())).reshape(px.shape)
-        if rest:
-            Z = -np.min(wz - ground, axis=1) - c.rest_depth_m
-            touch = Z[:, None] + wz - ground <= 0.004 - c.rest_depth_m  # the belly's contact
-        else:
-            ok &= np.min(Z[:, None] + wz - ground, axis=1) >= c.trunk_clear_m
+        ok &= np.min(Z[:, None] + wz - ground, axis=1) >= c.trunk_clear_m
         lc = leg_constants(self.params)
         hip = lc.p_B_hip
         bend = np.zeros(D.shape)
@@ -355,11 +258,6 @@ class BackClimb(ScriptedManeuver, Driven):
             if not np.isfinite(cost[i]):
                 break
             p_WB, rpy = np.array([X[i], Y[i], Z[i]]), np.array([0.0, P[i], self._yaw])
-            if rest:  # the COG over the feet and the belly's contact with the ground
-                support = np.vstack([tri, np.column_stack([px[i], py[i]])[touch[i]]])
-                cog = p_WB[:2] + offset
-                if polygon_margin_m(cog, support) < inset - 0.002 or cog @ normal < ahead:
-                    continue
             if all(self._shins_clear(p_WB, rpy, feet) for feet in stances):
                 return p_WB[:2], float(Z[i]), float(P[i])
         raise ValueError("no body pose clears the trunk and shins with the feet in reach")
