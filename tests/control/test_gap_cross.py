@@ -1,12 +1,15 @@
 """gap_cross: footholds on solid ground clear of the lips, the COG inside every swing's support
-triangle, a stance that never shortens on the way to the lip and ends at the home span, a
-refusal where there is no gap, and simulated crossings, alone and handed over by the gait
-selector from the walk."""
+triangle, a stance that never shortens on the way to the lip and ends at the home span, a foot
+that missed its foothold at a lip stepped again, a refusal where there is no gap, and simulated
+crossings, alone and handed over by the gait selector from the walk."""
+
+import dataclasses
 
 import numpy as np
 import pytest
 
 from roughdog.control.maneuvers.gap_cross import GapCross, GapCrossConfig
+from roughdog.control.maneuvers.keyframes import ScriptState, held
 from roughdog.control.support import triangle_margin_m
 from roughdog.experiments.trial import TrialConfig, run_trial
 from roughdog.planning.obstacles import start_before
@@ -90,6 +93,47 @@ def test_the_stance_never_shortens_on_the_way_to_the_lip_and_ends_at_the_home_sp
     end = frames[-1].p_W_feet
     s, _ = o.frame(end[:, :2])
     assert min(s[0], s[1]) - max(s[2], s[3]) == pytest.approx(c.end_span_m, abs=0.01)
+
+
+def _restepped(maneuver, frames, label, shift_m):
+    """The script's frames after `restep` at the shift that follows the swing `label`, whose
+    foot landed `shift_m` along the course from its foothold."""
+    k = next(i for i, f in enumerate(frames) if f.label == label) + 1
+    leg = frames[k - 1].swing[0]
+    feet = frames[k - 1].p_W_feet.copy()
+    feet[leg, :2] += shift_m * maneuver.obstacle.direction
+    est = Simulator(maneuver.course, profile="hw", seed=0).estimate()
+    est = dataclasses.replace(est, p_W_feet=feet, contact=np.ones(4, dtype=bool))
+    state = ScriptState(list(frames), held(est), k=k)
+    maneuver.restep(state, k, est)
+    return state, k, est
+
+
+def test_a_foot_that_missed_its_foothold_at_a_lip_steps_again(scripted):
+    """The back foot's swing to the near lip lands 1.6 cm long, 4 mm from the lip: the script
+    gets that swing once more (from where the foot is, to the same foothold, under the
+    swing's pose) before it goes on; landed where planned, or already stepped again, it goes
+    on, and so does a foot 1.6 cm off a foothold far from the lips."""
+    _, maneuver, frames = scripted
+    label = "back left to the lip"
+    target = next(f for f in frames if f.label == label)
+    leg = target.swing[0]
+    assert maneuver.lip_distance_m(target.p_W_feet[leg]) < maneuver.config.lip_margin_m + 1e-3
+    state, _, _ = _restepped(maneuver, frames, label, 0.0)
+    assert len(state.frames) == len(frames)
+    state, k, est = _restepped(maneuver, frames, label, 0.016)
+    assert len(state.frames) == len(frames) + 2
+    shift, again = state.frames[k : k + 2]
+    assert again.label == label + " again" and again.swing == (leg,)
+    np.testing.assert_allclose(again.p_W_feet[leg], target.p_W_feet[leg])
+    np.testing.assert_allclose(shift.p_W_feet, est.p_W_feet)  # from where the foot stands
+    np.testing.assert_allclose(shift.p_WB, frames[k - 2].p_WB)  # the swing's own pose
+    maneuver.restep(state, k + 2, est)  # the second landing is not stepped again
+    assert len(state.frames) == len(frames) + 2
+    far = next(f for f in frames if f.label == "front left on")
+    assert maneuver.lip_distance_m(far.p_W_feet[far.swing[0]]) > 0.05
+    state, _, _ = _restepped(maneuver, frames, "front left on", 0.016)
+    assert len(state.frames) == len(frames)
 
 
 @pytest.mark.parametrize("terrain", ["flat", "steps"])

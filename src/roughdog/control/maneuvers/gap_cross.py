@@ -13,7 +13,8 @@ coarse then fine, and again from where the feet really stand as each swing begin
 least `cog_margin_m` inside the support triangle all through the swing, every leg in reach of
 its foothold with the joint limits kept, the trunk clear of the ground; among those, the most
 reach slack, then the most COG margin. Footholds follow each foot line's own lips (a slanted
-gap's too), at least `lip_margin_m` from either.
+gap's too), at least `lip_margin_m` from either; a foot that lands more than `restep_m` from a
+foothold at a lip steps there once more before the script goes on.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ SIDE = np.array([1.0, -1.0, 1.0, -1.0])  # left +, right -
 class GapCrossConfig:
     max_ahead_m: float = 0.3  # refuse a gap whose near lip is farther from the feet's centre
     lip_margin_m: float = 0.02  # a foothold's centre from either lip, along the course
+    restep_m: float = 0.015  # a foot landed this far off its foothold at a lip steps again
     pre_span_m: float = 0.12  # back feet this far behind the front feet before the reach
     inner_y_m: float = 0.02  # the second front foot's lateral offset while the first reaches
     back_inner_y_m: float = 0.02  # the first back foot across lands here (left +), then out
@@ -69,6 +71,7 @@ class GapCrossConfig:
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "max_ahead_m": (0.05, 1.0),
         "lip_margin_m": (0.0, 0.06),
+        "restep_m": (0.0, 0.1),
         "pre_span_m": (0.03, 0.2),
         "inner_y_m": (-0.02, 0.1),
         "back_inner_y_m": (-0.06, 0.1),
@@ -176,10 +179,41 @@ class GapCross(ScriptedManeuver, Driven):
             and not state.finished
             and state.t_phase_s == 0.0
             and state.frames[state.k].label == "shift"
-            and all(estimate.contact)
         ):
-            self.refit(state, state.k, estimate.p_W_feet)
+            self.restep(state, state.k, estimate)
+            if all(estimate.contact):
+                self.refit(state, state.k, estimate.p_W_feet)
         return super().step(state, estimate)
+
+    def lip_distance_m(self, p_W: np.ndarray) -> float:
+        """A point's distance along the course from the nearer lip on its line (negative
+        over the gap)."""
+        o = self.obstacle
+        s, lat = o.frame(p_W[:2])
+        near, far = float(o.near_s_at(lat)), float(o.far_s_at(lat))
+        return float(max(near - s, s - far) if not near < s < far else -min(s - near, far - s))
+
+    def restep(self, state: ScriptState, k: int, estimate: StateEstimate) -> None:
+        """A foot whose foothold is at a lip and that landed more than `restep_m` from it (a
+        foot that may slip in) is stepped there once more, under the pose it swung with,
+        before the script goes on."""
+        if k < 2 or len(state.frames[k - 1].swing) != 1:
+            return
+        swing = state.frames[k - 1]
+        leg = swing.swing[0]
+        others = np.arange(4) != leg
+        if swing.label.endswith(" again") or not np.all(estimate.contact[others]):
+            return
+        p_W_feet = estimate.p_W_feet
+        c = self.config
+        off_m = float(np.linalg.norm(p_W_feet[leg, :2] - swing.p_W_feet[leg, :2]))
+        at_lip = self.lip_distance_m(swing.p_W_feet[leg]) < c.lip_margin_m + c.restep_m
+        if off_m <= c.restep_m or not at_lip:
+            return
+        feet = p_W_feet.copy()
+        feet[leg] = swing.p_W_feet[leg]
+        again = dataclasses.replace(swing, p_W_feet=feet, label=swing.label + " again")
+        state.frames[k:k] = [dataclasses.replace(state.frames[k - 2], p_W_feet=p_W_feet), again]
 
     def refit(self, state: ScriptState, k: int, p_W_feet: np.ndarray) -> None:
         """Frames k (the shift) and k + 1 (the swing) re-posed for the stance `p_W_feet`."""
