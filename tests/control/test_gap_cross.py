@@ -77,7 +77,7 @@ def test_cog_inside_each_swings_support_triangle(scripted):
 def test_the_stance_never_shortens_on_the_way_to_the_lip_and_ends_at_the_home_span():
     """Each round of steps to the lip leads with a front foot: back feet first left a stance
     7 cm long that tipped forward in `hw`."""
-    course = _course(feet_clear_m=0.12)  # three rounds of steps to the lip
+    course = _course(feet_clear_m=0.2)  # two rounds of steps to the lip
     sim = Simulator(course, profile="hw", seed=0)
     maneuver = GapCross(GapCrossConfig(), course)
     estimate = sim.estimate()

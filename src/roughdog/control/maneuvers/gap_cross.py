@@ -50,7 +50,7 @@ class GapCrossConfig:
     foot_y_m: float = 0.074  # the feet's lateral offset elsewhere (home spread)
     far_span_m: float = 0.08  # front feet this far ahead of the back feet's far footholds ...
     end_span_m: float = 0.133  # ... and this far once the back feet are across (home span)
-    approach_step_m: float = 0.08  # longest step while closing up to the lip
+    approach_step_m: float = 0.12  # longest step while closing up to the lip
     cog_margin_m: float = 0.04  # COG inside each swing's support triangle by this much ...
     cog_min_m: float = 0.01  # ... where it can be, and never by less than this
     slack_m: float = 0.02  # each leg this far inside its reach where it can be
