@@ -195,8 +195,8 @@ class GapCross(ScriptedManeuver, Driven):
 
     def restep(self, state: ScriptState, k: int, estimate: StateEstimate) -> None:
         """A foot whose foothold is at a lip and that landed more than `restep_m` from it (a
-        foot that may slip in) is stepped there once more, under the pose it swung with,
-        before the script goes on."""
+        foot that may slip in) is stepped there once more, under the pose it swung with (which
+        `refit` then re-poses when all four feet are down), before the script goes on."""
         if k < 2 or len(state.frames[k - 1].swing) != 1:
             return
         swing = state.frames[k - 1]
