@@ -171,6 +171,23 @@ def find_obstacle(
     )
 
 
+def obstacle_ahead(
+    course: HeightMap, from_xy, kind: str, *, max_ahead_m: float, look_m: float = 0.6
+) -> Obstacle | str:
+    """The first obstacle within `look_m` of `from_xy` if it is a `kind` whose near edge lies
+    within `max_ahead_m`; else why not (a maneuver's refusal)."""
+    ob = find_obstacle(course, from_xy, look_m=look_m)
+    if ob is None:
+        return "no obstacle ahead"
+    what = kind.replace("_", " ")
+    if ob.kind != kind:
+        return f"the obstacle ahead is {ob.describe()}, not a {what}"
+    ahead_m = float(np.min(ob.near_s_m))
+    if ahead_m > max_ahead_m:
+        return f"the {what} is {ahead_m:.2f} m ahead, more than {max_ahead_m} m"
+    return ob
+
+
 def start_before(course: HeightMap, *, feet_clear_m: float = 0.04, home_x_m: float = 0.0667):
     """The course with its start moved up to its first obstacle: the home stance's front
     feet `feet_clear_m` short of the obstacle's nearest edge (for trying a maneuver alone)."""
@@ -182,4 +199,4 @@ def start_before(course: HeightMap, *, feet_clear_m: float = 0.04, home_x_m: flo
     return dataclasses.replace(course, start=np.array([x, y, course.start[2]]))
 
 
-__all__ = ["KINDS", "Obstacle", "ObstacleConfig", "find_obstacle", "start_before"]
+__all__ = ["KINDS", "Obstacle", "ObstacleConfig", "find_obstacle", "obstacle_ahead", "start_before"]

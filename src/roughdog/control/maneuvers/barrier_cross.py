@@ -20,7 +20,7 @@ import numpy as np
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, along, keyframe
 from roughdog.control.support import triangle_margin_m
-from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.planning.obstacles import Obstacle, obstacle_ahead
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, leg_constants
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -92,13 +92,9 @@ class BarrierCross(ScriptedManeuver, Driven):
         if self.course is None:
             return "no course to read the barrier from"
         centre_xy = estimate.p_W_feet[:, :2].mean(axis=0)
-        ob = find_obstacle(self.course, centre_xy)
-        if ob is None:
-            return "no obstacle ahead"
-        if ob.kind != "barrier":
-            return f"the obstacle ahead is {ob.describe()}, not a barrier"
-        if float(np.min(ob.near_s_m)) > c.max_start_m:
-            return f"the barrier is {np.min(ob.near_s_m):.2f} m ahead (at most {c.max_start_m})"
+        ob = obstacle_ahead(self.course, centre_xy, "barrier", max_ahead_m=c.max_start_m)
+        if isinstance(ob, str):
+            return ob
         self.obstacle = ob
         return _Plan(self, ob, estimate).build()
 

@@ -27,7 +27,7 @@ import numpy as np
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, ScriptState, keyframe
 from roughdog.control.support import triangle_margin_m
-from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.planning.obstacles import Obstacle, obstacle_ahead
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, leg_constants
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -128,13 +128,11 @@ class GapCross(ScriptedManeuver, Driven):
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
         c, course = self.config, self.course
         centre = estimate.p_W_feet[:, :2].mean(axis=0)
-        o = find_obstacle(course, centre, look_m=max(0.6, c.max_ahead_m))
-        if o is None:
-            return "no obstacle ahead"
-        if o.kind != "gap":
-            return f"the obstacle ahead is not a gap but {o.describe()}"
-        if float(np.min(o.near_s_m)) > c.max_ahead_m:
-            return f"the gap is {np.min(o.near_s_m):.2f} m ahead, more than {c.max_ahead_m} m"
+        o = obstacle_ahead(
+            course, centre, "gap", max_ahead_m=c.max_ahead_m, look_m=max(0.6, c.max_ahead_m)
+        )
+        if isinstance(o, str):
+            return o
         self.obstacle = o
         feet = estimate.p_W_feet.copy()
         yaw = self.yaw0 = float(np.arctan2(o.direction[1], o.direction[0]))
