@@ -189,7 +189,7 @@ class GapCross(ScriptedManeuver, Driven):
         o = self.obstacle
         s, lat = o.frame(p_W[:2])
         near, far = float(o.near_s_at(lat)), float(o.far_s_at(lat))
-        return float(max(near - s, s - far) if not near < s < far else -min(s - near, far - s))
+        return float(max(near - s, s - far))
 
     def restep(self, state: ScriptState, k: int, estimate: StateEstimate) -> None:
         """A foot whose foothold is at a lip and that landed more than `restep_m` from it (a
