@@ -60,3 +60,24 @@ def test_refuses_without_a_barrier():
     est = Simulator(step, profile="hw", seed=0).estimate()
     why = BarrierCross(BarrierCrossConfig(), step).script(est)
     assert isinstance(why, str) and "not a barrier" in why
+
+
+def test_a_crossing_foot_is_over_the_top_before_and_past_each_face(scripted):
+    maneuver, frames = scripted
+    ob, c = maneuver.obstacle, maneuver.config
+    r = maneuver.params.foot_radius_m
+    crossings = [f for f in frames if f.path is not None and len(f.path) > 4]
+    assert crossings
+    for f in crossings:
+        s, lat = ob.frame(f.path[:, :2])
+        near, far = ob.near_s_at(lat), ob.far_s_at(lat)
+        low = f.path[:, 2] < ob.top_z_m + r + c.foot_clear_m - 1e-9  # below the pass height
+        outside = (s <= near - r - c.edge_m + 1e-9) | (s >= far + r + c.edge_m - 1e-9)
+        assert np.all(outside[low]), f.label
+        # Each stretch of the path between waypoints over the barrier stays above the top.
+        for p0, p1 in zip(f.path[:-1], f.path[1:]):
+            for u in np.linspace(0.0, 1.0, 21):
+                p = p0 + u * (p1 - p0)
+                su, lu = ob.frame(p[:2])
+                if ob.near_s_at(lu) - r < su < ob.far_s_at(lu) + r:
+                    assert p[2] >= ob.top_z_m + r, f.label

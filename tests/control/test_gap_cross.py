@@ -155,6 +155,14 @@ def test_refuses_a_gap_too_far_ahead():
     assert isinstance(frames, str) and "ahead" in frames
 
 
+def test_a_trial_of_a_maneuver_that_refuses_to_start_is_stopped_not_a_success():
+    config = TrialConfig.from_dict("gap_cross", {"behaviour": "gap_cross", "time_limit_s": 2.0})
+    result = run_trial(_course("flat"), seed=0, config=config).result
+    assert not result.success
+    assert result.outcome == "stopped"
+    assert result.stopped_for.startswith("gap_cross: ")
+
+
 def test_crosses_a_family_a_board(scripted):
     course, _, frames = scripted
     sim = Simulator(course, profile="hw", seed=0)

@@ -249,13 +249,15 @@ def run_trial(
     crossed = rollout.outcome is Outcome.CROSSED
     if rollout.outcome is Outcome.ERROR:
         p1 = p0
-    success = crossed if behaviour.crosses else rollout.outcome is Outcome.DONE
+    telemetry = controller.telemetry()
+    # A behaviour that does not cross succeeds by finishing, not by refusing to start.
+    finished = rollout.outcome is Outcome.DONE and not telemetry.stopped_for
+    success = crossed if behaviour.crosses else finished
     distance = (
         float(np.linalg.norm(course.goal - course.start[:2]))
         if crossed
         else progress_m(p0[:2], p1[:2], course.direction)
     )
-    telemetry = controller.telemetry()
     err = telemetry.foot_tracking_error_m
     if err is not None and not np.isfinite(err):
         err = None

@@ -201,7 +201,9 @@ class _Plan:
         # Over the top the foot comes in under its hip (the hip's roll would pass its limit
         # holding it out at the stance line so high).
         lat_top = self.l_body + np.sign(lat - self.l_body) * APEX_Y_M
-        over = [ob.point(e - sign * (r + c.edge_m), lat_top) for e in (first, last)]
+        over = [
+            ob.point(e + d * (r + c.edge_m), lat_top) for e, d in ((first, -sign), (last, sign))
+        ]
         mid = np.array([[*xy, top] for xy in over])
         return np.vstack([start, start + up, mid, target + up, target])
 
