@@ -1,5 +1,9 @@
-"""The barrier cross's script: footholds beside the barrier, COG over each swing's support
-triangle, refusal where there is no barrier."""
+"""The barrier cross: a script whose trunk rests on the barrier's top only where it says so,
+feet on the ground clear of the faces or over them, COG over each feet-only swing's support
+triangle; the referee's part (a declared rest is not a fall, an undeclared touch is); the
+crossing simulated; refusal where there is no barrier."""
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -10,13 +14,21 @@ from roughdog.planning.obstacles import start_before
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
 from roughdog.robot.transforms import rpy_to_R
-from roughdog.sim.simulator import Simulator
+from roughdog.sim.simulator import Outcome, Simulator
 from roughdog.terrain.generators import make_course
+
+H_M = 0.108  # Table 8's barrier
+
+
+def _course(seed: int = 0):
+    return start_before(
+        make_course("barrier", height_m=H_M, seed=seed, family="A"), feet_clear_m=0.05
+    )
 
 
 @pytest.fixture(scope="module")
 def scripted():
-    course = start_before(make_course("barrier", height_m=0.078, seed=0, family="A"))
+    course = _course()
     est = Simulator(course, profile="hw", seed=0).estimate()
     maneuver = BarrierCross(BarrierCrossConfig(), course)
     frames = maneuver.script(est)
@@ -24,24 +36,54 @@ def scripted():
     return maneuver, frames
 
 
-def test_footholds_on_the_ground_clear_of_the_faces(scripted):
+def _trunk_gap_m(maneuver, frame) -> float:
+    hx, hy, hz = maneuver.params.body_box_half_m
+    gx, gy = np.meshgrid(np.linspace(-hx, hx, 25), np.linspace(-hy, hy, 5))
+    p_B = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
+    p_W = p_B @ rpy_to_R(*frame.rpy).T + frame.p_WB
+    return float(np.min(p_W[:, 2] - maneuver.course.height(p_W[:, 0], p_W[:, 1])))
+
+
+def test_the_trunk_rests_on_the_top_only_in_frames_that_declare_it(scripted):
     maneuver, frames = scripted
-    ob, c = maneuver.obstacle, maneuver.config  # the start stance: 4 cm from the face
+    ob, c = maneuver.obstacle, maneuver.config
+    resting = [f for f in frames if f.rest]
+    assert resting and len(resting) < len(frames)
+    for f in frames:
+        gap = _trunk_gap_m(maneuver, f)
+        if f.rest:  # pressed onto the top by at most `rest_press_m`, or lifted off it
+            assert gap >= -c.rest_press_m - 1e-6, f.label
+        else:
+            assert gap > 0.0, f.label
+    for f in resting:
+        if _trunk_gap_m(maneuver, f) < 0.0:  # where it presses, it presses on the top
+            s, _ = ob.frame(f.p_WB[:2])
+            hx = maneuver.params.body_box_half_m[0]
+            assert s - hx < float(np.max(ob.far_s_m)) and s + hx > float(np.min(ob.near_s_m))
+
+
+def test_feet_stand_clear_of_the_faces_and_end_past_the_barrier(scripted):
+    maneuver, frames = scripted
+    ob = maneuver.obstacle
+    r = maneuver.params.foot_radius_m
     for f in frames:
         s, lat = ob.frame(f.p_W_feet[:, :2])
-        before = s <= ob.near_s_at(lat) - 0.035
-        after = s >= ob.far_s_at(lat) + c.far_clear_min_m - 1e-6
+        before = s <= ob.near_s_at(lat) - 0.03
+        after = s >= ob.far_s_at(lat) + r
         assert np.all(before | after), f.label
         ground = maneuver.course.height(f.p_W_feet[:, 0], f.p_W_feet[:, 1])
-        np.testing.assert_allclose(f.p_W_feet[:, 2] - ground, 0.0103, atol=2e-3)
+        np.testing.assert_allclose(f.p_W_feet[:, 2] - ground, r, atol=2e-3)
     s_end, lat_end = ob.frame(frames[-1].p_W_feet[:, :2])
     assert np.all(s_end > ob.far_s_at(lat_end))
+    s_body, _ = ob.frame(frames[-1].p_WB[:2])
+    hx = maneuver.params.body_box_half_m[0]
+    assert s_body - hx > float(np.max(ob.far_s_m))  # the trunk down past the barrier
 
 
-def test_cog_inside_each_swing_triangle(scripted):
+def test_cog_inside_each_feet_only_swing_triangle(scripted):
     maneuver, frames = scripted
-    swings = [f for f in frames if f.swing]
-    assert len(swings) >= 8
+    swings = [f for f in frames if f.swing and not f.rest]
+    assert swings
     for f in swings:
         leg = f.swing[0]
         R = rpy_to_R(*f.rpy)
@@ -49,6 +91,43 @@ def test_cog_inside_each_swing_triangle(scripted):
         cog_xy = (f.p_WB + R @ cog_B(q))[:2]
         tri = np.delete(f.p_W_feet, leg, axis=0)[:, :2]
         assert triangle_margin_m(cog_xy, tri) > 0.015, f.label
+
+
+@pytest.mark.slow
+def test_crosses_a_family_a_barrier_resting_on_its_top(scripted):
+    maneuver, frames = scripted
+    course = maneuver.course
+    sim = Simulator(course, profile="hw", seed=0)
+    crossing = BarrierCross(BarrierCrossConfig(), course)
+    duration = sum(f.duration_s for f in frames)
+    rollout = sim.run(crossing, time_limit_s=duration + 2.0, stop_at_goal=False)
+    assert rollout.outcome is Outcome.DONE, rollout.fall_reason
+    assert not crossing.state.stopped_for
+    assert rollout.trunk_rest.any()  # it did rest on the top, and said so
+    ob = crossing.obstacle
+    s, lat = ob.frame(rollout.p_W_feet[-1][:, :2])
+    assert np.all(s > ob.far_s_at(lat) + 0.01)
+    assert np.all(rollout.contact[-1])
+
+
+def test_the_referee_counts_a_trunk_touch_as_a_fall_unless_a_rest_is_declared():
+    course = _course()
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    frames = BarrierCross(BarrierCrossConfig(), course).script(est)
+    k = next(i for i, f in enumerate(frames) if f.rest and f.label == "rest")
+    touching = frames[: k + 1]  # up to the trunk coming down on the top
+
+    def run(declare: bool):
+        sim = Simulator(course, profile="hw", seed=0)
+        m = BarrierCross(BarrierCrossConfig(), course)
+        m.script = lambda e: [dataclasses.replace(f, rest=f.rest and declare) for f in touching]
+        return sim.run(m, time_limit_s=sum(f.duration_s for f in touching) + 1.0)
+
+    declared, undeclared = run(True), run(False)
+    assert declared.outcome is Outcome.DONE, declared.fall_reason
+    assert declared.trunk_rest.any()
+    assert undeclared.outcome is Outcome.FELL
+    assert undeclared.fall_reason == "trunk touched the terrain"
 
 
 def test_refuses_without_a_barrier():
@@ -60,24 +139,3 @@ def test_refuses_without_a_barrier():
     est = Simulator(step, profile="hw", seed=0).estimate()
     why = BarrierCross(BarrierCrossConfig(), step).script(est)
     assert isinstance(why, str) and "not a barrier" in why
-
-
-def test_a_crossing_foot_is_over_the_top_before_and_past_each_face(scripted):
-    maneuver, frames = scripted
-    ob, c = maneuver.obstacle, maneuver.config
-    r = maneuver.params.foot_radius_m
-    crossings = [f for f in frames if f.path is not None and len(f.path) > 4]
-    assert crossings
-    for f in crossings:
-        s, lat = ob.frame(f.path[:, :2])
-        near, far = ob.near_s_at(lat), ob.far_s_at(lat)
-        low = f.path[:, 2] < ob.top_z_m + r + c.foot_clear_m - 1e-9  # below the pass height
-        outside = (s <= near - r - c.edge_m + 1e-9) | (s >= far + r + c.edge_m - 1e-9)
-        assert np.all(outside[low]), f.label
-        # Each stretch of the path between waypoints over the barrier stays above the top.
-        for p0, p1 in zip(f.path[:-1], f.path[1:]):
-            for u in np.linspace(0.0, 1.0, 21):
-                p = p0 + u * (p1 - p0)
-                su, lu = ob.frame(p[:2])
-                if ob.near_s_at(lu) - r < su < ob.far_s_at(lu) + r:
-                    assert p[2] >= ob.top_z_m + r, f.label

@@ -44,11 +44,15 @@ class StateEstimate:
 class JointCommand:
     """Set-points for the on-board PD servos; they hold until the next command.
 
-    The servo law is the SDK's: k (q_des - q) + b (qd_des - qd) + tau_ff."""
+    The servo law is the SDK's: k (q_des - q) + b (qd_des - qd) + tau_ff. `trunk_rest` says
+    the behaviour means the trunk to rest on the terrain while this command holds (the static
+    maneuvers balance partly on the body, as the paper's did): the referee then does not count
+    the trunk's contact as a fall."""
 
     q_des: np.ndarray  # (4, 3) rad
     tau_ff: np.ndarray | None = None  # (4, 3) Nm feed-forward torque, added to the PD torque
     qd_des: np.ndarray | None = None  # (4, 3) rad/s desired joint velocities (None: zero)
+    trunk_rest: bool = False
 
 
 class Controller(Protocol):

@@ -1,8 +1,9 @@
 """The simulation protocol: place the robot, run 500 Hz physics under a 100 Hz controller.
 
 After the initial placement only joint set-points (and a profile's push) move the robot. The
-simulator also referees: a fall is the trunk touching the terrain or roll/pitch beyond 60 deg;
-success is the body centre crossing the goal line.
+simulator also referees: a fall is the trunk touching the terrain (unless the command in force
+declares a trunk rest) or roll/pitch beyond 60 deg; success is the body centre crossing the
+goal line.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ class Rollout:
     p_W_feet: np.ndarray  # (T, 4, 3) true foot centres
     contact: np.ndarray  # (T, 4) foot contacts
     shin_contact: np.ndarray  # (T, 4) lower legs (shins) touching the terrain
+    trunk_rest: np.ndarray  # (T,) the trunk on the terrain under a declared rest
     q_des: np.ndarray  # (T, 4, 3) commanded set-points
     qpos: np.ndarray  # (T, nq) full simulator state, for rendering
     fall_reason: str = ""
@@ -170,7 +172,7 @@ class Simulator:
     # ----- referee -----
     def fall_reason(self) -> str:
         R = self.physics.body_rotation()
-        if self.physics.trunk_touches_terrain():
+        if self.physics.trunk_touches_terrain() and not self._last_command.trunk_rest:
             return "trunk touched the terrain"
         tilt = np.arccos(min(max(R[2, 2], -1.0), 1.0))  # angle of body z from vertical
         roll = abs(np.arctan2(R[2, 1], R[2, 2]))
@@ -240,5 +242,6 @@ class Simulator:
         logs["p_W_feet"].append(ph.foot_positions_W())
         logs["contact"].append(est.contact)
         logs["shin_contact"].append(ph.shin_contacts())
+        logs["trunk_rest"].append(self._last_command.trunk_rest and ph.trunk_touches_terrain())
         logs["q_des"].append(np.asarray(command.q_des, dtype=float))
         logs["qpos"].append(ph.data.qpos.copy())

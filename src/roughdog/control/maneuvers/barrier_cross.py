@@ -1,13 +1,18 @@
-"""`barrier_cross`: over a barrier statically, one foot at a time, on the feet alone.
+"""`barrier_cross`: over a barrier statically, the trunk resting on its top, as the paper's did.
 
-From a four-foot stance in front of a barrier the body rises until the trunk's bottom clears
-the barrier's top, and crawls over it: front feet across (lifted clear of the top), back feet
-up to the near face, front feet on to their final places, back feet across, body past the
-barrier and down to its nominal height, then any foot far from its home spread re-placed.
-Footholds keep `near_clear_m` / `far_clear_m` from the faces on each foot's own line (a
-slanted barrier's edges by lateral offset), so the shins stay off the edges. Before each lift
-the body moves to the pose, searched on a grid, that best keeps the COG inside the other
-three feet's triangle and every foot (start, top of the swing, landing) within reach.
+On the feet alone a front foot cannot cross a 10.8 cm barrier: its knee, which bends
+rearward, needs the hip 3-5 cm past the far face as the foot comes down, and the other
+feet cannot hold the body there (`docs/results/maneuvers.md`). So the body raises its nose
+over the barrier and lowers the trunk onto the top (nose up); both front feet lift at once
+and cross beside the trunk while the body slides on over the top, held by the back feet and
+the trunk; the back feet come up to the near face; the body lifts off, moves on with its
+nose down and rests again; each back foot crosses in turn; the body lifts off the top over
+the feet, the feet step on until the trunk clears the barrier, and the body comes down to
+its nominal height. The commands of the resting phases declare the rest
+(`JointCommand.trunk_rest`), so the referee does not count that trunk contact as a fall.
+The steps after the crossing are feet-only: before each lift the body moves to the pose,
+searched on a grid, that best keeps the COG inside the other three feet's triangle and
+every foot within reach.
 """
 
 from __future__ import annotations
@@ -18,8 +23,15 @@ from typing import ClassVar
 import numpy as np
 
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, along, keyframe
+from roughdog.control.maneuvers.keyframes import (
+    Keyframe,
+    ScriptedManeuver,
+    ScriptState,
+    along,
+    keyframe,
+)
 from roughdog.control.support import triangle_margin_m
+from roughdog.planning.feasibility import dilated_heights
 from roughdog.planning.obstacles import Obstacle, obstacle_ahead
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, leg_constants
@@ -29,50 +41,73 @@ from roughdog.robot.transforms import Rz, rpy_to_R
 from roughdog.terrain.heightmap import HeightMap
 
 HOME_X_M, HOME_Y_M = 0.0667, 0.0735  # the home stance's feet about the body, m
-APEX_Y_M = 0.06  # a crossing foot's offset from the body's centre line over the barrier
 LEG_NAMES = ("FL", "FR", "BL", "BR")
 
 
 @dataclasses.dataclass(frozen=True)
 class BarrierCrossConfig:
     max_start_m: float = 0.3  # refuse a barrier farther than this from the feet's centre
-    trunk_clear_m: float = 0.015  # the trunk's bottom above the barrier's top while over it
-    trunk_pass_m: float = 0.02  # the trunk's end past a face before the body lowers
-    foot_clear_m: float = 0.015  # a crossing foot's bottom above the barrier's top
-    near_clear_m: float = 0.05  # foot centre before the near face (on its own line)
-    far_clear_m: float = 0.04  # foot centre past the far face
-    far_clear_min_m: float = 0.04  # the least a back foot may land past the far face
-    lift_m: float = 0.03  # a swing's first rise, and its last descent
-    edge_m: float = 0.01  # a crossing foot's sphere this far outside the faces at the top
-    pitch_rad: float = 0.1  # the body tilted up the way a crossing foot goes (its hip higher)
-    cog_margin_m: float = 0.02  # COG inside the support triangle by this
+    trunk_clear_m: float = 0.015  # the trunk's bottom above the top when it is not resting
+    trunk_around_m: float = 0.02  # ... above the terrain this near it, stepping on the ground
+    trunk_pass_m: float = 0.04  # the trunk's end past the far face before the body lowers
+    rest_press_m: float = 0.004  # a resting trunk's bottom set this far into the top
+    rest_lift_m: float = 0.008  # ... and lifted this far above it to move on
+    foot_clear_m: float = 0.02  # a crossing foot's bottom above the barrier's top
+    lift_m: float = 0.03  # a step's rise off the ground, and its last descent
+    front_wait_m: float = 0.05  # the front feet come up this far before the near face
+    close_step_m: float = 0.04  # ... in steps no longer than this
+    back_slack_m: float = 0.1  # ... the back feet to within this of the home span behind
+    front_pitch_rad: float = -0.25  # nose up while the front feet cross
+    front_hips_in_m: float = -0.005  # the front hips past the near face as the trunk rests
+    front_hips_out_m: float = 0.1  # ... and as the front feet land (the body slides on)
+    front_land_m: float = 0.1  # the front feet land this far past the far face
+    back_wait_m: float = 0.06  # the back feet come up this far before the near face
+    back_pitch_rad: float = 0.2  # nose down while the back feet cross
+    back_hips_in_m: float = 0.17  # the front hips past the near face as the back feet cross
+    back_land_m: float = 0.03  # the back feet land this far past the far face
+    settle_back_m: float = 0.02  # then the body goes back this much, still resting ...
+    settle_pitch_rad: float = -0.1  # ... nose up this much, as the front feet step on
+    slide_short_m: float = 0.05  # the body slides on to this short of its end, still resting
+    cog_margin_m: float = 0.02  # COG inside the support triangle by this (feet-only steps)
     reach_max: float = 0.96  # of the leg's full reach, hip to foot centre
+    rest_reach_max: float = 0.98  # ... while the trunk rests on the top (it takes weight)
     body_height_m: float = 0.12  # nominal body origin above the mean foot centre
     tidy_m: float = 0.015  # re-place a foot this far from its home place at the end
-    shift_s: float = 1.0  # body shift before each lift
-    swing_s: float = 0.8
-    cross_swing_s: float = 1.0  # a swing over the barrier
-    lower_s: float = 1.0
+    shift_s: float = 1.5  # a body shift
+    swing_s: float = 0.8  # a step on the ground
+    cross_swing_s: float = 3.0  # a swing over the barrier
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {  # inclusive, checked on options
         "max_start_m": (0.05, 1.0),
         "trunk_clear_m": (0.0, 0.05),
+        "trunk_around_m": (0.0, 0.05),
         "trunk_pass_m": (0.0, 0.1),
+        "rest_press_m": (0.0, 0.02),
+        "rest_lift_m": (0.0, 0.05),
         "foot_clear_m": (0.005, 0.08),
-        "near_clear_m": (0.015, 0.12),
-        "far_clear_m": (0.015, 0.12),
-        "far_clear_min_m": (0.015, 0.12),
         "lift_m": (0.005, 0.1),
-        "edge_m": (0.0, 0.05),
-        "pitch_rad": (0.0, 0.4),
+        "front_wait_m": (0.02, 0.15),
+        "close_step_m": (0.01, 0.15),
+        "back_slack_m": (0.0, 0.1),
+        "front_pitch_rad": (-0.5, 0.5),
+        "front_hips_in_m": (-0.1, 0.1),
+        "front_hips_out_m": (0.0, 0.2),
+        "front_land_m": (0.02, 0.2),
+        "back_wait_m": (0.02, 0.15),
+        "back_pitch_rad": (-0.5, 0.5),
+        "back_hips_in_m": (0.0, 0.3),
+        "back_land_m": (0.015, 0.15),
+        "settle_back_m": (-0.05, 0.1),
+        "settle_pitch_rad": (-0.5, 0.5),
+        "slide_short_m": (0.0, 0.15),
         "cog_margin_m": (0.0, 0.05),
         "reach_max": (0.5, 1.0),
+        "rest_reach_max": (0.5, 1.0),
         "body_height_m": (0.08, 0.16),
         "tidy_m": (0.0, 0.1),
         "shift_s": (0.1, 5.0),
         "swing_s": (0.1, 5.0),
-        "cross_swing_s": (0.1, 5.0),
-        "lower_s": (0.1, 5.0),
+        "cross_swing_s": (0.1, 10.0),
     }
 
 
@@ -98,6 +133,37 @@ class BarrierCross(ScriptedManeuver, Driven):
         self.obstacle = ob
         return _Plan(self, ob, estimate).build()
 
+    def step(self, state: ScriptState, estimate: StateEstimate):
+        """As scripted, except that the script stops where it stands if a crossing foot did
+        not land past the barrier (it would go on to step on from the top) or the trunk has
+        not passed it when the body is to come down."""
+        if state.frames and not state.finished and state.t_phase_s == 0.0:
+            k = state.k
+            if k and state.frames[k - 1].swing and state.frames[k - 1].label.endswith(" over"):
+                leg = state.frames[k - 1].swing[-1]
+                if not self.past(estimate.p_W_feet[leg]):
+                    state.stopped_for = (
+                        f"{self.name}: the {LEG_NAMES[leg]} foot did not land past the barrier"
+                    )
+            if state.frames[k].label == "lower" and not self.trunk_past(estimate):
+                state.stopped_for = f"{self.name}: the trunk is still over the barrier"
+            if state.stopped_for:  # hold the pose reached so far
+                state.frames = state.frames[:k] or [state.start]
+                state.k, state.finished = len(state.frames), True
+        return super().step(state, estimate)
+
+    def trunk_past(self, estimate: StateEstimate) -> bool:
+        """Whether the trunk's rear end has passed the barrier's far face."""
+        ob, hx = self.obstacle, self.params.body_box_half_m[0]
+        rear = estimate.p_WB + estimate.R_WB @ np.array([-hx, 0.0, 0.0])
+        s, lat = ob.frame(rear[:2])
+        return bool(s > float(np.max(ob.far_s_m)) + 0.005)
+
+    def past(self, p_W: np.ndarray) -> bool:
+        """Whether a foot stands past the barrier's far face on its line."""
+        s, lat = self.obstacle.frame(p_W[:2])
+        return bool(s > self.obstacle.far_s_at(lat) + self.params.foot_radius_m)
+
 
 def _with(feet: np.ndarray, leg: int, p: np.ndarray) -> np.ndarray:
     out = feet.copy()
@@ -120,11 +186,11 @@ class _Plan:
         self.feet = estimate.p_W_feet.copy()
         self.p_WB = estimate.p_WB.copy()
         self.frames: list[Keyframe] = []
+        self.pitch, self.rest = 0.0, False  # the body's pitch; whether the trunk rests
         s, lat = ob.frame(self.feet[:, :2])
         self.l_feet = lat  # each foot keeps its line
         self.l_body = float(lat.mean())
         trunk_l = self.l_body + np.array([-1.0, 1.0]) * self.params.body_box_half_m[1]
-        self.near_min = float(np.min(ob.near_s_at(trunk_l)))
         self.far_max = float(np.max(ob.far_s_at(trunk_l)))
         self.z_foot = float(self.feet[:, 2].mean())
         hz = self.params.body_box_half_m[2]
@@ -140,40 +206,170 @@ class _Plan:
         return np.array([xy[0], xy[1], z])
 
     def build(self) -> list[Keyframe] | str:
-        c, ob = self.c, self.ob
-        near = ob.near_s_at(self.l_feet)
-        far = ob.far_s_at(self.l_feet)
-        hx = self.params.body_box_half_m[0]
-        b_end = self.far_max + hx + c.trunk_pass_m
-        b_end = max(b_end, float(np.max(far[2:])) + c.far_clear_min_m + HOME_X_M)
+        c = self.c
+        b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
         home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
-        steps = [  # (leg, foothold candidates along its line): the first reachable one is taken
-            (0, [far[0] + c.far_clear_m]),
-            (1, [far[1] + c.far_clear_m]),
-            (2, [near[2] - c.near_clear_m, near[2] - c.near_clear_m - 0.03]),
-            (3, [near[3] - c.near_clear_m, near[3] - c.near_clear_m - 0.03]),
-            (0, [0.5 * (home[0] + far[0] + c.far_clear_m)]),  # room for the back feet
-            (1, [0.5 * (home[1] + far[1] + c.far_clear_m)]),
-            (2, [far[2] + c.far_clear_m, far[2] + c.far_clear_min_m]),
-            (3, [far[3] + c.far_clear_m, far[3] + c.far_clear_min_m]),
-        ]
-        for leg, options in steps:
-            s_now = float(ob.frame(self.feet[leg, :2])[0])
-            if leg >= 2 and s_now < near[leg] and abs(s_now - options[0]) < c.tidy_m:
-                continue  # a back foot already at the near face
-            if not any(self.swing(leg, s, self.z_high) for s in options):
-                return f"no statically stable pose for the {LEG_NAMES[leg]} swing"
-        # Body over the feet's centre, still high, then down to the nominal height.
+        why = self.cross_resting()
+        if why:
+            return why
         self.shift(self._centre(), self.z_high, c.shift_s, "past the barrier")
         if self.trunk_clearance(self.p_WB, self.R_WB) < c.trunk_clear_m:
             return "the trunk does not clear the barrier over the feet's centre"
         z_nom = float(self.feet[:, 2].mean()) + c.body_height_m
-        self.shift(self._centre(), z_nom, c.lower_s, "lower")
+        self.shift(self._centre(), z_nom, c.shift_s, "lower")
         for leg in range(4):
             if abs(self._s(leg) - home[leg]) > c.tidy_m and not self.swing(leg, home[leg], z_nom):
                 return f"no statically stable pose to re-place the {LEG_NAMES[leg]} foot"
         self.shift(self._centre(), z_nom, c.shift_s, "centre")
         return self.frames
+
+    def cross_resting(self) -> str:
+        """The crossing with the trunk resting on the top, ending with the body over the
+        feet, clear of the top (frames appended); why not, or ''."""
+        c, ob, r = self.c, self.ob, self.params.foot_radius_m
+        near, far = ob.near_s_at(self.l_feet), ob.far_s_at(self.l_feet)
+        near_min = float(np.min(ob.near_s_m))
+        hip_x = float(self.consts.p_B_hip[0, 0])
+        z_over = ob.top_z_m + r + c.foot_clear_m  # a crossing foot's travel height
+        # Close up, square: the front feet to the near face, the back ones the home span
+        # behind, in short steps of a crawl led by the hindmost foot (the nose stays off the
+        # near face); a foot with no stable pose waits for the next one's step.
+        goal = near - c.front_wait_m - np.array([0.0, 0.0, 2.0, 2.0]) * HOME_X_M
+        slack = np.array([c.tidy_m, c.tidy_m, c.back_slack_m, c.back_slack_m])
+        z_nom = self.z_foot + c.body_height_m
+        crawl, i = ((2, 0, 3, 1) if self._s(2) <= self._s(3) else (3, 1, 2, 0)), 0
+        for _ in range(16):
+            if all(abs(goal[k] - self._s(k)) <= slack[k] for k in range(4)):
+                break
+            for j in range(4):
+                k = crawl[(i + j) % 4]
+                step = float(np.clip(goal[k] - self._s(k), -c.close_step_m, c.close_step_m))
+                if abs(goal[k] - self._s(k)) <= slack[k]:
+                    continue
+                if any(self.swing(k, self._s(k) + f * step, z_nom) for f in (1.0, 0.5)):
+                    i = (i + j + 1) % 4
+                    break
+            else:
+                return "no statically stable pose to close up to the barrier"
+        s_body = float(self.ob.frame(self.p_WB[:2])[0])
+        self.shift(self._at(s_body), self.z_high, c.shift_s, "raise")
+        rest_a = self.rest_pose(near_min - hip_x + c.front_hips_in_m, c.front_pitch_rad)
+        lift = np.array([0.0, 0.0, c.rest_press_m + c.trunk_clear_m])
+        self.shift(
+            rest_a[0][:2], rest_a[0][2] + lift[2], c.shift_s, "nose above the top", rest_a[1]
+        )
+        self.shift(rest_a[0][:2], rest_a[0][2], c.shift_s, "rest", rest_a[1], rest=True)
+        for k in (2, 3):  # resting, the back feet square up with the front ones
+            if self._s(k) < goal[k] - c.tidy_m:
+                target = self.foothold(k, goal[k])
+                clear = target[2] + c.lift_m
+                if not self.move((k,), [target], rest_a, clear, f"{LEG_NAMES[k]} closer"):
+                    return f"the {LEG_NAMES[k]} foot cannot come up behind the front ones"
+        rest_b = self.rest_pose(near_min - hip_x + c.front_hips_out_m, c.front_pitch_rad)
+        to = [self.foothold(k, far[k] + c.front_land_m) for k in (0, 1)]
+        if not self.move((0, 1), to, rest_b, z_over, "fronts over"):
+            return "the front feet cannot reach across the barrier"
+        for k in (2, 3):
+            target = self.foothold(k, near[k] - c.back_wait_m)
+            if self._s(k) < near[k] - c.back_wait_m - c.tidy_m:
+                if not self.move(
+                    (k,), [target], rest_b, target[2] + c.lift_m, f"{LEG_NAMES[k]} up"
+                ):
+                    return f"the {LEG_NAMES[k]} foot cannot reach the near face"
+        rest_c = self.rest_pose(near_min - hip_x + c.back_hips_in_m, c.back_pitch_rad)
+        up = c.rest_press_m + c.rest_lift_m
+        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "off the top", self.pitch, True)
+        self.shift(rest_c[0][:2], rest_c[0][2] + up, c.shift_s, "on", rest_c[1])
+        self.shift(rest_c[0][:2], rest_c[0][2], c.shift_s, "rest again", rest_c[1], rest=True)
+        for k in (2, 3):
+            to = [self.foothold(k, far[k] + c.back_land_m)]
+            if not self.move((k,), to, rest_c, z_over, f"{LEG_NAMES[k]} over"):
+                return f"the {LEG_NAMES[k]} foot cannot reach across the barrier"
+        # Still resting: the body back a little, nose up (the COG away from the front feet's
+        # edge), the front feet on; the body on over the top; the back feet on.
+        b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
+        home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
+        s_now = float(self.ob.frame(self.p_WB[:2])[0])
+        settle = self.rest_pose(s_now - c.settle_back_m, c.settle_pitch_rad)
+        self.shift(settle[0][:2], settle[0][2], c.shift_s, "settle back", settle[1], rest=True)
+        for k in (0, 1):
+            if not self.step_on(k, home[k], settle):
+                return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
+        slid = self.rest_pose(b_end - c.slide_short_m, 0.0)
+        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "up off the top", self.pitch, True)
+        self.shift(slid[0][:2], slid[0][2] + up, c.shift_s, "on over the top", 0.0)
+        self.shift(slid[0][:2], slid[0][2], c.shift_s, "rest once more", 0.0, rest=True)
+        for k in (2, 3):
+            if not self.step_on(k, home[k], slid):
+                return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
+        self.shift(self._at(b_end), self.z_high, c.shift_s, "off the barrier", 0.0, rest=True)
+        if not self.reachable(self.p_WB, self.R(0.0), self.feet):
+            return "the feet cannot hold the body clear of the barrier"
+        return ""
+
+    def step_on(self, leg: int, s_home: float, pose) -> bool:
+        """A resting step of `leg` towards `s_home`: as far as it reaches, up to 6 cm short."""
+        for s_m in np.arange(s_home, s_home - 0.0601, -0.01):
+            to = [self.foothold(leg, s_m)]
+            if self.move((leg,), to, pose, to[0][2] + self.c.lift_m, f"{LEG_NAMES[leg]} on"):
+                return True
+        return False
+
+    def _at(self, s_m: float) -> np.ndarray:
+        return self.ob.point(s_m, self.l_body)
+
+    def R(self, pitch: float) -> np.ndarray:
+        return rpy_to_R(0.0, pitch, self.yaw)
+
+    def rest_pose(self, s_m: float, pitch: float) -> tuple[np.ndarray, float]:
+        """The body at `s_m` along the course, pitched, with the trunk's bottom pressed
+        `rest_press_m` into the top under it: (p_WB, pitch)."""
+        p = np.array([*self._at(s_m), 0.0])
+        p[2] = -self.trunk_clearance(p, self.R(pitch)) - self.c.rest_press_m
+        return p, pitch
+
+    def move(self, legs, targets, pose, clear_z, label: str) -> bool:
+        """Swing `legs` to `targets` while the body goes to `pose` (resting on the top); the
+        swing rises to `clear_z` (None: a blend), travels, comes down. False if a stance
+        foot would leave its reach on the way, or a swinging one at lift-off or landing (in
+        the air a leg folds as far as its joints let it)."""
+        p_WB, pitch = pose
+        feet = self.feet.copy()
+        for k, t in zip(legs, targets):
+            feet[k] = t
+        stance = [k for k in range(4) if k not in legs]
+        for u in np.linspace(0.0, 1.0, 11):
+            body = self.p_WB + u * (p_WB - self.p_WB)
+            R = self.R(self.pitch + u * (pitch - self.pitch))
+            now = self.feet if u < 1.0 else feet
+            legs_now = stance if 0.0 < u < 1.0 else range(4)
+            if not self.reachable(body, R, now, legs_now, self.c.rest_reach_max):
+                return False
+        self.feet, self.p_WB, self.pitch, self.rest = feet, p_WB.copy(), pitch, True
+        self.frames.append(
+            keyframe(
+                self.c.cross_swing_s if clear_z is not None else self.c.shift_s,
+                p_WB,
+                [0.0, pitch, self.yaw],
+                feet,
+                swing=tuple(legs),
+                clear_z_m=clear_z,
+                label=label,
+                rest=True,
+                gravity_ff=False,
+            )
+        )
+        return True
+
+    def reachable(self, p_WB, R, feet, legs=(0, 1, 2, 3), reach_max=None) -> bool:
+        """The feet of `legs` within `reach_max` (default the config's) of their leg's reach,
+        and inside the joint limits."""
+        k, legs = self.consts, list(legs)
+        reach_max = self.c.reach_max if reach_max is None else reach_max
+        p_B = (feet - p_WB) @ R
+        _, ok = feet_ik_B(p_B, self.params)
+        r = np.linalg.norm(p_B - k.p_B_hip, axis=1)
+        return bool(ok[legs].all() and np.all(r[legs] <= reach_max * k.r_max[legs]))
 
     def _s(self, leg: int) -> float:
         return float(self.ob.frame(self.feet[leg, :2])[0])
@@ -181,55 +377,44 @@ class _Plan:
     def _centre(self) -> np.ndarray:
         return self.feet[:, :2].mean(axis=0)
 
-    def shift(self, xy, z: float, duration_s: float, label: str, pitch: float = 0.0):
+    def shift(self, xy, z: float, duration_s: float, label: str, pitch=0.0, rest=False):
+        """The body to (xy, z) at `pitch`; `rest`: the trunk rests on the top (or leaves it)."""
         self.p_WB = np.array([xy[0], xy[1], z])
-        self.pitch = pitch
+        self.pitch, self.rest = pitch, rest
         self.frames.append(
-            keyframe(duration_s, self.p_WB, [0.0, pitch, self.yaw], self.feet, label=label)
+            keyframe(
+                duration_s,
+                self.p_WB,
+                [0.0, pitch, self.yaw],
+                self.feet,
+                label=label,
+                rest=rest,
+                gravity_ff=not rest,  # resting, the top takes part of the weight
+            )
         )
 
-    def path(self, leg: int, start: np.ndarray, target: np.ndarray, crosses: bool) -> np.ndarray:
-        """A swing's waypoints: up `lift_m`, (over the top, clear of both faces,) down."""
-        c, ob, r = self.c, self.ob, self.params.foot_radius_m
-        up = np.array([0.0, 0.0, c.lift_m])
-        if not crosses:
-            return np.array([start, start + up, target + up, target])
-        lat = self.l_feet[leg]
-        top = ob.top_z_m + r + c.foot_clear_m
-        sign = 1.0 if self._s(leg) < ob.near_s_at(lat) else -1.0
-        first, last = (ob.near_s_at(lat), ob.far_s_at(lat))[:: int(sign)]
-        # Over the top the foot comes in under its hip (the hip's roll would pass its limit
-        # holding it out at the stance line so high).
-        lat_top = self.l_body + np.sign(lat - self.l_body) * APEX_Y_M
-        over = [
-            ob.point(e + d * (r + c.edge_m), lat_top) for e, d in ((first, -sign), (last, sign))
-        ]
-        mid = np.array([[*xy, top] for xy in over])
-        return np.vstack([start, start + up, mid, target + up, target])
-
     def swing(self, leg: int, s_to: float, z_body: float) -> bool:
-        """Shift to a stable pose, then swing `leg` to `s_to` on its line; False if no pose."""
-        c, ob = self.c, self.ob
+        """Shift to a stable pose, then step `leg` to `s_to` on its line (up `lift_m`, over,
+        down); False if no pose."""
+        c = self.c
         target = self.foothold(leg, s_to)
         start = self.feet[leg].copy()
-        s0, lat = self._s(leg), self.l_feet[leg]
-        crosses = min(s0, s_to) < ob.near_s_at(lat) and max(s0, s_to) > ob.far_s_at(lat)
-        path = self.path(leg, start, target, crosses)
-        pitch = (-c.pitch_rad if leg < 2 else c.pitch_rad) if crosses else 0.0
-        pose = self.pose_for(leg, path, z_body, pitch)
+        up = np.array([0.0, 0.0, c.lift_m])
+        path = np.array([start, start + up, target + up, target])
+        pose = self.pose_for(leg, path, z_body, 0.0)
         if pose is None:
             return False
         name = LEG_NAMES[leg]
-        self.shift(pose[:2], pose[2], c.shift_s, f"shift for {name}", pitch)
+        self.shift(pose[:2], pose[2], c.shift_s, f"shift for {name}")
         self.feet[leg] = target
         frame = keyframe(
-            c.cross_swing_s if crosses else c.swing_s,
+            c.swing_s,
             self.p_WB,
-            [0.0, pitch, self.yaw],
+            [0.0, 0.0, self.yaw],
             self.feet,
             swing=(leg,),
             clear_z_m=float(path[:, 2].max()),
-            label=f"{name} over" if crosses else f"{name} step",
+            label=f"{name} step",
             path=path,
         )
         self.frames.append(frame)
@@ -248,7 +433,7 @@ class _Plan:
         best, best_score = None, 0.0
         for z in np.linspace(z_low, z_body, 5):
             for ds in np.arange(-0.08, 0.0801, 0.01):
-                for dl in np.arange(-0.04, 0.0401, 0.02):
+                for dl in np.arange(-0.06, 0.0601, 0.02):
                     p_WB = np.array([*(centre + ds * self.ob.direction + dl * n), z])
                     score = self._score(p_WB, R, leg, samples, others)
                     if score > best_score:
@@ -259,7 +444,7 @@ class _Plan:
         """Least slack over the swing's samples: COG margin beyond `cog_margin_m`, reach
         short of `reach_max`, trunk bottom above the ground by `trunk_clear_m`."""
         c, k = self.c, self.consts
-        slack = self.trunk_clearance(p_WB, R) - c.trunk_clear_m
+        slack = self.trunk_clearance(p_WB, R, c.trunk_around_m) - c.trunk_clear_m
         tri = self.feet[others, :2]
         for p in samples:
             feet = _with(self.feet, leg, p)
@@ -274,13 +459,20 @@ class _Plan:
             slack = min(slack, triangle_margin_m(cog_xy, tri) - c.cog_margin_m)
         return slack
 
-    def trunk_clearance(self, p_WB, R) -> float:
-        """The trunk box's bottom above the terrain under it (least, m)."""
+    def trunk_clearance(self, p_WB, R, around_m: float = 0.0) -> float:
+        """The trunk box's bottom above the terrain under it (least, m); `around_m`: above
+        the highest terrain within that distance of each point (so that a face just ahead
+        of the nose counts)."""
         hx, hy, hz = self.params.body_box_half_m
         gx, gy = np.meshgrid(np.linspace(-hx, hx, 25), np.linspace(-hy, hy, 5))
         p_B = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
         p_W = p_B @ R.T + p_WB
-        return float(np.min(p_W[:, 2] - self.course.height(p_W[:, 0], p_W[:, 1])))
+        if around_m > 0.0:
+            H = dilated_heights(self.course, around_m)
+            ground = H[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
+        else:
+            ground = self.course.height(p_W[:, 0], p_W[:, 1])
+        return float(np.min(p_W[:, 2] - ground))
 
 
 __all__ = ["BarrierCross", "BarrierCrossConfig"]

@@ -41,6 +41,7 @@ class Keyframe:
     clear_z_m: float | None = None  # the swinging feet's travel height (None: a blend)
     label: str = ""  # what the phase is for (telemetry, logs)
     gravity_ff: bool = True  # carry the weight on the stance legs with gravity torques
+    rest: bool = False  # the trunk rests on the terrain at this frame (into and out of it too)
     path: np.ndarray | None = None  # (k, 3) the one swinging foot's waypoints, start to end
 
 
@@ -54,6 +55,7 @@ def keyframe(
     clear_z_m: float | None = None,
     label: str = "",
     gravity_ff: bool = True,
+    rest: bool = False,
     path=None,
 ) -> Keyframe:
     """A key frame from anything array-like (copied, as floats)."""
@@ -66,6 +68,7 @@ def keyframe(
         clear_z_m,
         label,
         gravity_ff,
+        rest,
         None if path is None else np.array(path, dtype=float).reshape(-1, 3),
     )
 
@@ -200,13 +203,14 @@ class ScriptedManeuver:
                 )
         R_WB = rpy_to_R(*rpy)
         q, _ = feet_ik_W(p_WB, R_WB, feet, self.params)
+        rest = frame.rest or (before is not None and before.rest)
         if not frame.gravity_ff:
-            return JointCommand(q_des=q)
+            return JointCommand(q_des=q, trunk_rest=rest)
         stance = np.ones(4, dtype=bool)
         stance[list(frame.swing)] = False
         cog_W = p_WB + R_WB @ cog_B(q)
         tau = gravity_torques(q, R_WB, feet, stance, cog_W, self.params)
-        return JointCommand(q_des=q, tau_ff=tau)
+        return JointCommand(q_des=q, tau_ff=tau, trunk_rest=rest)
 
     def can_hand_over(self, state: ScriptState, estimate: StateEstimate) -> bool:
         """Once the script has run out (or could not start), on four feet."""
