@@ -2,17 +2,20 @@
 
 On the feet alone a front foot cannot cross a 10.8 cm barrier: its knee, which bends
 rearward, needs the hip 3-5 cm past the far face as the foot comes down, and the other
-feet cannot hold the body there (`docs/results/maneuvers.md`). So the body raises its nose
-over the barrier and lowers the trunk onto the top (nose up); both front feet lift at once
-and cross beside the trunk while the body slides on over the top, held by the back feet and
-the trunk; the back feet come up to the near face; the body lifts off, moves on with its
-nose down and rests again; each back foot crosses in turn; the body lifts off the top over
-the feet, the feet step on until the trunk clears the barrier, and the body comes down to
-its nominal height. The commands of the resting phases declare the rest
-(`JointCommand.trunk_rest`), so the referee does not count that trunk contact as a fall.
-The steps after the crossing are feet-only: before each lift the body moves to the pose,
-searched on a grid, that best keeps the COG inside the other three feet's triangle and
-every foot within reach.
+feet cannot hold the body there (`docs/results/maneuvers.md`). So, after closing up in a
+crawl, the body raises its nose over the barrier and lowers the trunk onto the top; both
+front feet lift at once and cross beside the trunk while the body slides on, held by the
+back feet and the top; the back feet come up; the body lifts off, moves on nose down and
+rests again; each back foot crosses in turn; still resting, the front feet and then the
+back feet step on; the body lifts off past the barrier and comes down to its nominal height.
+
+The resting frames declare the rest (`Keyframe.rest` -> `JointCommand.trunk_rest`), so the
+referee does not count that trunk contact as a fall, and carry no gravity feed-forward (the
+top takes part of the weight; with it the legs lift the trunk off the top). The feet-only
+steps (closing up, re-placing at the end) move the body first to the pose, searched on a
+grid, that best keeps the COG inside the other three feet's triangle, every foot within
+reach and the trunk clear. At run time the script stops where it stands if a crossing foot
+did not land past the barrier or the trunk has not passed it when the body is to come down.
 """
 
 from __future__ import annotations
