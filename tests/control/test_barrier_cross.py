@@ -139,3 +139,25 @@ def test_refuses_without_a_barrier():
     est = Simulator(step, profile="hw", seed=0).estimate()
     why = BarrierCross(BarrierCrossConfig(), step).script(est)
     assert isinstance(why, str) and "not a barrier" in why
+
+
+def test_a_crossing_foot_that_did_not_land_past_the_barrier_stops_the_script_where_it_stands():
+    course = _course()
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    maneuver = BarrierCross(BarrierCrossConfig(), course)
+    state = maneuver.start(est)
+    k = 1 + next(i for i, f in enumerate(state.frames) if f.label == "BL over")
+    ob = maneuver.obstacle
+    for landed_s, stops in ((0.5 * float(ob.near_s_m[0] + ob.far_s_m[0]), True), (None, False)):
+        run = maneuver.start(est)
+        run.k, run.t_phase_s = k, 0.0
+        feet = run.frames[k - 1].p_W_feet.copy()  # where the script put them
+        if landed_s is not None:  # BL on the top instead
+            feet[2, :2] = ob.point(landed_s, float(ob.frame(feet[2, :2])[1]))
+        there = dataclasses.replace(est, p_W_feet=feet)
+        run, _ = maneuver.step(run, there)
+        if stops:
+            assert run.stopped_for == "barrier_cross: the BL foot did not land past the barrier"
+            assert run.finished and len(run.frames) == k  # holds the pose reached
+        else:
+            assert not run.stopped_for and not run.finished and run.k == k

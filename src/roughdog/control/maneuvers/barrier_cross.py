@@ -201,8 +201,6 @@ class _Plan:
             ob.top_z_m + self.c.trunk_clear_m + hz, self.z_foot + self.c.body_height_m
         )
         self.consts = leg_constants(self.params)
-        r = self.params.foot_radius_m
-        self.z_over = ob.top_z_m + r + self.c.foot_clear_m  # a crossing foot's travel height
 
     def foothold(self, leg: int, s_m: float) -> np.ndarray:
         """The W foot centre at distance `s_m` on the leg's line, on the ground."""
@@ -231,25 +229,21 @@ class _Plan:
     def cross_resting(self) -> str:
         """The crossing with the trunk resting on the top, ending with the body over the
         feet, clear of the top (frames appended); why not, or ''."""
-        goal = self.ob.near_s_at(self.l_feet) - self.c.front_wait_m
-        goal = goal - np.array([0.0, 0.0, 2.0, 2.0]) * HOME_X_M  # the square stance
-        for phase in (self.close_up, self.fronts_over, self.backs_over, self.step_on_resting):
-            why = phase(goal)
-            if why:
-                return why
-        return ""
-
-    def close_up(self, goal) -> str:
-        """The front feet to `goal` before the near face, the back ones to within
-        `back_slack_m` of theirs, in short steps of a crawl led by the hindmost foot (the
-        nose stays off the near face); a foot with no stable pose waits for the next one's."""
-        c = self.c
+        c, ob, r = self.c, self.ob, self.params.foot_radius_m
+        near, far = ob.near_s_at(self.l_feet), ob.far_s_at(self.l_feet)
+        near_min = float(np.min(ob.near_s_m))
+        hip_x = float(self.consts.p_B_hip[0, 0])
+        z_over = ob.top_z_m + r + c.foot_clear_m  # a crossing foot's travel height
+        # Close up, square: the front feet to the near face, the back ones the home span
+        # behind, in short steps of a crawl led by the hindmost foot (the nose stays off the
+        # near face); a foot with no stable pose waits for the next one's step.
+        goal = near - c.front_wait_m - np.array([0.0, 0.0, 2.0, 2.0]) * HOME_X_M
         slack = np.array([c.tidy_m, c.tidy_m, c.back_slack_m, c.back_slack_m])
         z_nom = self.z_foot + c.body_height_m
         crawl, i = ((2, 0, 3, 1) if self._s(2) <= self._s(3) else (3, 1, 2, 0)), 0
         for _ in range(16):
             if all(abs(goal[k] - self._s(k)) <= slack[k] for k in range(4)):
-                return ""
+                break
             for j in range(4):
                 k = crawl[(i + j) % 4]
                 step = float(np.clip(goal[k] - self._s(k), -c.close_step_m, c.close_step_m))
@@ -260,57 +254,42 @@ class _Plan:
                     break
             else:
                 return "no statically stable pose to close up to the barrier"
-        return ""
-
-    def fronts_over(self, goal) -> str:
-        """Nose over the top, the trunk down on it, the back feet squared up; both front
-        feet across while the body slides on."""
-        c, ob = self.c, self.ob
-        near_min, hip_x = float(np.min(ob.near_s_m)), float(self.consts.p_B_hip[0, 0])
-        s_body = float(ob.frame(self.p_WB[:2])[0])
+        s_body = float(self.ob.frame(self.p_WB[:2])[0])
         self.shift(self._at(s_body), self.z_high, c.shift_s, "raise")
-        p, pitch = self.rest_pose(near_min - hip_x + c.front_hips_in_m, c.front_pitch_rad)
-        above = p[2] + c.rest_press_m + c.trunk_clear_m
-        self.shift(p[:2], above, c.shift_s, "nose above the top", pitch)
-        self.shift(p[:2], p[2], c.shift_s, "rest", pitch, rest=True)
-        for k in (2, 3):
+        rest_a = self.rest_pose(near_min - hip_x + c.front_hips_in_m, c.front_pitch_rad)
+        lift = np.array([0.0, 0.0, c.rest_press_m + c.trunk_clear_m])
+        self.shift(
+            rest_a[0][:2], rest_a[0][2] + lift[2], c.shift_s, "nose above the top", rest_a[1]
+        )
+        self.shift(rest_a[0][:2], rest_a[0][2], c.shift_s, "rest", rest_a[1], rest=True)
+        for k in (2, 3):  # resting, the back feet square up with the front ones
             if self._s(k) < goal[k] - c.tidy_m:
                 target = self.foothold(k, goal[k])
                 clear = target[2] + c.lift_m
-                if not self.move((k,), [target], (p, pitch), clear, f"{LEG_NAMES[k]} closer"):
+                if not self.move((k,), [target], rest_a, clear, f"{LEG_NAMES[k]} closer"):
                     return f"the {LEG_NAMES[k]} foot cannot come up behind the front ones"
-        slid = self.rest_pose(near_min - hip_x + c.front_hips_out_m, c.front_pitch_rad)
-        far = ob.far_s_at(self.l_feet)
+        rest_b = self.rest_pose(near_min - hip_x + c.front_hips_out_m, c.front_pitch_rad)
         to = [self.foothold(k, far[k] + c.front_land_m) for k in (0, 1)]
-        if not self.move((0, 1), to, slid, self.z_over, "fronts over"):
+        if not self.move((0, 1), to, rest_b, z_over, "fronts over"):
             return "the front feet cannot reach across the barrier"
-        return ""
-
-    def backs_over(self, goal) -> str:
-        """The back feet up to the near face; off the top, on nose down, resting again; each
-        back foot across."""
-        c, ob = self.c, self.ob
-        near, far = ob.near_s_at(self.l_feet), ob.far_s_at(self.l_feet)
         for k in (2, 3):
             target = self.foothold(k, near[k] - c.back_wait_m)
             if self._s(k) < near[k] - c.back_wait_m - c.tidy_m:
-                clear = target[2] + c.lift_m
-                if not self.move((k,), [target], self.resting, clear, f"{LEG_NAMES[k]} up"):
+                if not self.move(
+                    (k,), [target], rest_b, target[2] + c.lift_m, f"{LEG_NAMES[k]} up"
+                ):
                     return f"the {LEG_NAMES[k]} foot cannot reach the near face"
-        near_min, hip_x = float(np.min(ob.near_s_m)), float(self.consts.p_B_hip[0, 0])
-        pose = self.rest_pose(near_min - hip_x + c.back_hips_in_m, c.back_pitch_rad)
-        self.rest_at(pose, "off the top", "on", "rest again")
+        rest_c = self.rest_pose(near_min - hip_x + c.back_hips_in_m, c.back_pitch_rad)
+        up = c.rest_press_m + c.rest_lift_m
+        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "off the top", self.pitch, True)
+        self.shift(rest_c[0][:2], rest_c[0][2] + up, c.shift_s, "on", rest_c[1])
+        self.shift(rest_c[0][:2], rest_c[0][2], c.shift_s, "rest again", rest_c[1], rest=True)
         for k in (2, 3):
             to = [self.foothold(k, far[k] + c.back_land_m)]
-            if not self.move((k,), to, pose, self.z_over, f"{LEG_NAMES[k]} over"):
+            if not self.move((k,), to, rest_c, z_over, f"{LEG_NAMES[k]} over"):
                 return f"the {LEG_NAMES[k]} foot cannot reach across the barrier"
-        return ""
-
-    def step_on_resting(self, goal) -> str:
-        """Still resting: the body back a little, nose up (the COG away from the front
-        feet's edge), the front feet on; the body on over the top; the back feet on; then
-        the body off the top past the barrier."""
-        c = self.c
+        # Still resting: the body back a little, nose up (the COG away from the front feet's
+        # edge), the front feet on; the body on over the top; the back feet on.
         b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
         home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
         s_now = float(self.ob.frame(self.p_WB[:2])[0])
@@ -320,7 +299,9 @@ class _Plan:
             if not self.step_on(k, home[k], settle):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
         slid = self.rest_pose(b_end - c.slide_short_m, 0.0)
-        self.rest_at(slid, "up off the top", "on over the top", "rest once more")
+        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "up off the top", self.pitch, True)
+        self.shift(slid[0][:2], slid[0][2] + up, c.shift_s, "on over the top", 0.0)
+        self.shift(slid[0][:2], slid[0][2], c.shift_s, "rest once more", 0.0, rest=True)
         for k in (2, 3):
             if not self.step_on(k, home[k], slid):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
@@ -328,18 +309,6 @@ class _Plan:
         if not self.reachable(self.p_WB, self.R(0.0), self.feet):
             return "the feet cannot hold the body clear of the barrier"
         return ""
-
-    @property
-    def resting(self) -> tuple[np.ndarray, float]:
-        return self.p_WB.copy(), self.pitch
-
-    def rest_at(self, pose, *labels: str) -> None:
-        """Off the top (`rest_lift_m` up), over to `pose` as high, down onto the top."""
-        (p, pitch), c = pose, self.c
-        up = c.rest_press_m + c.rest_lift_m
-        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, labels[0], self.pitch, True)
-        self.shift(p[:2], p[2] + up, c.shift_s, labels[1], pitch)
-        self.shift(p[:2], p[2], c.shift_s, labels[2], pitch, rest=True)
 
     def step_on(self, leg: int, s_home: float, pose) -> bool:
         """A resting step of `leg` towards `s_home`: as far as it reaches, up to 6 cm short."""
