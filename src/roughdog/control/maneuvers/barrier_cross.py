@@ -159,7 +159,7 @@ class BarrierCross(ScriptedManeuver, Driven):
         """Whether the trunk's rear end has passed the barrier's far face."""
         ob, hx = self.obstacle, self.params.body_box_half_m[0]
         rear = estimate.p_WB + estimate.R_WB @ np.array([-hx, 0.0, 0.0])
-        s, lat = ob.frame(rear[:2])
+        s, _ = ob.frame(rear[:2])
         return bool(s > float(np.max(ob.far_s_m)) + 0.005)
 
     def past(self, p_W: np.ndarray) -> bool:
@@ -189,7 +189,7 @@ class _Plan:
         self.feet = estimate.p_W_feet.copy()
         self.p_WB = estimate.p_WB.copy()
         self.frames: list[Keyframe] = []
-        self.pitch, self.rest = 0.0, False  # the body's pitch; whether the trunk rests
+        self.pitch = 0.0  # the body's pitch
         s, lat = ob.frame(self.feet[:, :2])
         self.l_feet = lat  # each foot keeps its line
         self.l_body = float(lat.mean())
@@ -212,7 +212,7 @@ class _Plan:
         c = self.c
         b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
         home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
-        why = self.cross_resting()
+        why = self.cross_resting(b_end, home)
         if why:
             return why
         self.shift(self._centre(), self.z_high, c.shift_s, "past the barrier")
@@ -226,9 +226,10 @@ class _Plan:
         self.shift(self._centre(), z_nom, c.shift_s, "centre")
         return self.frames
 
-    def cross_resting(self) -> str:
-        """The crossing with the trunk resting on the top, ending with the body over the
-        feet, clear of the top (frames appended); why not, or ''."""
+    def cross_resting(self, b_end: float, home) -> str:
+        """The crossing with the trunk resting on the top, ending with the body at `b_end`
+        along the course and the feet at (or short of) `home`, clear of the top (frames
+        appended); why not, or ''."""
         c, ob, r = self.c, self.ob, self.params.foot_radius_m
         near, far = ob.near_s_at(self.l_feet), ob.far_s_at(self.l_feet)
         near_min = float(np.min(ob.near_s_m))
@@ -257,10 +258,8 @@ class _Plan:
         s_body = float(self.ob.frame(self.p_WB[:2])[0])
         self.shift(self._at(s_body), self.z_high, c.shift_s, "raise")
         rest_a = self.rest_pose(near_min - hip_x + c.front_hips_in_m, c.front_pitch_rad)
-        lift = np.array([0.0, 0.0, c.rest_press_m + c.trunk_clear_m])
-        self.shift(
-            rest_a[0][:2], rest_a[0][2] + lift[2], c.shift_s, "nose above the top", rest_a[1]
-        )
+        above = c.rest_press_m + c.trunk_clear_m
+        self.shift(rest_a[0][:2], rest_a[0][2] + above, c.shift_s, "nose above the top", rest_a[1])
         self.shift(rest_a[0][:2], rest_a[0][2], c.shift_s, "rest", rest_a[1], rest=True)
         for k in (2, 3):  # resting, the back feet square up with the front ones
             if self._s(k) < goal[k] - c.tidy_m:
@@ -280,18 +279,13 @@ class _Plan:
                 ):
                     return f"the {LEG_NAMES[k]} foot cannot reach the near face"
         rest_c = self.rest_pose(near_min - hip_x + c.back_hips_in_m, c.back_pitch_rad)
-        up = c.rest_press_m + c.rest_lift_m
-        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "off the top", self.pitch, True)
-        self.shift(rest_c[0][:2], rest_c[0][2] + up, c.shift_s, "on", rest_c[1])
-        self.shift(rest_c[0][:2], rest_c[0][2], c.shift_s, "rest again", rest_c[1], rest=True)
+        self.rest_again(rest_c, "off the top", "on", "rest again")
         for k in (2, 3):
             to = [self.foothold(k, far[k] + c.back_land_m)]
             if not self.move((k,), to, rest_c, z_over, f"{LEG_NAMES[k]} over"):
                 return f"the {LEG_NAMES[k]} foot cannot reach across the barrier"
         # Still resting: the body back a little, nose up (the COG away from the front feet's
         # edge), the front feet on; the body on over the top; the back feet on.
-        b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
-        home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
         s_now = float(self.ob.frame(self.p_WB[:2])[0])
         settle = self.rest_pose(s_now - c.settle_back_m, c.settle_pitch_rad)
         self.shift(settle[0][:2], settle[0][2], c.shift_s, "settle back", settle[1], rest=True)
@@ -299,9 +293,7 @@ class _Plan:
             if not self.step_on(k, home[k], settle):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
         slid = self.rest_pose(b_end - c.slide_short_m, 0.0)
-        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, "up off the top", self.pitch, True)
-        self.shift(slid[0][:2], slid[0][2] + up, c.shift_s, "on over the top", 0.0)
-        self.shift(slid[0][:2], slid[0][2], c.shift_s, "rest once more", 0.0, rest=True)
+        self.rest_again(slid, "up off the top", "on over the top", "rest once more")
         for k in (2, 3):
             if not self.step_on(k, home[k], slid):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
@@ -309,6 +301,14 @@ class _Plan:
         if not self.reachable(self.p_WB, self.R(0.0), self.feet):
             return "the feet cannot hold the body clear of the barrier"
         return ""
+
+    def rest_again(self, pose, *labels: str) -> None:
+        """Off the top (`rest_lift_m` above it), over to `pose` that high, down onto it."""
+        (p, pitch), c = pose, self.c
+        up = c.rest_press_m + c.rest_lift_m
+        self.shift(self.p_WB[:2], self.p_WB[2] + up, c.shift_s, labels[0], self.pitch, True)
+        self.shift(p[:2], p[2] + up, c.shift_s, labels[1], pitch)
+        self.shift(p[:2], p[2], c.shift_s, labels[2], pitch, rest=True)
 
     def step_on(self, leg: int, s_home: float, pose) -> bool:
         """A resting step of `leg` towards `s_home`: as far as it reaches, up to 6 cm short."""
@@ -348,7 +348,7 @@ class _Plan:
             legs_now = stance if 0.0 < u < 1.0 else range(4)
             if not self.reachable(body, R, now, legs_now, self.c.rest_reach_max):
                 return False
-        self.feet, self.p_WB, self.pitch, self.rest = feet, p_WB.copy(), pitch, True
+        self.feet, self.p_WB, self.pitch = feet, p_WB.copy(), pitch
         self.frames.append(
             keyframe(
                 self.c.cross_swing_s if clear_z is not None else self.c.shift_s,
@@ -383,7 +383,7 @@ class _Plan:
     def shift(self, xy, z: float, duration_s: float, label: str, pitch=0.0, rest=False):
         """The body to (xy, z) at `pitch`; `rest`: the trunk rests on the top (or leaves it)."""
         self.p_WB = np.array([xy[0], xy[1], z])
-        self.pitch, self.rest = pitch, rest
+        self.pitch = pitch
         self.frames.append(
             keyframe(
                 duration_s,
