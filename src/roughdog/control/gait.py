@@ -179,8 +179,11 @@ class GaitSelector(Driven):
 
     @property
     def done(self) -> bool:
-        """The gait under way gave up short of the goal (a gap no maneuver takes on)."""
-        return self.state is not None and _walk_stopped(self.state)
+        """The gait under way gave up short of the goal (a gap no maneuver takes on), or a
+        maneuver stopped part way, where no gait can go on from its pose."""
+        return self.state is not None and (
+            _walk_stopped(self.state) or self._stopped_part_way(self.state)
+        )
 
     def start(self, estimate: StateEstimate) -> GaitState:
         gait = self.choose(estimate.p_W_feet, current=None)
@@ -191,8 +194,8 @@ class GaitSelector(Driven):
     def step(self, state: GaitState, estimate: StateEstimate) -> tuple[GaitState, JointCommand]:
         current = self.behaviours[state.gait]
         if state.gait not in GAITS:
-            if current.over(state.inner):  # the maneuver is over (or not possible): walk on
-                self._switch(state, estimate, "walk")
+            if current.over(state.inner) and not self._stopped_part_way(state):
+                self._switch(state, estimate, "walk")  # over (or not possible): walk on
         elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
                 self._maybe_switch(state, estimate)
@@ -214,6 +217,14 @@ class GaitSelector(Driven):
     def cycle_record(self, state: GaitState) -> CycleRecord:
         record = self.behaviours[state.gait].cycle_record(state.inner)
         return dataclasses.replace(record, gait=state.gait)
+
+    def _stopped_part_way(self, state: GaitState) -> bool:
+        """A maneuver under way stopped where it stood after it had begun (a crossing foot
+        short of the barrier, say): the robot holds that pose (resting on a barrier, say),
+        from which the walk cannot go on, so the run ends there."""
+        if state.gait in GAITS:
+            return False
+        return self.behaviours[state.gait].stopped_part_way(state.inner)
 
     # ----- the rules -----
     def choose(self, p_W_feet: np.ndarray, *, current: str | None) -> str:

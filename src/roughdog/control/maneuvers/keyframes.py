@@ -159,6 +159,11 @@ class ScriptedManeuver:
         """The script has run out, or could not be made."""
         return state.finished or bool(state.stopped_for)
 
+    @staticmethod
+    def stopped_part_way(state: ScriptState) -> bool:
+        """The script stopped where it stood after it had begun (not refused at the start)."""
+        return bool(state.stopped_for) and bool(state.frames)
+
     def start(self, estimate: StateEstimate) -> ScriptState:
         frames = self.script(estimate)
         if isinstance(frames, str):
