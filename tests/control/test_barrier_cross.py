@@ -161,3 +161,26 @@ def test_a_crossing_foot_that_did_not_land_past_the_barrier_stops_the_script_whe
             assert run.finished and len(run.frames) == k  # holds the pose reached
         else:
             assert not run.stopped_for and not run.finished and run.k == k
+
+
+def test_a_back_foot_left_wide_that_cannot_reach_across_is_planned_again_on_its_home_line():
+    from roughdog.control.maneuvers.barrier_cross import HOME_Y_M, _Plan
+
+    course = _course()
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    feet = est.p_W_feet.copy()
+    feet[3, 1] -= 0.015  # BR 1.5 cm wider than the walk leaves it here
+    wide = dataclasses.replace(est, p_W_feet=feet)
+    maneuver = BarrierCross(BarrierCrossConfig(), course)
+    frames = maneuver.script(wide)
+    assert not isinstance(frames, str), frames
+    ob = maneuver.obstacle
+    assert _Plan(maneuver, ob, wide).build() == "the BR foot cannot reach across the barrier"
+    over = next(f for f in frames if f.label == "BR over")
+    body_lateral = float(ob.frame(wide.p_W_feet[:, :2].mean(axis=0))[1])
+    lateral = float(ob.frame(over.p_W_feet[3, :2])[1])
+    assert lateral == pytest.approx(body_lateral - HOME_Y_M, abs=1e-9)
+    as_left = maneuver.script(est)  # a stance that plans as it is keeps the walk's lines
+    over = next(f for f in as_left if f.label == "BR over")
+    walk_lateral = float(ob.frame(est.p_W_feet[3, :2])[1])
+    assert float(ob.frame(over.p_W_feet[3, :2])[1]) == pytest.approx(walk_lateral, abs=1e-9)

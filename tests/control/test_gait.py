@@ -154,28 +154,26 @@ def test_from_a_trot_stance_the_walk_first_lifts_the_back_leg_with_the_roomier_t
     assert state.plan.legs[0] == int(Leg.BL)
 
 
-def test_a_maneuver_stopped_part_way_ends_the_run_where_it_stands_and_a_refused_one_walks_on():
+def test_a_maneuver_stopped_resting_ends_the_run_and_one_on_its_feet_or_refused_walks_on():
     from roughdog.planning.obstacles import start_before
 
     course = start_before(
         make_course("barrier", height_m=0.108, seed=0, family="A"), feet_clear_m=0.05
     )
     est = Simulator(course, profile="hw", seed=0).estimate()
-    for part_way in (True, False):
+    frames = GaitSelector(GaitConfig(), course).behaviours["barrier_cross"].script(est)
+    resting = 1 + next(i for i, f in enumerate(frames) if f.rest)
+    on_feet = 1 + next(i for i, f in enumerate(frames) if not f.rest)
+    for held, ends in ((resting, True), (on_feet, False), (0, False)):
         selector = GaitSelector(GaitConfig(), course)
         state = selector.start(est)
-        cross = selector.behaviours["barrier_cross"]
-        inner = cross.start(est)
-        assert inner.frames and not inner.stopped_for
-        if part_way:  # stopped where it stood after two frames, resting on the top, say
-            inner.frames, inner.k, inner.finished = inner.frames[:2], 2, True
-        else:  # refused at the start
-            inner.frames = []
+        inner = selector.behaviours["barrier_cross"].start(est)
+        inner.frames, inner.k, inner.finished = inner.frames[:held], held, True  # 0: refused
         inner.stopped_for = "barrier_cross: the BL foot did not land past the barrier"
         state.gait, state.inner = "barrier_cross", inner
         selector.state = state
         state, _ = selector.step(state, est)
-        if part_way:
+        if ends:
             assert state.gait == "barrier_cross" and selector.done
             assert selector.telemetry().stopped_for.startswith("barrier_cross: the BL foot")
         else:

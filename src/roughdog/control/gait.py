@@ -180,9 +180,9 @@ class GaitSelector(Driven):
     @property
     def done(self) -> bool:
         """The gait under way gave up short of the goal (a gap no maneuver takes on), or a
-        maneuver stopped part way, where no gait can go on from its pose."""
+        maneuver stopped with its trunk resting, from where no gait goes on."""
         return self.state is not None and (
-            _walk_stopped(self.state) or self._stopped_part_way(self.state)
+            _walk_stopped(self.state) or self._stopped_resting(self.state)
         )
 
     def start(self, estimate: StateEstimate) -> GaitState:
@@ -194,7 +194,7 @@ class GaitSelector(Driven):
     def step(self, state: GaitState, estimate: StateEstimate) -> tuple[GaitState, JointCommand]:
         current = self.behaviours[state.gait]
         if state.gait not in GAITS:
-            if current.over(state.inner) and not self._stopped_part_way(state):
+            if current.over(state.inner) and not self._stopped_resting(state):
                 self._switch(state, estimate, "walk")  # over (or not possible): walk on
         elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
@@ -218,13 +218,14 @@ class GaitSelector(Driven):
         record = self.behaviours[state.gait].cycle_record(state.inner)
         return dataclasses.replace(record, gait=state.gait)
 
-    def _stopped_part_way(self, state: GaitState) -> bool:
-        """A maneuver under way stopped where it stood after it had begun (a crossing foot
-        short of the barrier, say): the robot holds that pose (resting on a barrier, say),
-        from which the walk cannot go on, so the run ends there."""
+    def _stopped_resting(self, state: GaitState) -> bool:
+        """A maneuver under way stopped where it stood with its trunk resting on the terrain
+        (a crossing foot short of the barrier's far face, say): the walk's first command
+        would count that contact as a fall, so the run ends there, stopped. A maneuver that
+        stopped on its feet alone, or refused at the start, hands back to the walk."""
         if state.gait in GAITS:
             return False
-        return self.behaviours[state.gait].stopped_part_way(state.inner)
+        return self.behaviours[state.gait].stopped_resting(state.inner)
 
     # ----- the rules -----
     def choose(self, p_W_feet: np.ndarray, *, current: str | None) -> str:

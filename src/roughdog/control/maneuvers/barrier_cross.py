@@ -134,7 +134,11 @@ class BarrierCross(ScriptedManeuver, Driven):
         if isinstance(ob, str):
             return ob
         self.obstacle = ob
-        return _Plan(self, ob, estimate).build()
+        frames = _Plan(self, ob, estimate).build()
+        if isinstance(frames, str):  # refused: again, the back feet on their home lines
+            again = _Plan(self, ob, estimate, home_lines=True).build()
+            return frames if isinstance(again, str) else again
+        return frames
 
     def step(self, state: ScriptState, estimate: StateEstimate):
         """As scripted, except that the script stops where it stands if a crossing foot did
@@ -177,7 +181,14 @@ def _with(feet: np.ndarray, leg: int, p: np.ndarray) -> np.ndarray:
 class _Plan:
     """The script under construction: feet and body as they will be, the frames so far."""
 
-    def __init__(self, maneuver: BarrierCross, ob: Obstacle, estimate: StateEstimate):
+    def __init__(
+        self,
+        maneuver: BarrierCross,
+        ob: Obstacle,
+        estimate: StateEstimate,
+        *,
+        home_lines: bool = False,
+    ):
         self.c, self.params, self.course, self.ob = (
             maneuver.config,
             maneuver.params,
@@ -201,6 +212,7 @@ class _Plan:
             ob.top_z_m + self.c.trunk_clear_m + hz, self.z_foot + self.c.body_height_m
         )
         self.consts = leg_constants(self.params)
+        self.home_lines = home_lines  # the back feet step to their home lines coming up
 
     def foothold(self, leg: int, s_m: float) -> np.ndarray:
         """The W foot centre at distance `s_m` on the leg's line, on the ground."""
@@ -263,6 +275,7 @@ class _Plan:
         self.shift(rest_a[0][:2], rest_a[0][2], c.shift_s, "rest", rest_a[1], rest=True)
         for k in (2, 3):  # resting, the back feet square up with the front ones
             if self._s(k) < goal[k] - c.tidy_m:
+                self.to_home_line(k)
                 target = self.foothold(k, goal[k])
                 clear = target[2] + c.lift_m
                 if not self.move((k,), [target], rest_a, clear, f"{LEG_NAMES[k]} closer"):
@@ -272,8 +285,9 @@ class _Plan:
         if not self.move((0, 1), to, rest_b, z_over, "fronts over"):
             return "the front feet cannot reach across the barrier"
         for k in (2, 3):
-            target = self.foothold(k, near[k] - c.back_wait_m)
             if self._s(k) < near[k] - c.back_wait_m - c.tidy_m:
+                self.to_home_line(k)
+                target = self.foothold(k, near[k] - c.back_wait_m)
                 if not self.move(
                     (k,), [target], rest_b, target[2] + c.lift_m, f"{LEG_NAMES[k]} up"
                 ):
@@ -317,6 +331,12 @@ class _Plan:
             if self.move((leg,), to, pose, to[0][2] + self.c.lift_m, f"{LEG_NAMES[leg]} on"):
                 return True
         return False
+
+    def to_home_line(self, leg: int) -> None:
+        """With `home_lines`, `leg`'s steps from now on keep to its home line about the
+        body's (a back foot the walk left 1 cm wide of it cannot reach across)."""
+        if self.home_lines:
+            self.l_feet[leg] = self.l_body + (HOME_Y_M if leg in (0, 2) else -HOME_Y_M)
 
     def _at(self, s_m: float) -> np.ndarray:
         return self.ob.point(s_m, self.l_body)

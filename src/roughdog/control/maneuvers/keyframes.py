@@ -160,9 +160,10 @@ class ScriptedManeuver:
         return state.finished or bool(state.stopped_for)
 
     @staticmethod
-    def stopped_part_way(state: ScriptState) -> bool:
-        """The script stopped where it stood after it had begun (not refused at the start)."""
-        return bool(state.stopped_for) and bool(state.frames)
+    def stopped_resting(state: ScriptState) -> bool:
+        """The script stopped where it stood, holding a pose whose trunk rests on the
+        terrain (not refused at the start, nor stopped on its feet alone)."""
+        return bool(state.stopped_for) and bool(state.frames) and state.frames[-1].rest
 
     def start(self, estimate: StateEstimate) -> ScriptState:
         frames = self.script(estimate)
