@@ -93,6 +93,26 @@ def test_cog_inside_each_feet_only_swing_triangle(scripted):
         assert triangle_margin_m(cog_xy, tri) > 0.015, f.label
 
 
+def test_the_trunk_lifts_off_the_top_with_the_cog_well_inside_the_four_feet():
+    from roughdog.control.support import polygon_margin_m
+
+    # The default's margin is met where the body ends; a larger one makes the body stop
+    # short of its end, the front feet step on again, and the body go on.
+    for seed, config in ((0, BarrierCrossConfig()), (1, BarrierCrossConfig(off_margin_m=0.055))):
+        course = _course(seed)
+        est = Simulator(course, profile="hw", seed=0).estimate()
+        frames = BarrierCross(config, course).script(est)
+        assert not isinstance(frames, str), frames
+        off = next(f for f in frames if f.label == "off the barrier")
+        R = rpy_to_R(*off.rpy)
+        q, _ = feet_ik_W(off.p_WB, R, off.p_W_feet)
+        cog_xy = (off.p_WB + R @ cog_B(q))[:2]
+        margin = polygon_margin_m(cog_xy, off.p_W_feet[:, :2])
+        assert margin >= config.off_margin_m - 1e-9, (seed, margin)
+        on_past = [f.label for f in frames].count("on past the barrier")
+        assert on_past == (config.off_margin_m > BarrierCrossConfig().off_margin_m)
+
+
 @pytest.mark.slow
 def test_crosses_a_family_a_barrier_resting_on_its_top(scripted):
     maneuver, frames = scripted

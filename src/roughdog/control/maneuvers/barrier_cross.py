@@ -33,7 +33,7 @@ from roughdog.control.maneuvers.keyframes import (
     along,
     keyframe,
 )
-from roughdog.control.support import triangle_margin_m
+from roughdog.control.support import polygon_margin_m, triangle_margin_m
 from roughdog.planning.feasibility import dilated_heights
 from roughdog.planning.obstacles import Obstacle, obstacle_ahead
 from roughdog.robot.cog import cog_B
@@ -72,6 +72,7 @@ class BarrierCrossConfig:
     settle_pitch_rad: float = -0.1  # ... nose up this much, as the front feet step on
     slide_short_m: float = 0.05  # the body slides on to this short of its end, still resting
     cog_margin_m: float = 0.02  # COG inside the support triangle by this (feet-only steps)
+    off_margin_m: float = 0.04  # ... and inside the four feet by this as the trunk lifts off
     reach_max: float = 0.96  # of the leg's full reach, hip to foot centre
     rest_reach_max: float = 0.98  # ... while the trunk rests on the top (it takes weight)
     body_height_m: float = 0.12  # nominal body origin above the mean foot centre
@@ -104,6 +105,7 @@ class BarrierCrossConfig:
         "settle_pitch_rad": (-0.5, 0.5),
         "slide_short_m": (0.0, 0.15),
         "cog_margin_m": (0.0, 0.05),
+        "off_margin_m": (0.0, 0.1),
         "reach_max": (0.5, 1.0),
         "rest_reach_max": (0.5, 1.0),
         "body_height_m": (0.08, 0.16),
@@ -311,7 +313,16 @@ class _Plan:
         for k in (2, 3):
             if not self.step_on(k, home[k], slid):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
-        self.shift(self._at(b_end), self.z_high, c.shift_s, "off the barrier", 0.0, rest=True)
+        # Off the top to the end; but where the COG would then lie outside the feet (the
+        # front feet stepped on short), only as far as it stays inside, then the front feet
+        # step on to their places on the feet alone before the body goes on.
+        s_off = self.cog_limited_s(b_end)
+        self.shift(self._at(s_off), self.z_high, c.shift_s, "off the barrier", 0.0, rest=True)
+        if s_off < b_end:
+            for k in (0, 1):
+                if abs(self._s(k) - home[k]) > c.tidy_m and not self.swing(k, home[k], self.z_high):
+                    return f"the {LEG_NAMES[k]} foot cannot step on to its place"
+            self.shift(self._at(b_end), self.z_high, c.shift_s, "on past the barrier")
         if not self.reachable(self.p_WB, self.R(0.0), self.feet):
             return "the feet cannot hold the body clear of the barrier"
         return ""
@@ -331,6 +342,19 @@ class _Plan:
             if self.move((leg,), to, pose, to[0][2] + self.c.lift_m, f"{LEG_NAMES[leg]} on"):
                 return True
         return False
+
+    def cog_limited_s(self, s_end: float) -> float:
+        """`s_end`, or the farthest body place short of it (in 5 mm steps) at which the COG
+        over the feet, the body high and level, lies `off_margin_m` inside their polygon."""
+        R = self.R(0.0)
+        s_now = float(self.ob.frame(self.p_WB[:2])[0])
+        for s_m in np.arange(s_end, s_now, -0.005):
+            p_WB = np.array([*self._at(s_m), self.z_high])
+            q, _ = feet_ik_B((self.feet - p_WB) @ R, self.params)
+            cog_xy = (p_WB + R @ cog_B(q, self.params))[:2]
+            if polygon_margin_m(cog_xy, self.feet[:, :2]) >= self.c.off_margin_m:
+                return float(s_m)
+        return s_now
 
     def to_home_line(self, leg: int) -> None:
         """With `home_lines`, `leg`'s steps from now on keep to its home line about the
