@@ -14,8 +14,11 @@ referee does not count that trunk contact as a fall, and carry no gravity feed-f
 top takes part of the weight; with it the legs lift the trunk off the top). The feet-only
 steps (closing up, re-placing at the end) move the body first to the pose, searched on a
 grid, that best keeps the COG inside the other three feet's triangle, every foot within
-reach and the trunk clear. At run time the script stops where it stands if a crossing foot
-did not land past the barrier or the trunk has not passed it when the body is to come down.
+reach and the trunk clear. The trunk lifts off the top only where the COG stays well inside
+the four feet. A script refused from the walk's stance is planned once more with the back
+feet stepping onto their home lines. At run time the script stops where it stands if a
+crossing foot did not land past the barrier or the trunk has not passed it when the body is
+to come down.
 """
 
 from __future__ import annotations
