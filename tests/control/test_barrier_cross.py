@@ -184,7 +184,7 @@ def test_a_crossing_foot_that_did_not_land_past_the_barrier_stops_the_script_whe
 
 
 def test_a_back_foot_left_wide_that_cannot_reach_across_is_planned_again_on_its_home_line():
-    from roughdog.control.maneuvers.barrier_cross import HOME_Y_M, _Plan
+    from roughdog.control.maneuvers.barrier_plan import HOME_Y_M, BarrierPlan
 
     course = _course()
     est = Simulator(course, profile="hw", seed=0).estimate()
@@ -195,7 +195,7 @@ def test_a_back_foot_left_wide_that_cannot_reach_across_is_planned_again_on_its_
     frames = maneuver.script(wide)
     assert not isinstance(frames, str), frames
     ob = maneuver.obstacle
-    assert _Plan(maneuver, ob, wide).build() == "the BR foot cannot reach across the barrier"
+    assert BarrierPlan(maneuver, ob, wide).build() == "the BR foot cannot reach across the barrier"
     over = next(f for f in frames if f.label == "BR over")
     body_lateral = float(ob.frame(wide.p_W_feet[:, :2].mean(axis=0))[1])
     lateral = float(ob.frame(over.p_W_feet[3, :2])[1])
