@@ -42,13 +42,13 @@ class BackClimbConfig:
     look_m: float = 0.3  # the step's edge must lie within this ahead of the feet
     min_rise_m: float = 0.04  # climbed (or descended) step heights
     max_rise_m: float = 0.115
-    edge_m: float = 0.04  # foot centres placed this far past an edge
+    edge_m: float = 0.02  # foot centres placed this far past an edge
     approach_m: float = 0.05  # front foot centres at least (at most 3 cm more) this far
     # short of the edge before crossing
     riser_m: float = 0.07  # back foot centres this far short of the edge before crossing
     stride_m: float = 0.08  # longest step
     min_step_m: float = 0.015  # shorter moves are not stepped
-    lead_m: float = 0.03  # the front feet this far past their first footholds while the back
+    lead_m: float = 0.09  # the front feet this far past their first footholds while the back
     # feet cross
     spread_m: float = 0.134  # front to back foot centres (the home stance's)
     half_width_m: float = 0.074  # foot lines either side of the centre line
@@ -97,7 +97,14 @@ class BackClimb(ScriptedManeuver, Driven):
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
         c, course = self.config, self.course
         feet0 = np.asarray(estimate.p_W_feet, dtype=float)
-        ob = find_obstacle(course, feet0[:, :2].mean(axis=0), look_m=1.0)
+        back_up = -0.02 * np.asarray(course.direction)  # searches start this far back
+        ob = find_obstacle(course, feet0[2:, :2].mean(axis=0) + back_up, look_m=0.3)
+        fronts_up = ob is not None and ob.kind == "step_up"  # ... over a step ahead of the
+        if fronts_up:  # back feet (after the front-leg jump)
+            s_f, lat_f = ob.frame(feet0[:2, :2])
+            fronts_up = bool(np.all(s_f > ob.near_s_at(lat_f) + self.params.foot_radius_m))
+        if not fronts_up:  # else the step ahead of the front feet
+            ob = find_obstacle(course, feet0[:2, :2].mean(axis=0) + back_up, look_m=1.0)
         if ob is None or ob.kind not in ("step_up", "step_down"):
             return f"no step ahead ({'nothing' if ob is None else ob.describe()})"
         s0, lat0 = ob.frame(feet0[:, :2])
@@ -123,7 +130,7 @@ class BackClimb(ScriptedManeuver, Driven):
         front = np.concatenate([front, front])
         frames: list[Keyframe] = []
         targets = [  # (s per leg), in stages
-            np.where(np.arange(4) < 2, front, front - c.spread_m),
+            s.copy() if fronts_up else np.where(np.arange(4) < 2, front, front - c.spread_m),
             None,  # front feet over the edge
             np.concatenate(
                 [np.minimum(edge[:2] + c.edge_m + c.lead_m, far[:2]), edge[2:] - c.riser_m]
@@ -145,7 +152,7 @@ class BackClimb(ScriptedManeuver, Driven):
                                 lat0[leg] = lat[leg]
                                 frames += self._step(frames, estimate, s, leg)
                     continue
-                for leg in (1, 0) if stage == 1 else (3, 2):
+                for leg in ((1, 0) if not fronts_up else ()) if stage == 1 else (3, 2):
                     s[leg] = edge[leg] + c.edge_m
                     frames += self._step(frames, estimate, s, leg, "over the edge")
         except ValueError as e:
