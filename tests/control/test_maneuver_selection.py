@@ -32,6 +32,12 @@ def test_each_obstacle_its_maneuver():
     assert _choice(low) is None  # the walk steps over it
 
 
+def test_a_tall_step_up_calls_for_the_back_climb_and_a_low_one_for_none():
+    blocks = start_before(make_course("scaled_steps", height_m=0.108, seed=0, family="A"))
+    assert _choice(blocks) == "back_climb"  # the 8 cm block (the jump is not chosen)
+    assert _choice(blocks, step_min_m=0.09) is None  # the walk climbs it
+
+
 def test_a_known_class_counts_its_own_obstacles_only():
     wall = start_before(make_course("barrier", height_m=0.108, seed=0, family="A"))
     as_rocks = dataclasses.replace(wall, terrain_id="rocks")

@@ -42,9 +42,6 @@ STOPPED_LOOK_M = 0.3  # a gait that stopped short of an obstacle finds it this f
 GAITS = ("walk", "trot")  # the selector's gaits; its other behaviours are maneuvers
 TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
 SHARED = ("costs", "route")  # options the walk and the trot take together
-# A maneuver that finished hands over to the one named here, not the walk: the front-leg
-# jump leaves the back feet below the step, and the back-leg climb brings them up.
-FOLLOWED_BY = {"front_jump": "back_climb"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -198,10 +195,7 @@ class GaitSelector(Driven):
         current = self.behaviours[state.gait]
         if state.gait not in GAITS:
             if current.over(state.inner) and not self._stopped_resting(state):
-                then = FOLLOWED_BY.get(state.gait, "walk")  # over (or not possible): walk on
-                if state.inner.stopped_for or then not in self.behaviours:
-                    then = "walk"
-                self._switch(state, estimate, then)
+                self._switch(state, estimate, "walk")  # over (or not possible): walk on
         elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
                 self._maybe_switch(state, estimate)

@@ -97,14 +97,8 @@ class BackClimb(ScriptedManeuver, Driven):
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
         c, course = self.config, self.course
         feet0 = np.asarray(estimate.p_W_feet, dtype=float)
-        back_up = -0.02 * np.asarray(course.direction)  # searches start this far back
-        ob = find_obstacle(course, feet0[2:, :2].mean(axis=0) + back_up, look_m=0.3)
-        fronts_up = ob is not None and ob.kind == "step_up"  # ... over a step ahead of the
-        if fronts_up:  # back feet (after the front-leg jump)
-            s_f, lat_f = ob.frame(feet0[:2, :2])
-            fronts_up = bool(np.all(s_f > ob.near_s_at(lat_f) + self.params.foot_radius_m))
-        if not fronts_up:  # else the step ahead of the front feet
-            ob = find_obstacle(course, feet0[:2, :2].mean(axis=0) + back_up, look_m=1.0)
+        front_xy = feet0[:2, :2].mean(axis=0) - 0.02 * np.asarray(course.direction)
+        ob = find_obstacle(course, front_xy, look_m=1.0)  # ahead of the front feet
         if ob is None or ob.kind not in ("step_up", "step_down"):
             return f"no step ahead ({'nothing' if ob is None else ob.describe()})"
         s0, lat0 = ob.frame(feet0[:, :2])
@@ -130,7 +124,7 @@ class BackClimb(ScriptedManeuver, Driven):
         front = np.concatenate([front, front])
         frames: list[Keyframe] = []
         targets = [  # (s per leg), in stages
-            s.copy() if fronts_up else np.where(np.arange(4) < 2, front, front - c.spread_m),
+            np.where(np.arange(4) < 2, front, front - c.spread_m),
             None,  # front feet over the edge
             np.concatenate(
                 [np.minimum(edge[:2] + c.edge_m + c.lead_m, far[:2]), edge[2:] - c.riser_m]
@@ -152,7 +146,7 @@ class BackClimb(ScriptedManeuver, Driven):
                                 lat0[leg] = lat[leg]
                                 frames += self._step(frames, estimate, s, leg)
                     continue
-                for leg in ((1, 0) if not fronts_up else ()) if stage == 1 else (3, 2):
+                for leg in (1, 0) if stage == 1 else (3, 2):
                     s[leg] = edge[leg] + c.edge_m
                     frames += self._step(frames, estimate, s, leg, "over the edge")
         except ValueError as e:

@@ -5,8 +5,10 @@ The obstacle is read from the height map ahead of the front feet (`planning.obst
 course of a known class only that class's obstacles count (a tall rock is not a barrier); on
 a course with no class every obstacle does. A gap calls for the gap cross, a barrier taller
 than the walk steps over for the barrier cross, a step up taller than the walk climbs for the
-front-leg jump when it is low enough to jump onto and for the back-leg climb otherwise (which
-brings the back legs up after the front ones, wherever they stand).
+back-leg climb, which puts the front feet and then the back feet on the step. The front-leg
+jump is not chosen: it leaves the back feet below the step, and the climb alone did better
+(scaled steps at 7.8 cm, family A: the climb 5 of 8, the jump then the walk 2, the jump then
+the climb 3; `docs/results/maneuvers.md`).
 """
 
 from __future__ import annotations
@@ -38,14 +40,12 @@ class ManeuverRules:
     maneuvers: bool = True  # False: the walk and the trot only
     trigger_m: float = 0.12  # an obstacle whose near edge is this close to the front feet
     barrier_min_m: float = 0.06  # barriers at least this tall are crossed by the maneuver
-    step_min_m: float = 0.06  # steps up at least this tall are climbed by a maneuver
-    jump_max_m: float = 0.08  # ... by the front-leg jump up to this, else the back-leg climb
+    step_min_m: float = 0.06  # steps up at least this tall are climbed by the back climb
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "trigger_m": (0.0, 0.5),
         "barrier_min_m": (0.0, 0.3),
         "step_min_m": (0.0, 0.3),
-        "jump_max_m": (0.0, 0.3),
     }
 
 
@@ -83,7 +83,7 @@ def maneuver_for(
     elif found.kind == "barrier":
         name = "barrier_cross" if found.top_z_m - found.near_z_m >= rules.barrier_min_m else ""
     elif found.rise_m >= rules.step_min_m:
-        name = "front_jump" if found.rise_m <= rules.jump_max_m else "back_climb"
+        name = "back_climb"
     else:
         name = ""
     if not name or (available is not None and name not in available):
