@@ -73,8 +73,8 @@ def test_cog_inside_each_swings_support_triangle():
         assert ok.all(), f.label
         cog = f.p_WB + R @ cog_B(q)
         hold = [i for i in range(4) if i not in f.swing]
-        # (the second back foot's triangle is thin: its margin is about 1 cm)
-        assert triangle_margin_m(cog[:2], f.p_W_feet[hold, :2]) > 0.008, f.label
+        # the config asks 2.5 cm; the second back foot's triangle gives 2.2 cm
+        assert triangle_margin_m(cog[:2], f.p_W_feet[hold, :2]) > 0.02, f.label
 
 
 def test_refuses_without_a_step_ahead():
@@ -95,16 +95,30 @@ def test_refuses_a_step_too_far_ahead():
     assert isinstance(reason, str) and "ahead, beyond" in reason
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="no script found at 10.8 cm (trunk, shins and reach conflict while the back legs "
-    "cross); at 6.5-8 cm the robot tips backwards as the second back foot lifts",
-)
-def test_climbs_a_tall_block():
-    course = before_tallest(make_course("scaled_steps", height_m=0.108, seed=0, family="A"))
+def _climb(height_m: float):
+    course = before_tallest(make_course("scaled_steps", height_m=height_m, seed=0, family="A"))
     climb = BackClimb(BackClimbConfig(), course)
     rollout = Simulator(course, profile="hw", seed=0).run(
         climb, time_limit_s=60, stop_at_goal=False
     )
+    return climb, rollout
+
+
+def test_climbs_an_8_cm_block_in_simulation():
+    climb, rollout = _climb(0.08)
+    assert rollout.outcome.name == "DONE" and not climb.state.stopped_for
+    top_z = climb._ob.far_z_m + climb.params.foot_radius_m
+    assert np.allclose(rollout.p_W_feet[-1][:, 2], top_z, atol=0.005)  # four feet on top
+    s, _ = climb._ob.frame(rollout.p_W_feet[-1][:, :2])
+    assert np.all(s > climb._ob.near_s_at(climb._lat))  # past the edge, on its lines
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="no script at 9-10.8 cm: with the second back foot on the floor, no body pose "
+    "clears its knee of the riser and keeps every foot in reach and the COG over the rest",
+)
+def test_climbs_a_tall_block():
+    climb, rollout = _climb(0.108)
     assert rollout.outcome.name == "DONE" and not climb.state.stopped_for
     assert np.all(rollout.p_W_feet[-1][:, 2] > climb._ob.far_z_m)

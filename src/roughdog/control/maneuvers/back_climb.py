@@ -9,7 +9,10 @@ Each key frame's body height and pitch are chosen on a grid: nearest the feet's 
 the nominal height such that the trunk's belly clears the height map everywhere under it (the
 referee counts any trunk contact as a fall) and every foot, stance or at a swing's top, lies
 within the leg's reach. Before each swing the body moves the COG the least way into the other
-three feet's support triangle, `cog_margin_m` inside it.
+three feet's support triangle, `cog_margin_m` inside it. The front feet lead well onto the
+top (`lead_m`) while the back feet cross, so that the second back foot lifts over a long
+triangle. Blocks up to 8 cm are climbed; above that no pose holds the COG over the three feet
+on top while the second back foot's knee (the hind knees point forward) clears the riser.
 """
 
 from __future__ import annotations
