@@ -70,7 +70,8 @@ class BarrierCrossConfig:
     reach_max: float = 0.96  # of the leg's full reach, hip to foot centre
     rest_reach_max: float = 0.98  # ... while the trunk rests on the top (it takes weight)
     body_height_m: float = 0.12  # nominal body origin above the mean foot centre
-    tidy_m: float = 0.015  # re-place a foot this far from its home place at the end
+    tidy_m: float = 0.015  # re-place a foot this far from its home place at the end ...
+    tidy_short_m: float = 0.01  # ... the body no more than this short of its end meanwhile
     shift_s: float = 1.5  # a body shift
     swing_s: float = 0.8  # a step on the ground
     cross_swing_s: float = 3.0  # a swing over the barrier
@@ -104,6 +105,7 @@ class BarrierCrossConfig:
         "rest_reach_max": (0.5, 1.0),
         "body_height_m": (0.08, 0.16),
         "tidy_m": (0.0, 0.1),
+        "tidy_short_m": (0.0, 0.1),
         "shift_s": (0.1, 5.0),
         "swing_s": (0.1, 5.0),
         "cross_swing_s": (0.1, 10.0),

@@ -72,28 +72,53 @@ class BarrierPlan:
         z = float(self.course.height(xy[0], xy[1])) + self.params.foot_radius_m
         return np.array([xy[0], xy[1], z])
 
+    def ends(self) -> tuple[float, list[float]]:
+        """The body's end along the course past the barrier, and the feet's home places."""
+        b_end = self.far_max + self.params.body_box_half_m[0] + self.c.trunk_pass_m
+        return b_end, [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
+
     def build(self) -> list[Keyframe] | str:
+        b_end, home = self.ends()
+        why = self.cross_resting(b_end, home) or self.finish(b_end, home)
+        return why or self.frames
+
+    def finish(self, b_end: float, home) -> str:
+        """From the trunk resting on the top with the four feet past the barrier: off the
+        top, on to `b_end`, the feet re-placed at `home`, down (frames appended); why not, or
+        ''. Also planned again at run time from where the robot stands
+        (`BarrierCross.step`)."""
         c = self.c
-        b_end = self.far_max + self.params.body_box_half_m[0] + c.trunk_pass_m
-        home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
-        why = self.cross_resting(b_end, home)
-        if why:
-            return why
+        # Off the top to the end; but where the COG would then lie outside the feet (the
+        # front feet stepped on short), only as far as it stays inside, then the front feet
+        # step on to their places on the feet alone before the body goes on.
+        s_off = self.cog_limited_s(b_end)
+        self.shift(self._at(s_off), self.z_high, c.shift_s, "off the barrier", 0.0, rest=True)
+        if s_off < b_end:
+            for k in (0, 1):
+                if abs(self._s(k) - home[k]) > c.tidy_m and not self.swing(k, home[k], self.z_high):
+                    return f"the {LEG_NAMES[k]} foot cannot step on to its place"
+            self.shift(self._at(b_end), self.z_high, c.shift_s, "on past the barrier")
+        if not self.reachable(self.p_WB, self.R(0.0), self.feet):
+            return "the feet cannot hold the body clear of the barrier"
         self.shift(self._centre(), self.z_high, c.shift_s, "past the barrier")
         if self.trunk_clearance(self.p_WB, self.R_WB) < c.trunk_clear_m:
             return "the trunk does not clear the barrier over the feet's centre"
+        # Feet that stepped on short are re-placed before the body comes down, the body kept
+        # near its end where it can be: lowered over their centre first, or moved back for
+        # the swings, the trunk's end came down onto the barrier (the body lags its plan).
+        s_min = b_end - c.tidy_short_m
+        for leg in range(4):
+            if abs(self._s(leg) - home[leg]) > c.tidy_m and not self.swing(
+                leg, home[leg], self.z_high, s_min
+            ):
+                return f"no statically stable pose to re-place the {LEG_NAMES[leg]} foot"
         z_nom = float(self.feet[:, 2].mean()) + c.body_height_m
         self.shift(self._centre(), z_nom, c.shift_s, "lower")
-        for leg in range(4):
-            if abs(self._s(leg) - home[leg]) > c.tidy_m and not self.swing(leg, home[leg], z_nom):
-                return f"no statically stable pose to re-place the {LEG_NAMES[leg]} foot"
-        self.shift(self._centre(), z_nom, c.shift_s, "centre")
-        return self.frames
+        return ""
 
     def cross_resting(self, b_end: float, home) -> str:
-        """The crossing with the trunk resting on the top, ending with the body at `b_end`
-        along the course and the feet at (or short of) `home`, clear of the top (frames
-        appended); why not, or ''."""
+        """The crossing with the trunk resting on the top, up to the four feet stepped on
+        towards `home` past the barrier (frames appended); why not, or ''."""
         c, ob, r = self.c, self.ob, self.params.foot_radius_m
         near, far = ob.near_s_at(self.l_feet), ob.far_s_at(self.l_feet)
         near_min = float(np.min(ob.near_s_m))
@@ -163,18 +188,6 @@ class BarrierPlan:
         for k in (2, 3):
             if not self.step_on(k, home[k], slid):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
-        # Off the top to the end; but where the COG would then lie outside the feet (the
-        # front feet stepped on short), only as far as it stays inside, then the front feet
-        # step on to their places on the feet alone before the body goes on.
-        s_off = self.cog_limited_s(b_end)
-        self.shift(self._at(s_off), self.z_high, c.shift_s, "off the barrier", 0.0, rest=True)
-        if s_off < b_end:
-            for k in (0, 1):
-                if abs(self._s(k) - home[k]) > c.tidy_m and not self.swing(k, home[k], self.z_high):
-                    return f"the {LEG_NAMES[k]} foot cannot step on to its place"
-            self.shift(self._at(b_end), self.z_high, c.shift_s, "on past the barrier")
-        if not self.reachable(self.p_WB, self.R(0.0), self.feet):
-            return "the feet cannot hold the body clear of the barrier"
         return ""
 
     def rest_again(self, pose, *labels: str) -> None:
@@ -290,15 +303,16 @@ class BarrierPlan:
             )
         )
 
-    def swing(self, leg: int, s_to: float, z_body: float) -> bool:
-        """Shift to a stable pose, then step `leg` to `s_to` on its line (up `lift_m`, over,
-        down); False if no pose."""
+    def swing(self, leg: int, s_to: float, z_body: float, s_min: float = -np.inf) -> bool:
+        """Shift to a stable pose (the body at `s_min` or past it along the course, if any
+        pose there will do), then step `leg` to `s_to` on its line (up `lift_m`, over, down);
+        False if no pose."""
         c = self.c
         target = self.foothold(leg, s_to)
         start = self.feet[leg].copy()
         up = np.array([0.0, 0.0, c.lift_m])
         path = np.array([start, start + up, target + up, target])
-        pose = self.pose_for(leg, path, z_body, 0.0)
+        pose = self.pose_for(leg, path, z_body, 0.0, s_min)
         if pose is None:
             return False
         name = LEG_NAMES[leg]
@@ -317,25 +331,26 @@ class BarrierPlan:
         self.frames.append(frame)
         return True
 
-    def pose_for(self, leg, path, z_body, pitch) -> np.ndarray | None:
-        """The body position (on a grid about the feet, no higher than `z_body`) with the
-        most slack in COG margin, reach and trunk clearance over the swing of `leg` along
-        `path`; None if none has any."""
+    def pose_for(self, leg, path, z_body, pitch, s_min=-np.inf) -> np.ndarray | None:
+        """The body position (on a grid about the feet, no higher than `z_body`, at `s_min`
+        or past it if any such will do) with the most slack in COG margin, reach and trunk
+        clearance over the swing of `leg` along `path`; None if none has any."""
         others = [k for k in range(4) if k != leg]
         samples = np.vstack([path, [along(path, u) for u in np.linspace(0.0, 1.0, 8)]])
         centre = 0.25 * (self.feet[others].sum(axis=0) + 0.5 * (path[0] + path[-1]))[:2]
         n = np.array([-self.ob.direction[1], self.ob.direction[0]])
         R = rpy_to_R(0.0, pitch, self.yaw)
         z_low = min(z_body, float(self.feet[:, 2].mean()) + self.c.body_height_m - 0.02)
-        best, best_score = None, 0.0
+        best = {True: (None, 0.0), False: (None, 0.0)}  # on or past `s_min`, and short of it
         for z in np.linspace(z_low, z_body, 5):
             for ds in np.arange(-0.08, 0.0801, 0.01):
                 for dl in np.arange(-0.06, 0.0601, 0.02):
                     p_WB = np.array([*(centre + ds * self.ob.direction + dl * n), z])
+                    past = float(self.ob.frame(p_WB[:2])[0]) >= s_min
                     score = self._score(p_WB, R, leg, samples, others)
-                    if score > best_score:
-                        best, best_score = p_WB, score
-        return best
+                    if score > best[past][1]:
+                        best[past] = (p_WB, score)
+        return best[True][0] if best[True][0] is not None else best[False][0]
 
     def _score(self, p_WB, R, leg, samples, others) -> float:
         """Least slack over the swing's samples: COG margin beyond `cog_margin_m`, reach
