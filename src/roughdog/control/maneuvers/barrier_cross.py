@@ -7,7 +7,8 @@ crawl, the body raises its nose over the barrier and lowers the trunk onto the t
 front feet lift at once and cross beside the trunk while the body slides on, held by the
 back feet and the top; the back feet come up; the body lifts off, moves on nose down and
 rests again; each back foot crosses in turn; still resting, the front feet and then the
-back feet step on; the body lifts off past the barrier and comes down to its nominal height.
+back feet step on; the body lifts off past the barrier, the feet are re-placed at their home
+spread, and the body comes down to its nominal height.
 
 The resting frames declare the rest (`Keyframe.rest` -> `JointCommand.trunk_rest`), so the
 referee does not count that trunk contact as a fall, and carry no gravity feed-forward (the
