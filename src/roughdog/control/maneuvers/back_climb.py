@@ -46,6 +46,7 @@ class BackClimbConfig:
     min_rise_m: float = 0.04  # climbed (or descended) step heights
     max_rise_m: float = 0.115
     edge_m: float = 0.02  # foot centres placed this far past an edge
+    end_m: float = 0.04  # the back feet end this far past it (the walk goes on from there)
     approach_m: float = 0.05  # front foot centres at least (at most 3 cm more) this far
     # short of the edge before crossing
     riser_m: float = 0.07  # back foot centres this far short of the edge before crossing
@@ -73,6 +74,7 @@ class BackClimbConfig:
         "min_rise_m": (0.0, 0.2),
         "max_rise_m": (0.0, 0.2),
         "edge_m": (0.0, 0.1),
+        "end_m": (0.0, 0.1),
         "approach_m": (0.0, 0.2),
         "riser_m": (0.0, 0.2),
         "stride_m": (0.02, 0.15),
@@ -133,14 +135,14 @@ class BackClimb(ScriptedManeuver, Driven):
                 [np.minimum(edge[:2] + c.edge_m + c.lead_m, far[:2]), edge[2:] - c.riser_m]
             ),
             None,  # back feet over the edge
-            np.concatenate([np.minimum(edge[:2] + c.edge_m + c.spread_m, far[:2]), s[2:]]),
+            np.concatenate(
+                [np.minimum(edge[:2] + c.end_m + c.spread_m, far[:2]), edge[2:] + c.end_m]
+            ),
         ]
         try:
             for stage, goal in enumerate(targets):
                 if goal is not None:
                     back = np.sum(goal - s) < 0  # backwards: the front legs lead
-                    if stage == 4:
-                        goal[2:] = s[2:]
                     while np.max(np.abs(goal - s)) > c.min_step_m:
                         for leg in BACK_ORDER if back else SWING_ORDER:
                             step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
