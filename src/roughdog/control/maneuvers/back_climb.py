@@ -11,7 +11,7 @@ referee counts any trunk contact as a fall) and every foot, stance or at a swing
 within the leg's reach. Before each swing the body moves the COG the least way into the other
 three feet's support triangle, `cog_margin_m` inside it. The front feet lead well onto the
 top (`lead_m`) while the back feet cross, so that the second back foot lifts over a long
-triangle. Blocks up to 8 cm are climbed; above that no pose holds the COG over the three feet
+triangle. Blocks up to 8.5 cm are climbed; above that no pose holds the COG over the three feet
 on top while the second back foot's knee (the hind knees point forward) clears the riser.
 """
 
