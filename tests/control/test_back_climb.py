@@ -59,6 +59,7 @@ def test_footholds_on_the_top_and_the_floor_clear_of_the_edge():
             assert np.ptp(np.append(around, ground)) < 0.005
     s, _ = ob.frame(frames[-1].p_W_feet[:, :2])
     assert np.all(s >= ob.near_s_at(climb._lat) + c.edge_m - 1e-3)  # all four feet on top
+    np.testing.assert_allclose(s[2:] - ob.near_s_at(climb._lat[2:]), c.end_m, atol=1e-3)
     assert np.all(frames[-1].p_W_feet[:, 2] > ob.far_z_m)
 
 
@@ -110,7 +111,8 @@ def test_climbs_an_8_cm_block_in_simulation():
     top_z = climb._ob.far_z_m + climb.params.foot_radius_m
     assert np.allclose(rollout.p_W_feet[-1][:, 2], top_z, atol=0.005)  # four feet on top
     s, _ = climb._ob.frame(rollout.p_W_feet[-1][:, :2])
-    assert np.all(s > climb._ob.near_s_at(climb._lat))  # past the edge, on its lines
+    edge_m = climb.config.edge_m  # past the edge as planned (the back feet end 2 cm further)
+    assert np.all(s >= climb._ob.near_s_at(climb._lat) + edge_m - 1e-3), s
 
 
 @pytest.mark.xfail(

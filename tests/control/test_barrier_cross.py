@@ -64,15 +64,18 @@ def test_the_trunk_rests_on_the_top_only_in_frames_that_declare_it(scripted):
 
 def test_after_the_lift_off_the_trunk_end_stays_well_past_the_barrier(scripted):
     """The feet step on short and the body lags its plan by 2-3 cm: from the last rest on,
-    the trunk's end is kept `trunk_pass_m - tidy_short_m` past the far face while feet are
-    re-placed and as the body comes down (else a lag set the trunk's end onto the barrier)."""
+    wherever the trunk is low enough to touch the top, its end is kept `trunk_pass_m -
+    tidy_short_m` past the far face, while feet are re-placed and as the body comes down
+    (else a lag set the trunk's end onto the barrier)."""
     maneuver, frames = scripted
     ob, c, hx = maneuver.obstacle, maneuver.config, maneuver.params.body_box_half_m[0]
     last_rest = max(i for i, f in enumerate(frames) if f.rest)
     tail = frames[last_rest + 1 :]
     assert any(f.swing for f in tail)  # feet are re-placed here
-    far = float(np.max(ob.far_s_m))
-    for f in tail:
+    far, hz = float(np.max(ob.far_s_m)), maneuver.params.body_box_half_m[2]
+    low = [f for f in tail if f.p_WB[2] - hz < ob.top_z_m + c.trunk_clear_m - 1e-3]
+    assert low and low[-1] is tail[-1]  # (frames held above the top clear it at any lag)
+    for f in low:
         s, _ = ob.frame(f.p_WB[:2])
         assert s - hx >= far + c.trunk_pass_m - c.tidy_short_m - 1e-3, f.label
     assert tail[-1].label == "lower"  # the descent comes after the feet are re-placed

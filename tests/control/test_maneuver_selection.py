@@ -33,9 +33,9 @@ def test_each_obstacle_its_maneuver():
 
 
 def test_a_tall_step_up_calls_for_the_back_climb_and_a_low_one_for_none():
-    blocks = start_before(make_course("scaled_steps", height_m=0.108, seed=0, family="A"))
-    assert _choice(blocks) == "back_climb"  # the 8 cm block (the jump is not chosen)
-    assert _choice(blocks, step_min_m=0.09) is None  # the walk climbs it
+    blocks = start_before(make_course("scaled_steps", height_m=0.065, seed=0, family="A"))
+    assert _choice(blocks) == "back_climb"  # the 6.5 cm block (the jump is not chosen)
+    assert _choice(blocks, step_min_m=0.07) is None  # the walk climbs it
 
 
 def test_a_known_class_counts_its_own_obstacles_only():

@@ -312,11 +312,11 @@ def _walk_stopped(state: GaitState) -> bool:
 
 
 def make_maneuvers(course: HeightMap, params: LittleDogParams) -> dict[str, Any]:
-    """The maneuvers the selector hands over to, each with its default config."""
-    from roughdog.control.maneuvers import back_climb, barrier_cross, front_jump, gap_cross
+    """The maneuvers the selector hands over to, each with its default config (the front-leg
+    jump is not one: `maneuvers.selection` says why)."""
+    from roughdog.control.maneuvers import back_climb, barrier_cross, gap_cross
 
     return {
-        "front_jump": front_jump.FrontJump(front_jump.FrontJumpConfig(), course, params=params),
         "back_climb": back_climb.BackClimb(back_climb.BackClimbConfig(), course, params=params),
         "gap_cross": gap_cross.GapCross(gap_cross.GapCrossConfig(), course, params=params),
         "barrier_cross": barrier_cross.BarrierCross(

@@ -72,7 +72,7 @@ class BarrierCrossConfig:
     rest_reach_max: float = 0.98  # ... while the trunk rests on the top (it takes weight)
     body_height_m: float = 0.12  # nominal body origin above the mean foot centre
     tidy_m: float = 0.015  # re-place a foot this far from its home place at the end ...
-    tidy_short_m: float = 0.01  # ... the body no more than this short of its end meanwhile
+    tidy_short_m: float = 0.01  # ... the body, where a pose allows, at most this short of its end
     shift_s: float = 1.5  # a body shift
     swing_s: float = 0.8  # a step on the ground
     cross_swing_s: float = 3.0  # a swing over the barrier

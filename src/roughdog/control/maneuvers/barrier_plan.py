@@ -85,8 +85,7 @@ class BarrierPlan:
     def finish(self, b_end: float, home) -> str:
         """From the trunk resting on the top with the four feet past the barrier: off the
         top, on to `b_end`, the feet re-placed at `home`, down (frames appended); why not, or
-        ''. Also planned again at run time from where the robot stands
-        (`BarrierCross.step`)."""
+        ''."""
         c = self.c
         # Off the top to the end; but where the COG would then lie outside the feet (the
         # front feet stepped on short), only as far as it stays inside, then the front feet
