@@ -72,13 +72,9 @@ class BarrierPlan:
         z = float(self.course.height(xy[0], xy[1])) + self.params.foot_radius_m
         return np.array([xy[0], xy[1], z])
 
-    def ends(self) -> tuple[float, list[float]]:
-        """The body's end along the course past the barrier, and the feet's home places."""
-        b_end = self.far_max + self.params.body_box_half_m[0] + self.c.trunk_pass_m
-        return b_end, [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
-
     def build(self) -> list[Keyframe] | str:
-        b_end, home = self.ends()
+        b_end = self.far_max + self.params.body_box_half_m[0] + self.c.trunk_pass_m
+        home = [b_end + HOME_X_M] * 2 + [b_end - HOME_X_M] * 2
         why = self.cross_resting(b_end, home) or self.finish(b_end, home)
         return why or self.frames
 
