@@ -1,7 +1,7 @@
 """The barrier cross: a script whose trunk rests on the barrier's top only where it says so,
 feet on the ground clear of the faces or over them, COG over each feet-only swing's support
 triangle; the referee's part (a declared rest is not a fall, an undeclared touch is); the
-crossing simulated; refusal where there is no barrier."""
+crossing simulated; refusal where there is no barrier; a slanted barrier crossed square to it."""
 
 import dataclasses
 
@@ -20,20 +20,54 @@ from roughdog.terrain.generators import make_course
 H_M = 0.108  # Table 8's barrier
 
 
-def _course(seed: int = 0):
-    return start_before(
-        make_course("barrier", height_m=H_M, seed=seed, family="A"), feet_clear_m=0.05
-    )
+def _course(seed: int = 0, slant_rad: float = 0.0):
+    """A family A barrier board; with `slant_rad`, its 3 cm wall turned by that much about
+    its middle (its normal at `slant_rad` from the course's direction, +x)."""
+    course = make_course("barrier", height_m=H_M, seed=seed, family="A")
+    if slant_rad:
+        X, Y = np.meshgrid(course.x_m, course.y_m)
+        x_mid = float(X[np.asarray(course.heights) > 0.5 * H_M].mean())
+        d = (X - x_mid) * np.cos(slant_rad) + Y * np.sin(slant_rad)
+        course = course.with_heights(np.where(np.abs(d) <= 0.015, H_M, 0.0))
+    return start_before(course, feet_clear_m=0.05)
 
 
-@pytest.fixture(scope="module")
-def scripted():
-    course = _course()
+SLANT_RAD = 0.25
+
+
+@pytest.fixture(scope="module", params=[0.0, SLANT_RAD], ids=["square", "slanted"])
+def scripted(request):
+    course = _course(slant_rad=request.param)
     est = Simulator(course, profile="hw", seed=0).estimate()
     maneuver = BarrierCross(BarrierCrossConfig(), course)
     frames = maneuver.script(est)
     assert not isinstance(frames, str), frames
     return maneuver, frames
+
+
+def test_turns_square_to_a_slanted_barrier_and_crosses_with_the_feet_on_home_lines():
+    """The walk's stance is skewed to a slanted barrier, and a script square to the course
+    cannot reach across it; turned to the barrier's normal, the body heads across it from
+    the trunk's rise on, every foot on its home line about the body's."""
+    from roughdog.control.maneuvers.barrier_plan import HOME_Y_M
+
+    course = _course(slant_rad=SLANT_RAD)
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    never = BarrierCross(BarrierCrossConfig(square_min_rad=1.0), course).script(est)
+    assert isinstance(never, str) and "cannot reach across" in never
+    maneuver = BarrierCross(BarrierCrossConfig(), course)
+    frames = maneuver.script(est)
+    assert not isinstance(frames, str), frames
+    ob = maneuver.obstacle
+    heading = float(np.arctan2(ob.direction[1], ob.direction[0]))
+    assert heading == pytest.approx(SLANT_RAD, abs=0.03)  # the wall's normal, read off the map
+    raised = [f.label for f in frames].index("raise")
+    assert all(f.rpy[2] == pytest.approx(heading) for f in frames[raised:])
+    rest = frames[[f.label for f in frames].index("rest")]
+    _, lat = ob.frame(rest.p_W_feet[:, :2])
+    body = float(ob.frame(est.p_W_feet[:, :2].mean(axis=0))[1])
+    lines = body + np.array([1.0, -1.0, 1.0, -1.0]) * HOME_Y_M
+    assert np.all(np.abs(lat - lines) <= maneuver.config.tidy_m + 1e-9)
 
 
 def _trunk_gap_m(maneuver, frame) -> float:
@@ -134,6 +168,7 @@ def test_the_trunk_lifts_off_the_top_with_the_cog_well_inside_the_four_feet():
 
 @pytest.mark.slow
 def test_crosses_a_family_a_barrier_resting_on_its_top(scripted):
+    """Square to the course, and slanted (turned square to it)."""
     maneuver, frames = scripted
     course = maneuver.course
     sim = Simulator(course, profile="hw", seed=0)

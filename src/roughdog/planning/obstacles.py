@@ -131,12 +131,14 @@ def find_obstacle(
     *,
     look_m: float = 0.6,
     config: ObstacleConfig = ObstacleConfig(),
+    direction=None,
 ) -> Obstacle | None:
-    """The first obstacle within `look_m` ahead of `from_xy` along the course, or None."""
+    """The first obstacle within `look_m` ahead of `from_xy` along the course (or along the
+    unit `direction` (2,), W), or None."""
     ds = course.resolution
     s = np.arange(0.0, look_m + config.barrier_max_m + config.settle_m, ds)
     origin = np.asarray(from_xy, dtype=float)
-    direction = course.direction
+    direction = course.direction if direction is None else np.asarray(direction, dtype=float)
     normal = np.array([-direction[1], direction[0]])
     found = []
     for off in config.lines_m:
@@ -188,6 +190,25 @@ def obstacle_ahead(
     return ob
 
 
+def squared(
+    course: HeightMap, ob: Obstacle, *, look_m: float = 0.6, passes: int = 2
+) -> Obstacle | None:
+    """The same obstacle read across its near edge: searched from `ob`'s origin along the
+    edge's normal (`ob.direction` turned by `-ob.yaw_rad`), so that its edges lie square to
+    the new direction (yaw about 0; a second pass takes out what the cells' size left of the
+    first's); None if a search finds another kind there."""
+    kind = ob.kind
+    for _ in range(passes):
+        c, s = np.cos(-ob.yaw_rad), np.sin(-ob.yaw_rad)
+        d = np.array(
+            [c * ob.direction[0] - s * ob.direction[1], s * ob.direction[0] + c * ob.direction[1]]
+        )
+        ob = find_obstacle(course, ob.origin_xy, look_m=look_m, direction=d)
+        if ob is None or ob.kind != kind:
+            return None
+    return ob
+
+
 def start_before(course: HeightMap, *, feet_clear_m: float = 0.04, home_x_m: float = 0.0667):
     """The course with its start moved up to its first obstacle: the home stance's front
     feet `feet_clear_m` short of the obstacle's nearest edge (for trying a maneuver alone)."""
@@ -199,4 +220,12 @@ def start_before(course: HeightMap, *, feet_clear_m: float = 0.04, home_x_m: flo
     return dataclasses.replace(course, start=np.array([x, y, course.start[2]]))
 
 
-__all__ = ["KINDS", "Obstacle", "ObstacleConfig", "find_obstacle", "obstacle_ahead", "start_before"]
+__all__ = [
+    "KINDS",
+    "Obstacle",
+    "ObstacleConfig",
+    "find_obstacle",
+    "obstacle_ahead",
+    "squared",
+    "start_before",
+]

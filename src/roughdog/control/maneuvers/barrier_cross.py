@@ -17,7 +17,14 @@ steps (closing up, re-placing at the end) move the body first to the pose, searc
 grid, that best keeps the COG inside the other three feet's triangle, every foot within
 reach and the trunk clear. The trunk lifts off the top only where the COG stays well inside
 the four feet. A script refused from the walk's stance is planned once more with the back
-feet stepping onto their home lines. At run time the script stops where it stands if a
+feet stepping onto their home lines, and then once more leniently (a back foot landing 5 mm
+nearer the far face, the body settling back less), where either is out of reach.
+
+A barrier slanted across the course (more than `square_min_rad`) is read again along its
+normal (`planning.obstacles.squared`) and crossed square to it: the feet first square up
+about their centre onto their home lines across that normal, the body keeping the heading
+of its stance as they go, and from the trunk's rise on the body heads along the normal. At
+run time the script stops where it stands if a
 crossing foot did not land past the barrier or the trunk has not passed it when the body is
 to come down.
 """
@@ -36,7 +43,7 @@ from roughdog.control.maneuvers.keyframes import (
     ScriptedManeuver,
     ScriptState,
 )
-from roughdog.planning.obstacles import Obstacle, obstacle_ahead
+from roughdog.planning.obstacles import Obstacle, obstacle_ahead, squared
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import StateEstimate
 from roughdog.terrain.heightmap import HeightMap
@@ -45,6 +52,7 @@ from roughdog.terrain.heightmap import HeightMap
 @dataclasses.dataclass(frozen=True)
 class BarrierCrossConfig:
     max_start_m: float = 0.3  # refuse a barrier farther than this from the feet's centre
+    square_min_rad: float = 0.03  # a barrier slanted more than this: turn square to it
     trunk_clear_m: float = 0.015  # the trunk's bottom above the top when it is not resting
     trunk_around_m: float = 0.02  # ... above the terrain this near it, stepping on the ground
     trunk_pass_m: float = 0.04  # the trunk's end past the far face before the body lowers
@@ -79,6 +87,7 @@ class BarrierCrossConfig:
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {  # inclusive, checked on options
         "max_start_m": (0.05, 1.0),
+        "square_min_rad": (0.0, 1.0),
         "trunk_clear_m": (0.0, 0.05),
         "trunk_around_m": (0.0, 0.05),
         "trunk_pass_m": (0.0, 0.1),
@@ -132,12 +141,23 @@ class BarrierCross(ScriptedManeuver, Driven):
         ob = obstacle_ahead(self.course, centre_xy, "barrier", max_ahead_m=c.max_start_m)
         if isinstance(ob, str):
             return ob
+        square = abs(ob.yaw_rad) > c.square_min_rad
+        if square:
+            ob = squared(self.course, ob)
+            if ob is None:
+                return "the slanted barrier is no barrier read square to it"
         self.obstacle = ob
-        frames = BarrierPlan(self, ob, estimate).build()
-        if isinstance(frames, str):  # refused: again, the back feet on their home lines
-            again = BarrierPlan(self, ob, estimate, home_lines=True).build()
-            return frames if isinstance(again, str) else again
-        return frames
+        if square:
+            tries = [{"square": True}, {"square": True, "lenient": True}]
+        else:  # then the back feet on their home lines; then lenient too
+            tries = [{}, {"home_lines": True}, {"home_lines": True, "lenient": True}]
+        first = ""
+        for kw in tries:
+            frames = BarrierPlan(self, ob, estimate, **kw).build()
+            if not isinstance(frames, str):
+                return frames
+            first = first or frames
+        return first
 
     def step(self, state: ScriptState, estimate: StateEstimate):
         """As scripted, except that the script stops where it stands if a crossing foot did

@@ -40,6 +40,8 @@ class BarrierPlan:
         estimate: StateEstimate,
         *,
         home_lines: bool = False,
+        square: bool = False,
+        lenient: bool = False,
     ):
         self.c, self.params, self.course, self.ob = (
             maneuver.config,
@@ -47,8 +49,9 @@ class BarrierPlan:
             maneuver.course,
             ob,
         )
-        self.yaw = float(np.arctan2(ob.direction[1], ob.direction[0]))
-        self.R_WB = Rz(self.yaw)
+        self.heading = float(np.arctan2(ob.direction[1], ob.direction[0]))
+        self.yaw = self.heading  # the body's, in the frames being made
+        self.R_WB = Rz(self.heading)
         self.feet = estimate.p_W_feet.copy()
         self.p_WB = estimate.p_WB.copy()
         self.frames: list[Keyframe] = []
@@ -56,6 +59,8 @@ class BarrierPlan:
         s, lat = ob.frame(self.feet[:, :2])
         self.l_feet = lat  # each foot keeps its line
         self.l_body = float(lat.mean())
+        if square:  # turned to a slanted barrier: every foot closes up onto its home line
+            self.l_feet = self.l_body + np.array([1.0, -1.0, 1.0, -1.0]) * HOME_Y_M
         trunk_l = self.l_body + np.array([-1.0, 1.0]) * self.params.body_box_half_m[1]
         self.far_max = float(np.max(ob.far_s_at(trunk_l)))
         self.z_foot = float(self.feet[:, 2].mean())
@@ -65,6 +70,8 @@ class BarrierPlan:
         )
         self.consts = leg_constants(self.params)
         self.home_lines = home_lines  # the back feet step to their home lines coming up
+        self.square = square
+        self.lenient = lenient  # the back feet may land nearer, the body settle back less
 
     def foothold(self, leg: int, s_m: float) -> np.ndarray:
         """The W foot centre at distance `s_m` on the leg's line, on the ground."""
@@ -121,24 +128,19 @@ class BarrierPlan:
         z_over = ob.top_z_m + r + c.foot_clear_m  # a crossing foot's travel height
         # Close up, square: the front feet to the near face, the back ones the home span
         # behind, in short steps of a crawl led by the hindmost foot (the nose stays off the
-        # near face); a foot with no stable pose waits for the next one's step.
+        # near face). Turned to a slanted barrier, the feet first square up about their
+        # centre, on their home lines across the barrier's normal (the walk's stance is
+        # skewed to it), as far as they can, then close up (still onto those lines).
+        z_nom = self.z_foot + c.body_height_m
+        if self.square:
+            s_mid = float(np.mean([self._s(k) for k in range(4)]))
+            turned = s_mid + np.array([1.0, 1.0, -1.0, -1.0]) * HOME_X_M
+            self.crawl(turned, np.full(4, c.tidy_m), z_nom)
         goal = near - c.front_wait_m - np.array([0.0, 0.0, 2.0, 2.0]) * HOME_X_M
         slack = np.array([c.tidy_m, c.tidy_m, c.back_slack_m, c.back_slack_m])
-        z_nom = self.z_foot + c.body_height_m
-        crawl, i = ((2, 0, 3, 1) if self._s(2) <= self._s(3) else (3, 1, 2, 0)), 0
-        for _ in range(16):
-            if all(abs(goal[k] - self._s(k)) <= slack[k] for k in range(4)):
-                break
-            for j in range(4):
-                k = crawl[(i + j) % 4]
-                step = float(np.clip(goal[k] - self._s(k), -c.close_step_m, c.close_step_m))
-                if abs(goal[k] - self._s(k)) <= slack[k]:
-                    continue
-                if any(self.swing(k, self._s(k) + f * step, z_nom) for f in (1.0, 0.5)):
-                    i = (i + j + 1) % 4
-                    break
-            else:
-                return "no statically stable pose to close up to the barrier"
+        if not self.crawl(goal, slack, z_nom):
+            return "no statically stable pose to close up to the barrier"
+        self.yaw = self.heading
         s_body = float(self.ob.frame(self.p_WB[:2])[0])
         self.shift(self._at(s_body), self.z_high, c.shift_s, "raise")
         rest_a = self.rest_pose(near_min - hip_x + c.front_hips_in_m, c.front_pitch_rad)
@@ -166,24 +168,75 @@ class BarrierPlan:
                     return f"the {LEG_NAMES[k]} foot cannot reach the near face"
         rest_c = self.rest_pose(near_min - hip_x + c.back_hips_in_m, c.back_pitch_rad)
         self.rest_again(rest_c, "off the top", "on", "rest again")
-        for k in (2, 3):
-            to = [self.foothold(k, far[k] + c.back_land_m)]
-            if not self.move((k,), to, rest_c, z_over, f"{LEG_NAMES[k]} over"):
+        for k in (2, 3):  # lenient: landing 5 mm nearer the far face where it is out of reach
+            lands = [far[k] + c.back_land_m - d for d in ((0.0, 0.005) if self.lenient else (0.0,))]
+            label = f"{LEG_NAMES[k]} over"
+            if not any(
+                self.move((k,), [self.foothold(k, s)], rest_c, z_over, label) for s in lands
+            ):
                 return f"the {LEG_NAMES[k]} foot cannot reach across the barrier"
         # Still resting: the body back a little, nose up (the COG away from the front feet's
-        # edge), the front feet on; the body on over the top; the back feet on.
+        # edge), the front feet on; the body on over the top; the back feet on. Lenient:
+        # where the back feet, just past the barrier, cannot hold the body that far back,
+        # it goes back less (in 5 mm steps).
         s_now = float(self.ob.frame(self.p_WB[:2])[0])
-        settle = self.rest_pose(s_now - c.settle_back_m, c.settle_pitch_rad)
-        self.shift(settle[0][:2], settle[0][2], c.shift_s, "settle back", settle[1], rest=True)
-        for k in (0, 1):
-            if not self.step_on(k, home[k], settle):
-                return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
+        why = ""
+        backs = np.arange(c.settle_back_m, -1e-9, -0.005) if self.lenient else [c.settle_back_m]
+        for back_m in backs:
+            kept = self.snapshot()
+            settle = self.rest_pose(s_now - back_m, c.settle_pitch_rad)
+            self.shift(settle[0][:2], settle[0][2], c.shift_s, "settle back", settle[1], True)
+            stuck = [k for k in (0, 1) if not self.step_on(k, home[k], settle)][:1]
+            if not stuck:
+                break
+            why = why or f"the {LEG_NAMES[stuck[0]]} foot cannot step on past the barrier"
+            self.restore(kept)
+        else:
+            return why
         slid = self.rest_pose(b_end - c.slide_short_m, 0.0)
         self.rest_again(slid, "up off the top", "on over the top", "rest once more")
         for k in (2, 3):
             if not self.step_on(k, home[k], slid):
                 return f"the {LEG_NAMES[k]} foot cannot step on past the barrier"
         return ""
+
+    def snapshot(self) -> tuple:
+        """The plan as it stands (for `restore`)."""
+        return self.feet.copy(), self.p_WB.copy(), self.pitch, len(self.frames)
+
+    def restore(self, kept: tuple) -> None:
+        """Back to a `snapshot`, the frames since dropped."""
+        self.feet, self.p_WB, self.pitch, n = kept[0].copy(), kept[1].copy(), kept[2], kept[3]
+        del self.frames[n:]
+
+    def crawl(self, goal: np.ndarray, slack: np.ndarray, z_body: float) -> bool:
+        """Steps of at most `close_step_m`, led by the hindmost foot, until each foot lies
+        within `slack` of its `goal` along the course and on its line (16 rounds at most);
+        a foot with no stable pose waits for the next one's step. False if none can step.
+        While turning square, the body keeps the heading of the stance."""
+        c = self.c
+        order, i = ((2, 0, 3, 1) if self._s(2) <= self._s(3) else (3, 1, 2, 0)), 0
+
+        def placed(k: int) -> bool:
+            on_line = abs(self._l(k) - self.l_feet[k]) <= c.tidy_m
+            return abs(goal[k] - self._s(k)) <= slack[k] and on_line
+
+        for _ in range(16):
+            if all(placed(k) for k in range(4)):
+                return True
+            for j in range(4):
+                k = order[(i + j) % 4]
+                if placed(k):
+                    continue
+                step = float(np.clip(goal[k] - self._s(k), -c.close_step_m, c.close_step_m))
+                if self.square:
+                    self.yaw = self.stance_yaw()
+                if any(self.swing(k, self._s(k) + f * step, z_body) for f in (1.0, 0.5)):
+                    i = (i + j + 1) % 4
+                    break
+            else:
+                return False
+        return True  # 16 rounds: on from where they stand
 
     def rest_again(self, pose, *labels: str) -> None:
         """Off the top (`rest_lift_m` above it), over to `pose` that high, down onto it."""
@@ -276,8 +329,16 @@ class BarrierPlan:
         r = np.linalg.norm(p_B - k.p_B_hip, axis=1)
         return bool(ok[legs].all() and np.all(r[legs] <= reach_max * k.r_max[legs]))
 
+    def stance_yaw(self) -> float:
+        """The heading of the feet as they stand: from the back pair's middle to the front's."""
+        d = self.feet[:2, :2].mean(axis=0) - self.feet[2:, :2].mean(axis=0)
+        return float(np.arctan2(d[1], d[0]))
+
     def _s(self, leg: int) -> float:
         return float(self.ob.frame(self.feet[leg, :2])[0])
+
+    def _l(self, leg: int) -> float:
+        return float(self.ob.frame(self.feet[leg, :2])[1])
 
     def _centre(self) -> np.ndarray:
         return self.feet[:, :2].mean(axis=0)
