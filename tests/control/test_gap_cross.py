@@ -12,7 +12,7 @@ from roughdog.control.maneuvers.gap_cross import GapCross, GapCrossConfig
 from roughdog.control.maneuvers.keyframes import ScriptState, held
 from roughdog.control.support import triangle_margin_m
 from roughdog.experiments.trial import TrialConfig, run_trial
-from roughdog.planning.obstacles import start_before
+from roughdog.planning.obstacles import find_obstacle, start_before
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
 from roughdog.robot.transforms import rpy_to_R
@@ -23,6 +23,54 @@ from roughdog.terrain.generators import make_course
 def _course(terrain="gap", seed=0, feet_clear_m=0.04):
     board = make_course(terrain, height_m=0.042, seed=seed, family="A")
     return start_before(board, feet_clear_m=feet_clear_m)
+
+
+def _turned(slant_rad: float, seed: int = 0):
+    """A family A gap board (+4.2 cm) with its trench turned by `slant_rad` about its middle
+    (positive: its normal turned to the left, the lip nearer on the left), the start moved
+    up to it."""
+    from roughdog.terrain.boards import GAP_FLOOR_Z_M, GAP_WIDTH_M
+
+    board = make_course("gap", height_m=0.042, seed=seed, family="A")
+    z = np.asarray(board.heights)
+    X, Y = np.meshgrid(board.x_m, board.y_m)
+    x_mid = float(X[z < -0.05].min()) + 0.5 * GAP_WIDTH_M
+    d = (X - x_mid) * np.cos(slant_rad) + Y * np.sin(slant_rad)
+    turned = np.where(d < -0.5 * GAP_WIDTH_M, 0.0, 0.042)
+    turned = np.where(np.abs(d) <= 0.5 * GAP_WIDTH_M, GAP_FLOOR_Z_M, turned)
+    near = np.abs(X - x_mid) < 0.35
+    return start_before(board.with_heights(np.where(near, turned, z)), feet_clear_m=0.04)
+
+
+def test_a_slanted_gap_is_led_by_the_front_foot_whose_lip_is_nearer():
+    """As written, the left front foot reaches across first; where the near lip is nearer
+    on the right line the script is its mirror image (oracle: the plan on the board mirrored
+    left for right, from the stance mirrored, is the plan mirrored, leg for leg)."""
+    course = _turned(-0.15)  # its left line's lip is the farther
+    est = Simulator(course, profile="ideal", seed=0).estimate()
+    maneuver = GapCross(GapCrossConfig(), course)
+    frames = maneuver.script(est)
+    assert not isinstance(frames, str), frames
+    o = maneuver.obstacle
+    assert o.yaw_rad > 0.05
+    first = next(sw for sw in maneuver.swings if sw.label.endswith("across"))
+    assert first.label == "front right across" and first.leg == 1
+    mirror = course.with_heights(np.asarray(course.heights)[::-1])
+    flip = np.array([1.0, -1.0, 1.0])
+    feet = est.p_W_feet * flip
+    feet_m = feet[[1, 0, 3, 2]]
+    m_maneuver = GapCross(GapCrossConfig(), mirror)
+    o_m = find_obstacle(mirror, feet_m[:, :2].mean(axis=0), look_m=0.6)
+    assert o_m.yaw_rad == pytest.approx(-o.yaw_rad)
+    plan, plan_m = maneuver.plan(o, est.p_W_feet), m_maneuver.plan(o_m, feet_m)
+    assert [leg for leg, _, _ in plan_m] == [(0, 1, 2, 3)[leg ^ 1] for leg, _, _ in plan]
+    for (_, p, _), (_, p_m, _) in zip(plan, plan_m):
+        np.testing.assert_allclose(p_m, p * flip, atol=1e-9)
+    straight = GapCross(GapCrossConfig(), _course())
+    s_est = Simulator(_course(), profile="ideal", seed=0).estimate()
+    assert not isinstance(straight.script(s_est), str)
+    lead = next(sw for sw in straight.swings if sw.label.endswith("across"))
+    assert lead.label == "front left across"  # square to the course: as written
 
 
 def _span_m(o, p_W_feet):

@@ -37,6 +37,7 @@ from roughdog.terrain.heightmap import HeightMap
 
 FL, FR, BL, BR = 0, 1, 2, 3
 SIDE = np.array([1.0, -1.0, 1.0, -1.0])  # left +, right -
+NAMES = ("front left", "front right", "back left", "back right")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -230,16 +231,21 @@ class GapCross(ScriptedManeuver, Driven):
 
     # ----- footholds -----
     def plan(self, o: Obstacle, feet: np.ndarray) -> list[tuple[int, np.ndarray, str]]:
-        """(leg, world foothold, label) for each swing in turn."""
+        """(leg, world foothold, label) for each swing in turn. The script leads with the
+        front foot whose near lip is the nearer: the left as written, the right (the script
+        mirrored) where the lip slants away on the left (`o.yaw_rad` > 0)."""
         c = self.config
+        side = -1.0 if o.yaw_rad > 0.0 else 1.0  # +1: as written, left leading; -1: mirrored
+        fl, fr, bl, br = (FL, FR, BL, BR) if side > 0 else (FR, FL, BR, BL)
         m = c.lip_margin_m / np.cos(o.yaw_rad)
         lat = SIDE * c.foot_y_m
         near = o.near_s_at(lat) - m  # the last foothold before the gap on each foot's line
         far = o.far_s_at(lat) + m
         pre_lat = lat.copy()
-        pre_lat[FR] = -c.inner_y_m
-        pre_s = np.array([near[FL], o.near_s_at(pre_lat[FR]) - m, 0.0, 0.0])
-        pre_s[[BL, BR]] = np.min(pre_s[:2]) - c.pre_span_m  # behind the nearer front foot
+        pre_lat[fr] = -side * c.inner_y_m
+        pre_s = np.zeros(4)
+        pre_s[fl], pre_s[fr] = near[fl], o.near_s_at(pre_lat[fr]) - m
+        pre_s[[bl, br]] = np.min(pre_s[[fl, fr]]) - c.pre_span_m  # behind the nearer front
         s0, y0 = o.frame(feet[:, :2])
         out = []
         n_cycles = max(1, int(np.ceil(np.max(np.abs(pre_s - s0)) / c.approach_step_m - 1e-9)))
@@ -249,23 +255,24 @@ class GapCross(ScriptedManeuver, Driven):
             y_to = pre_lat if last else lat  # the stance kept wide until the last cycle
             # a front foot first, so that the stance lengthens before the back feet close
             # up; in the last cycle the second front foot is drawn in last
-            for leg in (FL, BL, BR, FR) if last else (FL, FR, BL, BR):
+            for leg in (fl, bl, br, fr) if last else (fl, fr, bl, br):
                 s, y = s0[leg] + w * (pre_s[leg] - s0[leg]), y_to[leg]
                 out.append((leg, (s, y), f"close up {k}"))
         far_s = far + c.far_span_m
-        back_in = c.back_inner_y_m
+        back_in = side * c.back_inner_y_m
+        name = NAMES
         out += [
-            (FL, (far[FL], lat[FL]), "front left across"),
-            (FR, (far[FR], lat[FR]), "front right across"),
-            (BL, (near[BL], lat[BL]), "back left to the lip"),
-            (BR, (near[BR], lat[BR]), "back right to the lip"),
-            (FL, (far_s[BL], lat[FL]), "front left on"),
-            (FR, (far_s[BR], lat[FR]), "front right on"),
-            (BL, (o.far_s_at(back_in) + m, back_in), "back left across"),
-            (BR, (far[BR], lat[BR]), "back right across"),
-            (BL, (far[BL], lat[BL]), "back left out"),
-            (FL, (far[BL] + c.end_span_m, lat[FL]), "front left ahead"),
-            (FR, (far[BR] + c.end_span_m, lat[FR]), "front right ahead"),
+            (fl, (far[fl], lat[fl]), f"{name[fl]} across"),
+            (fr, (far[fr], lat[fr]), f"{name[fr]} across"),
+            (bl, (near[bl], lat[bl]), f"{name[bl]} to the lip"),
+            (br, (near[br], lat[br]), f"{name[br]} to the lip"),
+            (fl, (far_s[bl], lat[fl]), f"{name[fl]} on"),
+            (fr, (far_s[br], lat[fr]), f"{name[fr]} on"),
+            (bl, (o.far_s_at(back_in) + m, back_in), f"{name[bl]} across"),
+            (br, (far[br], lat[br]), f"{name[br]} across"),
+            (bl, (far[bl], lat[bl]), f"{name[bl]} out"),
+            (fl, (far[bl] + c.end_span_m, lat[fl]), f"{name[fl]} ahead"),
+            (fr, (far[br] + c.end_span_m, lat[fr]), f"{name[fr]} ahead"),
         ]
         result = []
         for leg, (s, y), label in out:
