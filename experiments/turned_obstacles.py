@@ -1,14 +1,15 @@
 """Development boards for the maneuvers on slanted obstacles: family A boards whose obstacle is
 turned about its middle by a slant drawn per board. `barrier`: the 3 cm wall, 10.8 cm high,
 slanted up to +-0.35 rad; `gap`: the 14.5 cm trench with its landing 4.2 cm higher, up to
-+-0.25 rad. Each class's own slanted shape (the barrier's 5-9 cm beam, the gap's 10-14.5 cm
-slanted trench) is held out of every choice; these boards are not those (the wall keeps its
-3 cm, the trench its 14.5 cm).
++-0.25 rad; `scaled_steps`: one 7 cm step up (the back-leg climb's), 0.9-1.1 m along the
+course, up to +-0.25 rad, the ground beyond it level to the goal. Each class's own slanted
+shape (the barrier's 5-9 cm beam, the gap's 10-14.5 cm slanted trench) is held out of every
+choice; these boards are not those (the wall keeps its 3 cm, the trench its 14.5 cm).
 
 Each board is crossed through the gait selector (`auto`, `hw`, 120 s), as in Table 8. Writes
 experiments/reports/turned_obstacles/TERRAIN.md (one line a board, and the tally).
 
-Run: python experiments/turned_obstacles.py barrier|gap [--boards N] [--workers 2]
+Run: python experiments/turned_obstacles.py barrier|gap|scaled_steps [--boards N] [--workers 2]
 """
 
 from __future__ import annotations
@@ -21,7 +22,11 @@ import numpy as np
 
 REPORT = Path("experiments/reports/turned_obstacles")
 # class -> (height m, slant bound rad, random stream, half-width of the turned band m)
-TURNED = {"barrier": (0.108, 0.35, 7, 0.3), "gap": (0.042, 0.25, 9, 0.35)}
+TURNED = {
+    "barrier": (0.108, 0.35, 7, 0.3),
+    "gap": (0.042, 0.25, 9, 0.35),
+    "scaled_steps": (0.07, 0.25, 11, np.inf),
+}
 
 
 def turned(terrain: str, seed: int):
@@ -30,11 +35,16 @@ def turned(terrain: str, seed: int):
     from roughdog.terrain.generators import make_course
 
     height, bound, stream, band = TURNED[terrain]
-    course = make_course(terrain, height_m=height, seed=seed, family="A")
+    board_m = 0.078 if terrain == "scaled_steps" else height  # (its blocks are replaced)
+    course = make_course(terrain, height_m=board_m, seed=seed, family="A")
     X, Y = np.meshgrid(course.x_m, course.y_m)
     z = np.asarray(course.heights)
     slant = float(np.random.default_rng([stream, seed]).uniform(-bound, bound))
-    if terrain == "barrier":
+    if terrain == "scaled_steps":
+        x_mid = 1.0 + float(np.random.default_rng([stream + 1, seed]).uniform(-0.1, 0.1))
+        d = (X - x_mid) * np.cos(slant) + Y * np.sin(slant)
+        new = np.where(d > 0.0, height, 0.0)
+    elif terrain == "barrier":
         x_mid = float(X[z > 0.5 * height].mean())
         d = (X - x_mid) * np.cos(slant) + Y * np.sin(slant)
         new = np.where(np.abs(d) <= 0.5 * BARRIER_THICKNESS_M, height, 0.0)

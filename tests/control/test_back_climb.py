@@ -41,6 +41,44 @@ def _scripted(height_m: float, seed: int = 0):
     return course, climb, climb.script(est)
 
 
+def _turned_step(slant_rad: float, rise_m: float = 0.07):
+    """A 7 cm step up across a scaled-steps board's grid, turned by `slant_rad` (positive:
+    its normal turned to the left, the edge nearer on the left line), the start before it."""
+    board = make_course("scaled_steps", height_m=0.078, seed=0, family="A")
+    X, Y = np.meshgrid(board.x_m, board.y_m)
+    d = (X - 1.0) * np.cos(slant_rad) + Y * np.sin(slant_rad)
+    return start_before(board.with_heights(np.where(d > 0.0, rise_m, 0.0)), feet_clear_m=0.04)
+
+
+def test_a_slanted_step_is_climbed_first_by_the_feet_whose_edge_is_nearer():
+    """As written the right feet go over the edge first; where the edge is nearer on the left
+    line the script is its mirror image (oracle: the script on the board mirrored left for
+    right, from the stance mirrored, is the script mirrored, leg for leg)."""
+    course = _turned_step(0.2)
+    est = Simulator(course, profile="ideal", seed=0).estimate()
+    frames = BackClimb(BackClimbConfig(), course).script(est)
+    assert not isinstance(frames, str), frames
+    over = [f.swing[0] for f in frames if f.swing and f.label.endswith("over the edge")]
+    assert over == [0, 1, 2, 3]  # FL, FR, BL, BR
+    mirror = course.with_heights(np.asarray(course.heights)[::-1])
+    flip = np.array([1.0, -1.0, 1.0])
+    est_m = dataclasses.replace(est, p_W_feet=(est.p_W_feet * flip)[[1, 0, 3, 2]])
+    frames_m = BackClimb(BackClimbConfig(), mirror).script(est_m)
+    assert [f.swing for f in frames_m] == [tuple(k ^ 1 for k in f.swing) for f in frames]
+    for f, f_m in zip(frames, frames_m):
+        np.testing.assert_allclose(f_m.p_W_feet, (f.p_W_feet * flip)[[1, 0, 3, 2]], atol=1e-9)
+    square = _turned_step(0.0)
+    frames = BackClimb(BackClimbConfig(), square).script(
+        Simulator(square, profile="ideal", seed=0).estimate()
+    )
+    assert [f.swing[0] for f in frames if f.swing and f.label.endswith("over the edge")] == [
+        1,
+        0,
+        3,
+        2,
+    ]
+
+
 def test_footholds_on_the_top_and_the_floor_clear_of_the_edge():
     course, climb, frames = _scripted(0.065)
     assert not isinstance(frames, str), frames

@@ -94,6 +94,11 @@ class BackClimbConfig:
     }
 
 
+def _mirrored(legs) -> tuple[int, ...]:
+    """A leg order left for right (FL <-> FR, BL <-> BR)."""
+    return tuple(k ^ 1 for k in legs)
+
+
 class BackClimb(ScriptedManeuver, Driven):
     """Up (or down) a step, one foot at a time, the body kept clear of the edge."""
 
@@ -139,19 +144,22 @@ class BackClimb(ScriptedManeuver, Driven):
                 [np.minimum(edge[:2] + c.end_m + c.spread_m, far[:2]), edge[2:] + c.end_m]
             ),
         ]
+        # Over the edge the right feet lead, as written; where the edge is the nearer on
+        # the left line (a slanted step), the script is mirrored and the left feet lead.
+        flip = _mirrored if ob.yaw_rad < 0.0 else tuple
         try:
             for stage, goal in enumerate(targets):
                 if goal is not None:
                     back = np.sum(goal - s) < 0  # backwards: the front legs lead
                     while np.max(np.abs(goal - s)) > c.min_step_m:
-                        for leg in BACK_ORDER if back else SWING_ORDER:
+                        for leg in flip(BACK_ORDER if back else SWING_ORDER):
                             step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
                             if abs(step) > c.min_step_m or abs(lat0[leg] - lat[leg]) > 0.01:
                                 s[leg] += step
                                 lat0[leg] = lat[leg]
                                 frames += self._step(frames, estimate, s, leg)
                     continue
-                for leg in (1, 0) if stage == 1 else (3, 2):
+                for leg in flip((1, 0) if stage == 1 else (3, 2)):
                     s[leg] = edge[leg] + c.edge_m
                     frames += self._step(frames, estimate, s, leg, "over the edge")
         except ValueError as e:
