@@ -154,7 +154,7 @@ def test_from_a_trot_stance_the_walk_first_lifts_the_back_leg_with_the_roomier_t
     assert state.plan.legs[0] == int(Leg.BL)
 
 
-def test_a_maneuver_stopped_resting_ends_the_run_and_one_on_its_feet_or_refused_walks_on():
+def test_a_maneuver_stopped_resting_or_refused_ends_the_run_and_one_on_its_feet_walks_on():
     from roughdog.planning.obstacles import start_before
 
     course = start_before(
@@ -164,7 +164,7 @@ def test_a_maneuver_stopped_resting_ends_the_run_and_one_on_its_feet_or_refused_
     frames = GaitSelector(GaitConfig(), course).behaviours["barrier_cross"].script(est)
     resting = 1 + next(i for i, f in enumerate(frames) if f.rest)
     on_feet = 1 + next(i for i, f in enumerate(frames) if not f.rest)
-    for held, ends in ((resting, True), (on_feet, False), (0, False)):
+    for held, ends in ((resting, True), (on_feet, False), (0, True)):
         selector = GaitSelector(GaitConfig(), course)
         state = selector.start(est)
         inner = selector.behaviours["barrier_cross"].start(est)

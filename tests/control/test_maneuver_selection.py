@@ -53,3 +53,17 @@ def test_far_obstacles_and_handled_ones_are_passed_by():
     past = float(near.goal[0])
     assert maneuver_for(near, _feet_at_start(near), ManeuverRules(), after_s_m=past) is None
     assert np.isfinite(past)
+
+
+def test_a_maneuver_refused_at_its_obstacle_stops_the_run_there_instead_of_walking_on():
+    """A 5-9 cm beam is beyond the barrier cross's reach: the run ends stopped before it,
+    naming why, rather than the walk going on into a barrier it cannot take."""
+    from roughdog.experiments.trial import TrialConfig, run_trial
+    from roughdog.planning.obstacles import start_before
+
+    beam = make_course("barrier", height_m=0.108, seed=1, family="B", shape="slanted")
+    config = TrialConfig.from_dict("auto", {"gait": "auto", "profile": "hw", "time_limit_s": 60.0})
+    r = run_trial(start_before(beam, feet_clear_m=0.1), seed=0, config=config).result
+    assert r.outcome == "stopped" and not r.fell
+    assert r.stopped_for.startswith("barrier_cross: ") and "reach" in r.stopped_for
+    assert "barrier_cross" in r.time_by_gait_s and r.time_s < 5.0

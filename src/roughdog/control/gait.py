@@ -179,10 +179,14 @@ class GaitSelector(Driven):
 
     @property
     def done(self) -> bool:
-        """The gait under way gave up short of the goal (a gap no maneuver takes on), or a
+        """The gait under way gave up short of the goal (a gap no maneuver takes on), a
+        maneuver refused its obstacle (the selector hands over only what the gaits cannot
+        take: walked on into it, the robot fell or stood there until its time ran out), or a
         maneuver stopped with its trunk resting, from where no gait goes on."""
         return self.state is not None and (
-            _walk_stopped(self.state) or self._stopped_resting(self.state)
+            _walk_stopped(self.state)
+            or self._refused(self.state)
+            or self._stopped_resting(self.state)
         )
 
     def start(self, estimate: StateEstimate) -> GaitState:
@@ -194,8 +198,10 @@ class GaitSelector(Driven):
     def step(self, state: GaitState, estimate: StateEstimate) -> tuple[GaitState, JointCommand]:
         current = self.behaviours[state.gait]
         if state.gait not in GAITS:
-            if current.over(state.inner) and not self._stopped_resting(state):
-                self._switch(state, estimate, "walk")  # over (or not possible): walk on
+            if current.over(state.inner) and not (
+                self._refused(state) or self._stopped_resting(state)
+            ):
+                self._switch(state, estimate, "walk")  # over: walk on
         elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
                 self._maybe_switch(state, estimate)
@@ -218,11 +224,15 @@ class GaitSelector(Driven):
         record = self.behaviours[state.gait].cycle_record(state.inner)
         return dataclasses.replace(record, gait=state.gait)
 
+    def _refused(self, state: GaitState) -> bool:
+        """A maneuver could not be made at its obstacle: the run stops before it."""
+        return state.gait not in GAITS and self.behaviours[state.gait].refused(state.inner)
+
     def _stopped_resting(self, state: GaitState) -> bool:
         """A maneuver under way stopped where it stood with its trunk resting on the terrain
         (a crossing foot short of the barrier's far face, say): the walk's first command
         would count that contact as a fall, so the run ends there, stopped. A maneuver that
-        stopped on its feet alone, or refused at the start, hands back to the walk."""
+        stopped on its feet alone hands back to the walk."""
         if state.gait in GAITS:
             return False
         return self.behaviours[state.gait].stopped_resting(state.inner)

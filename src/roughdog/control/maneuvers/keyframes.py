@@ -165,6 +165,11 @@ class ScriptedManeuver:
         terrain (not refused at the start, nor stopped on its feet alone)."""
         return bool(state.stopped_for) and bool(state.frames) and state.frames[-1].rest
 
+    @staticmethod
+    def refused(state: ScriptState) -> bool:
+        """The script could not be made from the stance it was handed."""
+        return bool(state.stopped_for) and not state.frames
+
     def start(self, estimate: StateEstimate) -> ScriptState:
         frames = self.script(estimate)
         if isinstance(frames, str):
