@@ -186,10 +186,10 @@ class BarrierPlan:
             kept = self.snapshot()
             settle = self.rest_pose(s_now - back_m, c.settle_pitch_rad)
             self.shift(settle[0][:2], settle[0][2], c.shift_s, "settle back", settle[1], True)
-            stuck = [k for k in (0, 1) if not self.step_on(k, home[k], settle)][:1]
-            if not stuck:
+            stuck = next((k for k in (0, 1) if not self.step_on(k, home[k], settle)), None)
+            if stuck is None:
                 break
-            why = why or f"the {LEG_NAMES[stuck[0]]} foot cannot step on past the barrier"
+            why = why or f"the {LEG_NAMES[stuck]} foot cannot step on past the barrier"
             self.restore(kept)
         else:
             return why

@@ -260,19 +260,18 @@ class GapCross(ScriptedManeuver, Driven):
                 out.append((leg, (s, y), f"close up {k}"))
         far_s = far + c.far_span_m
         back_in = side * c.back_inner_y_m
-        name = NAMES
         out += [
-            (fl, (far[fl], lat[fl]), f"{name[fl]} across"),
-            (fr, (far[fr], lat[fr]), f"{name[fr]} across"),
-            (bl, (near[bl], lat[bl]), f"{name[bl]} to the lip"),
-            (br, (near[br], lat[br]), f"{name[br]} to the lip"),
-            (fl, (far_s[bl], lat[fl]), f"{name[fl]} on"),
-            (fr, (far_s[br], lat[fr]), f"{name[fr]} on"),
-            (bl, (o.far_s_at(back_in) + m, back_in), f"{name[bl]} across"),
-            (br, (far[br], lat[br]), f"{name[br]} across"),
-            (bl, (far[bl], lat[bl]), f"{name[bl]} out"),
-            (fl, (far[bl] + c.end_span_m, lat[fl]), f"{name[fl]} ahead"),
-            (fr, (far[br] + c.end_span_m, lat[fr]), f"{name[fr]} ahead"),
+            (fl, (far[fl], lat[fl]), f"{NAMES[fl]} across"),
+            (fr, (far[fr], lat[fr]), f"{NAMES[fr]} across"),
+            (bl, (near[bl], lat[bl]), f"{NAMES[bl]} to the lip"),
+            (br, (near[br], lat[br]), f"{NAMES[br]} to the lip"),
+            (fl, (far_s[bl], lat[fl]), f"{NAMES[fl]} on"),
+            (fr, (far_s[br], lat[fr]), f"{NAMES[fr]} on"),
+            (bl, (o.far_s_at(back_in) + m, back_in), f"{NAMES[bl]} across"),
+            (br, (far[br], lat[br]), f"{NAMES[br]} across"),
+            (bl, (far[bl], lat[bl]), f"{NAMES[bl]} out"),
+            (fl, (far[bl] + c.end_span_m, lat[fl]), f"{NAMES[fl]} ahead"),
+            (fr, (far[br] + c.end_span_m, lat[fr]), f"{NAMES[fr]} ahead"),
         ]
         result = []
         for leg, (s, y), label in out:
