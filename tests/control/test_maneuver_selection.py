@@ -67,3 +67,20 @@ def test_a_maneuver_refused_at_its_obstacle_stops_the_run_there_instead_of_walki
     assert r.outcome == "stopped" and not r.fell
     assert r.stopped_for.startswith("barrier_cross: ") and "reach" in r.stopped_for
     assert "barrier_cross" in r.time_by_gait_s and r.time_s < 5.0
+
+
+def test_on_a_course_of_no_class_rocks_and_logs_call_for_no_maneuver():
+    """Every rock or log that reads as a barrier or a step up on the centre line, all along
+    the course: the unclassed selector passes them by (they do not span the path), while a
+    wall still calls for the barrier cross."""
+    for terrain in ("logs", "modular_rocks", "rocks"):
+        for seed in range(3):
+            c = dataclasses.replace(
+                make_course(terrain, height_m=0.108, seed=seed, family="A"), terrain_id=""
+            )
+            feet = _feet_at_start(c)
+            for dx in np.arange(0.0, 1.4, 0.02):
+                shifted = feet + np.array([dx, 0.0, 0.0])
+                assert maneuver_for(c, shifted, ManeuverRules()) is None, (terrain, seed, dx)
+    wall = start_before(make_course("barrier", height_m=0.108, seed=0, family="A"))
+    assert _choice(dataclasses.replace(wall, terrain_id="")) == "barrier_cross"

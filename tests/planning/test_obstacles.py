@@ -68,3 +68,40 @@ def test_start_before_puts_the_front_feet_short_of_the_edge():
     o = find_obstacle(c, c.start[:2], look_m=0.5)
     assert o.kind == "barrier"
     assert np.min(o.near_s_m) == pytest.approx(0.0667 + 0.04, abs=0.006)
+
+
+def _shaped(profile_m, *, half_width_m=1.0, x0_m=1.0):
+    """A flat course with `profile_m(d)` (heights, d the distance past x0 along the course)
+    raised across |y| < half_width_m."""
+    c = make_course("flat", height_m=0.05, seed=0)
+    X, Y = np.meshgrid(c.x_m, c.y_m)
+    z = np.where(np.abs(Y) < half_width_m, profile_m(X - x0_m), 0.0)
+    return c.with_heights(z)
+
+
+def _read(course):
+    return find_obstacle(course, np.array([0.9, 0.0]), look_m=0.3)
+
+
+def test_walls_trenches_and_level_steps_span_the_path():
+    wall = _read(_shaped(lambda d: np.where((d >= 0) & (d < 0.03), 0.108, 0.0)))
+    trench = _read(_shaped(lambda d: np.where((d >= 0) & (d < 0.145), -0.2, 0.0)))
+    step = _read(_shaped(lambda d: np.where(d >= 0, 0.08, 0.0)))
+    assert (wall.kind, trench.kind, step.kind) == ("barrier", "gap", "step_up")
+    assert wall.spans and trench.spans and step.spans
+    for terrain, shape in (("barrier", "slanted"), ("gap", "slanted")):
+        c = make_course(terrain, height_m=0.108, seed=3, family="B", shape=shape)
+        assert _ahead(c).spans
+
+
+def test_a_post_a_log_and_a_rough_top_do_not_span_the_path():
+    """Each reads as a barrier or a step on the centre line: a post 6 cm wide (the side
+    lines see flat ground), a round log of radius 11 cm (its flank rises gradually), a
+    block whose top carries 4 cm ridges (not level for a stance)."""
+    post = _read(_shaped(lambda d: np.where((d >= 0) & (d < 0.03), 0.108, 0.0), half_width_m=0.03))
+    r = 0.11
+    log = _read(_shaped(lambda d: np.sqrt(np.clip(r**2 - (d - r) ** 2, 0.0, None)) - 0.002))
+    ridges = _read(_shaped(lambda d: np.where(d >= 0, 0.08 + 0.04 * (np.sin(40.0 * d) > 0), 0.0)))
+    assert post.kind == "barrier" and not post.spans
+    assert log.kind in ("barrier", "step_up") and not log.spans
+    assert ridges.kind == "step_up" and not ridges.spans

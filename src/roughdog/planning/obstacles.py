@@ -6,7 +6,10 @@ centre line and the left and right foot lines. An edge is a change of at least `
 within `edge_run_m`. The first edge ahead decides the kind: a drop of more than a leg's reach
 that comes back up is a gap; a rise that falls back within `barrier_max_m` is a barrier; any
 other rise is a step up, any other drop a step down. A slanted obstacle's edges differ from
-line to line; `yaw_rad` is the slant of the near edge from straight across.
+line to line; `yaw_rad` is the slant of the near edge from straight across. An obstacle
+`spans` the path when every line finds the same kind on one straight edge, a barrier reaches
+its full height at once and a step's top stays level past it: a wall, trench or step, not a
+rock or a log.
 """
 
 from __future__ import annotations
@@ -29,6 +32,9 @@ class ObstacleConfig:
     gap_max_m: float = 0.35  # ... if it comes back up within this
     lines_m: tuple[float, ...] = (0.0, 0.074, -0.074)  # centre, left, right (lateral, m)
     settle_m: float = 0.04  # the far side's level is read this far past its edge
+    straight_m: float = 0.015  # spans: the centre's near edge this near the sides' mean,
+    level_m: float = 0.015  # a barrier's top or a step's tread within this of level ...
+    tread_m: float = 0.12  # ... the tread for this far past `settle_m`
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -45,6 +51,7 @@ class Obstacle:
     origin_xy: np.ndarray  # (2,) where s = 0
     direction: np.ndarray  # (2,) unit, the direction s runs in
     lines_m: tuple[float, ...]
+    spans: bool = True  # across the path on every line (module docstring)
 
     @property
     def rise_m(self) -> float:
@@ -125,6 +132,25 @@ def _line_edges(h: np.ndarray, ds: float, c: ObstacleConfig):
     return "step_up", i_edge, i_edge
 
 
+def _spans(kind, found, near, i_near: int, top: float, ds: float, c: ObstacleConfig) -> bool:
+    """Every line found `kind`, the near edges lie on one straight line, a barrier reaches
+    its full height within half an edge run (a wall, not a log's round flank) and a step's
+    top stays within `level_m` for `tread_m` past `settle_m` (a tread, not rocks)."""
+    if not all(edges is not None and edges[0] == kind for edges, _ in found):
+        return False
+    if abs(near[0] - np.mean(near[1:])) > c.straight_m:
+        return False
+    settle = int(round(c.settle_m / ds))
+    if kind == "barrier":
+        h0, n = found[0][1], max(1, int(round(0.5 * c.edge_run_m / ds)))
+        return float(np.max(h0[i_near : i_near + n + 1])) >= top - c.level_m
+    if kind == "step_up":
+        tread = int(round(c.tread_m / ds))
+        tops = [h[min(edges[2] + settle, h.size - 1) :][:tread] for edges, h in found]
+        return all(float(np.ptp(t)) <= c.level_m for t in tops)
+    return True
+
+
 def find_obstacle(
     course: HeightMap,
     from_xy,
@@ -170,6 +196,7 @@ def find_obstacle(
         origin,
         np.asarray(direction, dtype=float),
         tuple(config.lines_m),
+        _spans(kind, found, near, i_near, top, ds, config),
     )
 
 

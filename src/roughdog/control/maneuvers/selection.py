@@ -3,12 +3,13 @@ specialised maneuvers at their obstacles).
 
 The obstacle is read from the height map ahead of the front feet (`planning.obstacles`). On a
 course of a known class only that class's obstacles count (a tall rock is not a barrier); on
-a course with no class every obstacle does. A gap calls for the gap cross, a barrier taller
-than the walk steps over for the barrier cross, a step up taller than the walk climbs for the
-back-leg climb, which puts the front feet and then the back feet on the step. The front-leg
-jump is not chosen: it leaves the back feet below the step, and the climb alone did better
-(scaled steps at 7.8 cm, family A: the climb 5 of 8, the jump then the walk 2, the jump then
-the climb 3; `docs/results/maneuvers.md`).
+a course with no class every obstacle that spans the path does (`Obstacle.spans`: on rough
+ground a rock or a log reads as a barrier or a step on the centre line). A gap calls for the
+gap cross, a barrier taller than the walk steps over for the barrier cross, a step up taller
+than the walk climbs for the back-leg climb, which puts the front feet and then the back feet
+on the step. The front-leg jump is not chosen: it leaves the back feet below the step, and
+the climb alone did better (scaled steps at 7.8 cm, family A: the climb 5 of 8, the jump then
+the walk 2, the jump then the climb 3; `docs/results/maneuvers.md`).
 """
 
 from __future__ import annotations
@@ -74,7 +75,7 @@ def maneuver_for(
     if not kinds:
         return None
     found = obstacle_ahead(course, p_W_feet, rules.trigger_m if look_m is None else look_m)
-    if found is None or found.kind not in kinds:
+    if found is None or found.kind not in kinds or not (course.terrain_id or found.spans):
         return None
     if float(course.direction @ found.point(found.near_s_m[0], 0.0)) < after_s_m:
         return None
