@@ -9,6 +9,7 @@ up to 7.8 cm, which the back-leg climb climbs), through the selector (`auto`, `h
 Writes experiments/reports/unclassed_ground/report.md (one line a board, a tally a class).
 
 Run: python experiments/unclassed_ground.py [--boards 8] [--workers 2] [--out PATH]
+(`--family A --first 0 --classes gap,barrier --out ...`: development boards instead.)
 """
 
 from __future__ import annotations
@@ -29,13 +30,13 @@ CLASSES = tuple(HEIGHTS_M)
 FIRST_BOARD = 10
 
 
-def cross(job: tuple[str, int]) -> tuple[str, int, str, float, str]:
+def cross(job: tuple[str, str, int]) -> tuple[str, int, str, float, str]:
     """(class, board, outcome, time s, time by gait and maneuver) through the selector."""
     from roughdog.experiments.trial import TrialConfig, run_trial
     from roughdog.terrain.generators import make_course
 
-    terrain, seed = job
-    course = make_course(terrain, height_m=HEIGHTS_M[terrain], seed=seed, family="B")
+    terrain, family, seed = job
+    course = make_course(terrain, height_m=HEIGHTS_M[terrain], seed=seed, family=family)
     course = dataclasses.replace(course, terrain_id="")
     config = TrialConfig.from_dict("auto", {"gait": "auto", "profile": "hw", "time_limit_s": 120.0})
     r = run_trial(course, seed=0, config=config).result
@@ -45,23 +46,32 @@ def cross(job: tuple[str, int]) -> tuple[str, int, str, float, str]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--boards", type=int, default=8, help="family B boards 10..10+N-1")
+    ap.add_argument("--boards", type=int, default=8, help="boards FIRST..FIRST+N-1")
+    ap.add_argument("--family", default="B", choices=("A", "B"))
+    ap.add_argument("--first", type=int, default=FIRST_BOARD)
+    ap.add_argument("--classes", default=",".join(CLASSES), help="comma-separated")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=REPORT)
     args = ap.parse_args()
+    classes = [t for t in args.classes.split(",") if t]
+    unknown = sorted(set(classes) - set(CLASSES))
+    if unknown:
+        ap.error(f"--classes: unknown {', '.join(unknown)}; known: {', '.join(CLASSES)}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    jobs = [(t, s) for t in CLASSES for s in range(FIRST_BOARD, FIRST_BOARD + args.boards)]
+    boards = range(args.first, args.first + args.boards)
+    jobs = [(t, args.family, s) for t in classes for s in boards]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(cross, jobs))
     lines = [
-        "# The selector on boards of no class (family B, `hw`)",
+        f"# The selector on boards of no class (family {args.family}, `hw`)",
         "",
-        f"Made by `python experiments/unclassed_ground.py --boards {args.boards}`.",
+        "Made by `python experiments/unclassed_ground.py --boards "
+        f"{args.boards} --family {args.family} --first {args.first}`.",
         "",
         "| class | cm | crossed | maneuvers begun | outcomes |",
         "|---|---|---|---|---|",
     ]
-    for t in CLASSES:
+    for t in classes:
         mine = [r for r in rows if r[0] == t]
         won = sum(r[2] == "success" for r in mine)
         began = sum(any(m in r[4] for m in ("cross", "climb", "jump")) for r in mine)
@@ -74,7 +84,7 @@ def main() -> None:
         "",
         "| class | board | outcome | time s | time by gait s |",
         "|---|---|---|---|---|",
-        *(f"| {t} | B{s} | {o} | {x:.1f} | {p} |" for t, s, o, x, p in rows),
+        *(f"| {t} | {args.family}{s} | {o} | {x:.1f} | {p} |" for t, s, o, x, p in rows),
     ]
     args.out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -68,6 +68,23 @@ def test_a_course_with_no_class_is_judged_by_its_ground_alone():
     assert selector.choose(stance_at(mixed, rocks), current="trot") == "walk"
 
 
+def test_with_no_class_the_trot_gives_way_to_the_walk_before_a_gap_or_a_wall():
+    """The trot's model knows rough ground, not gaps and walls: on flat floor that the model
+    would trot, a gap or a wall within two strides and a stopping distance (0.35 m) of the
+    front feet means the walk; farther off, the trot."""
+    for terrain, height in (("gap", 0.042), ("barrier", 0.108)):
+        course = dataclasses.replace(
+            make_course(terrain, height_m=height, seed=0, family="A"), terrain_id=""
+        )
+        x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.03)])
+        selector = GaitSelector(GaitConfig(), course)
+        front_x = home_offsets_B()[0, 0]
+        near = stance_at(course, x_edge - front_x - 0.3)  # the front feet 30 cm short
+        far = stance_at(course, x_edge - front_x - 0.45)
+        assert selector.choose(near, current="trot") == "walk", terrain
+        assert selector.choose(far, current="trot") == "trot", terrain
+
+
 def test_where_the_rules_walk_the_run_is_the_walks_own():
     course = make_course("rocks", height_m=0.078, seed=1, family="A")
     runs = []

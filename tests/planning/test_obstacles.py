@@ -94,14 +94,28 @@ def test_walls_trenches_and_level_steps_span_the_path():
         assert _ahead(c).spans
 
 
-def test_a_post_a_log_and_a_rough_top_do_not_span_the_path():
+def test_a_post_a_log_a_row_of_rocks_and_a_rough_top_do_not_span_the_path():
     """Each reads as a barrier or a step on the centre line: a post 6 cm wide (the side
-    lines see flat ground), a round log of radius 11 cm (its flank rises gradually), a
-    block whose top carries 4 cm ridges (not level for a stance)."""
+    lines see flat ground), round logs (their flanks rise gradually), the
+    straight front row of a rock patch (a wall 8 cm high with rocks of 1-4 cm beyond it, not
+    a floor), a block whose top carries 4 cm ridges (not level for a stance)."""
     post = _read(_shaped(lambda d: np.where((d >= 0) & (d < 0.03), 0.108, 0.0), half_width_m=0.03))
     r = 0.11
     log = _read(_shaped(lambda d: np.sqrt(np.clip(r**2 - (d - r) ** 2, 0.0, None)) - 0.002))
+    low = make_course("logs", height_m=0.078, seed=6, family="A")  # a log with a 6.2 cm crest
+    low_log = find_obstacle(low, np.array([0.78, 0.0]), look_m=0.14)
+    assert low_log.kind == "barrier" and not low_log.spans
     ridges = _read(_shaped(lambda d: np.where(d >= 0, 0.08 + 0.04 * (np.sin(40.0 * d) > 0), 0.0)))
+    rocks = _read(
+        _shaped(
+            lambda d: np.where(
+                (d >= 0) & (d < 0.05),
+                0.08,
+                np.where(d >= 0.05, 0.01 + 0.03 * (np.sin(60 * d) > 0), 0),
+            )
+        )
+    )
+    assert rocks.kind == "barrier" and not rocks.spans
     assert post.kind == "barrier" and not post.spans
     assert log.kind in ("barrier", "step_up") and not log.spans
     assert ridges.kind == "step_up" and not ridges.spans

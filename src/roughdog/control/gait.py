@@ -2,17 +2,20 @@
 
 At each step boundary of the gait under way (its `can_hand_over`), a course of a known class
 trots if the class is one the trot is trusted on (`trot_classes`, those it crossed on every
-development board) and walks otherwise. On a course with no class (or one the rules do not
-know) the ground under the present footholds and the next two strides decides, the paper's
+development board) and walks otherwise. On a course with no class (or one the rules do not know)
+the ground under the present footholds and the next two strides decides, the paper's
 "preliminary result" of a learned selector: a model fitted to where the trot failed
 (`planning.gait_model`: the shipped one unless `gait_model` names another file; `roughdog
 learn-gait` retrains it) gives the chance that the trot fails there from four features of the
 height map (among them the paper's height differential of the legs), and the selector trots
-where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where
-a trot stopping now would stand. A trot that stops after a failure hands over to the walk,
-which then keeps going for `walk_after_failure_m` before the trot is tried again. Each switch
-starts the next gait from the four-foot stance the last one left (a trot whose pair boundaries
-find no four feet down is first brought to rest); every switch is in the telemetry (`gaits`).
+where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where a
+trot stopping now would stand; an obstacle across the path in that stretch (a gap, a wall, a
+step of 5 cm or more: `planning.obstacles`, `Obstacle.spans`), which the model was never shown,
+means the walk. A trot that stops
+after a failure hands over to the walk, which then keeps going for `walk_after_failure_m` before
+the trot is tried again. Each switch starts the next gait from the four-foot stance the last one
+left (a trot whose pair boundaries find no four feet down is first brought to rest); every
+switch is in the telemetry (`gaits`).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.selection import ManeuverRules, maneuver_for
+from roughdog.control.maneuvers.selection import ManeuverRules, maneuver_for, obstacle_ahead
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.telemetry import CycleRecord, Telemetry, merged
 from roughdog.control.trot import TrotConfig, TrotController
@@ -244,6 +247,9 @@ class GaitSelector(Driven):
         terrain = self.course.terrain_id
         if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
+        ob = obstacle_ahead(self.course, p_W_feet, 2.0 * rules.ahead_m + rules.stopping_m)
+        if ob is not None and ob.spans:
+            return "walk"  # the model knows rough ground, not gaps, walls and steps
         route = self.behaviours["walk"].planner.route
         risk = rules.max_trot_risk if current == "trot" else rules.resume_trot_risk
         s0, _ = route.nearest(p_W_feet[:, :2].mean(axis=0))

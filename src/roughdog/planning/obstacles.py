@@ -8,8 +8,8 @@ that comes back up is a gap; a rise that falls back within `barrier_max_m` is a 
 other rise is a step up, any other drop a step down. A slanted obstacle's edges differ from
 line to line; `yaw_rad` is the slant of the near edge from straight across. An obstacle
 `spans` the path when every line finds the same kind on one straight edge, a barrier reaches
-its full height at once and a step's top stays level past it: a wall, trench or step, not a
-rock or a log.
+its full height at once, and the ground past a barrier or a step's top stays level: a wall,
+trench or step, not a rock, a row of rocks or a log.
 """
 
 from __future__ import annotations
@@ -33,8 +33,8 @@ class ObstacleConfig:
     lines_m: tuple[float, ...] = (0.0, 0.074, -0.074)  # centre, left, right (lateral, m)
     settle_m: float = 0.04  # the far side's level is read this far past its edge
     straight_m: float = 0.015  # spans: the centre's near edge this near the sides' mean,
-    level_m: float = 0.015  # a barrier's top or a step's tread within this of level ...
-    tread_m: float = 0.12  # ... the tread for this far past `settle_m`
+    level_m: float = 0.015  # the ground past a barrier or a step's top level within this ...
+    tread_m: float = 0.12  # ... for this far past `settle_m`
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -132,22 +132,23 @@ def _line_edges(h: np.ndarray, ds: float, c: ObstacleConfig):
     return "step_up", i_edge, i_edge
 
 
-def _spans(kind, found, near, i_near: int, top: float, ds: float, c: ObstacleConfig) -> bool:
+def _spans(kind, found, near, i_near: int, near_z: float, top: float, ds, c) -> bool:
     """Every line found `kind`, the near edges lie on one straight line, a barrier reaches
-    its full height within half an edge run (a wall, not a log's round flank) and a step's
-    top stays within `level_m` for `tread_m` past `settle_m` (a tread, not rocks)."""
+    90 % of its height within half an edge run (a wall, not a log's round flank), and the
+    ground past a barrier or a step's top, from `settle_m` on, stays within `level_m` for
+    `tread_m` on every line (a floor or a tread, not rocks)."""
     if not all(edges is not None and edges[0] == kind for edges, _ in found):
         return False
     if abs(near[0] - np.mean(near[1:])) > c.straight_m:
         return False
-    settle = int(round(c.settle_m / ds))
     if kind == "barrier":
         h0, n = found[0][1], max(1, int(round(0.5 * c.edge_run_m / ds)))
-        return float(np.max(h0[i_near : i_near + n + 1])) >= top - c.level_m
-    if kind == "step_up":
-        tread = int(round(c.tread_m / ds))
-        tops = [h[min(edges[2] + settle, h.size - 1) :][:tread] for edges, h in found]
-        return all(float(np.ptp(t)) <= c.level_m for t in tops)
+        if float(np.max(h0[i_near : i_near + n + 1])) < near_z + 0.9 * (top - near_z):
+            return False
+    if kind in ("barrier", "step_up"):
+        skip, tread = int(round(c.settle_m / ds)), int(round(c.tread_m / ds))
+        beyond = [h[min(edges[2] + skip, h.size - 1) :][:tread] for edges, h in found]
+        return all(float(np.ptp(b)) <= c.level_m for b in beyond)
     return True
 
 
@@ -196,7 +197,7 @@ def find_obstacle(
         origin,
         np.asarray(direction, dtype=float),
         tuple(config.lines_m),
-        _spans(kind, found, near, i_near, top, ds, config),
+        _spans(kind, found, near, i_near, near_z, top, ds, config),
     )
 
 
