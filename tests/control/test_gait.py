@@ -68,15 +68,15 @@ def test_a_course_with_no_class_is_judged_by_its_ground_alone():
     assert selector.choose(stance_at(mixed, rocks), current="trot") == "walk"
 
 
-def test_with_no_class_the_trot_gives_way_to_the_walk_before_a_gap_or_a_wall():
-    """The trot's model knows rough ground, not gaps and walls: on flat floor that the model
-    would trot, a gap or a wall within two strides and a stopping distance (0.35 m) of the
-    front feet means the walk; farther off, the trot."""
-    for terrain, height in (("gap", 0.042), ("barrier", 0.108)):
+def test_with_no_class_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step():
+    """The trot's model knows rough ground, not gaps, walls and steps: on flat floor that the
+    model would trot, a gap, a wall or a block's 2-3 cm step within two strides and a
+    stopping distance (0.35 m) of the front feet means the walk; farther off, the trot."""
+    for terrain, height in (("gap", 0.042), ("barrier", 0.108), ("scaled_steps", 0.078)):
         course = dataclasses.replace(
             make_course(terrain, height_m=height, seed=0, family="A"), terrain_id=""
         )
-        x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.03)])
+        x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.015)])
         selector = GaitSelector(GaitConfig(), course)
         front_x = home_offsets_B()[0, 0]
         near = stance_at(course, x_edge - front_x - 0.3)  # the front feet 30 cm short

@@ -9,8 +9,8 @@ the ground under the present footholds and the next two strides decides, the pap
 learn-gait` retrains it) gives the chance that the trot fails there from four features of the
 height map (among them the paper's height differential of the legs), and the selector trots
 where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where a
-trot stopping now would stand; an obstacle across the path in that stretch (a gap, a wall, a
-step of 5 cm or more: `planning.obstacles`, `Obstacle.spans`), which the model was never shown,
+trot stopping now would stand; an edge of 2 cm or more across the path in that stretch (a
+gap, a wall, a step: `planning.obstacles`, `Obstacle.spans`), ground the model was never shown,
 means the walk. A trot that stops
 after a failure hands over to the walk, which then keeps going for `walk_after_failure_m` before
 the trot is tried again. Each switch starts the next gait from the four-foot stance the last one
@@ -35,6 +35,7 @@ from roughdog.control.walk.config import WalkConfig
 from roughdog.control.walk.controller import WalkController
 from roughdog.conventions import CONTROL_DT_S, Leg
 from roughdog.planning.gait_model import SHIPPED, GaitModel, ground_features
+from roughdog.planning.obstacles import ObstacleConfig
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
 from roughdog.robot.state import JointCommand, StateEstimate
@@ -42,6 +43,7 @@ from roughdog.terrain import HeightMap
 from roughdog.terrain.generators import TERRAIN_CLASSES
 
 STOPPED_LOOK_M = 0.3  # a gait that stopped short of an obstacle finds it this far ahead
+TROT_EDGES = ObstacleConfig(min_rise_m=0.02)  # an edge the trot is not trusted on
 GAITS = ("walk", "trot")  # the selector's gaits; its other behaviours are maneuvers
 TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
 SHARED = ("costs", "route")  # options the walk and the trot take together
@@ -247,7 +249,8 @@ class GaitSelector(Driven):
         terrain = self.course.terrain_id
         if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
-        ob = obstacle_ahead(self.course, p_W_feet, 2.0 * rules.ahead_m + rules.stopping_m)
+        look_m = 2.0 * rules.ahead_m + rules.stopping_m
+        ob = obstacle_ahead(self.course, p_W_feet, look_m, TROT_EDGES)
         if ob is not None and ob.spans:
             return "walk"  # the model knows rough ground, not gaps, walls and steps
         route = self.behaviours["walk"].planner.route

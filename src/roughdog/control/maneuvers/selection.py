@@ -20,7 +20,7 @@ from typing import ClassVar
 import numpy as np
 
 from roughdog.conventions import Leg
-from roughdog.planning.obstacles import Obstacle, find_obstacle
+from roughdog.planning.obstacles import Obstacle, ObstacleConfig, find_obstacle
 from roughdog.terrain import HeightMap
 
 # The obstacles each class's maneuvers are for; classes not named have none.
@@ -50,10 +50,17 @@ class ManeuverRules:
     }
 
 
-def obstacle_ahead(course: HeightMap, p_W_feet: np.ndarray, look_m: float) -> Obstacle | None:
+def obstacle_ahead(
+    course: HeightMap,
+    p_W_feet: np.ndarray,
+    look_m: float,
+    config: ObstacleConfig = ObstacleConfig(),
+) -> Obstacle | None:
     """The first obstacle within `look_m` ahead of the front feet."""
     front = p_W_feet[FRONT, :2].mean(axis=0)
-    return find_obstacle(course, front - 0.02 * course.direction, look_m=look_m + 0.02)
+    return find_obstacle(
+        course, front - 0.02 * course.direction, look_m=look_m + 0.02, config=config
+    )
 
 
 def maneuver_for(
