@@ -27,7 +27,7 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
-from roughdog.control.maneuvers.selection import ManeuverRules, maneuver_for, obstacle_ahead
+from roughdog.control.maneuvers.selection import ManeuverRules, ahead_of_front_feet, maneuver_for
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.telemetry import CycleRecord, Telemetry, merged
 from roughdog.control.trot import TrotConfig, TrotController
@@ -250,7 +250,7 @@ class GaitSelector(Driven):
         if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
         look_m = 2.0 * rules.ahead_m + rules.stopping_m
-        ob = obstacle_ahead(self.course, p_W_feet, look_m, TROT_EDGES)
+        ob = ahead_of_front_feet(self.course, p_W_feet, look_m, TROT_EDGES)
         if ob is not None and ob.spans:
             return "walk"  # the model knows rough ground, not gaps, walls and steps
         route = self.behaviours["walk"].planner.route

@@ -24,7 +24,7 @@ import numpy as np
 
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
-from roughdog.control.maneuvers.selection import obstacle_ahead
+from roughdog.control.maneuvers.selection import ahead_of_front_feet
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
 from roughdog.planning.obstacles import find_obstacle
 from roughdog.robot.cog import cog_B
@@ -108,7 +108,7 @@ class BackClimb(ScriptedManeuver, Driven):
     def script(self, estimate: StateEstimate) -> list[Keyframe] | str:
         c, course = self.config, self.course
         feet0 = np.asarray(estimate.p_W_feet, dtype=float)
-        ob = obstacle_ahead(course, feet0, look_m=1.0)  # ahead of the front feet
+        ob = ahead_of_front_feet(course, feet0, look_m=1.0)
         if ob is None or ob.kind not in ("step_up", "step_down"):
             return f"no step ahead ({'nothing' if ob is None else ob.describe()})"
         s0, lat0 = ob.frame(feet0[:, :2])

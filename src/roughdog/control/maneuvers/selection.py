@@ -50,7 +50,7 @@ class ManeuverRules:
     }
 
 
-def obstacle_ahead(
+def ahead_of_front_feet(
     course: HeightMap,
     p_W_feet: np.ndarray,
     look_m: float,
@@ -81,7 +81,7 @@ def maneuver_for(
     kinds = CLASS_OBSTACLES.get(course.terrain_id, ()) if course.terrain_id else ANY_OBSTACLE
     if not kinds:
         return None
-    found = obstacle_ahead(course, p_W_feet, rules.trigger_m if look_m is None else look_m)
+    found = ahead_of_front_feet(course, p_W_feet, rules.trigger_m if look_m is None else look_m)
     if found is None or found.kind not in kinds or not (course.terrain_id or found.spans):
         return None
     if float(course.direction @ found.point(found.near_s_m[0], 0.0)) < after_s_m:
@@ -99,4 +99,4 @@ def maneuver_for(
     return name, found
 
 
-__all__ = ["CLASS_OBSTACLES", "ManeuverRules", "maneuver_for", "obstacle_ahead"]
+__all__ = ["CLASS_OBSTACLES", "ManeuverRules", "maneuver_for", "ahead_of_front_feet"]
