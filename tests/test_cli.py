@@ -59,6 +59,13 @@ def test_terrain_make_takes_a_shape(tmp_path):
     assert "rocks-stones-A0-7.8cm" in r.stdout and load_npz(out).terrain_id == "rocks"
 
 
+def test_terrain_make_with_no_class_writes_a_course_of_no_class(tmp_path):
+    out = tmp_path / "gap.npz"
+    r = roughdog("terrain", "make", "gap", "--height-cm", 4.2, "--no-class", "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "gap-A0-4.2cm-noclass" in r.stdout and load_npz(out).terrain_id == ""
+
+
 def test_terrain_make_writes_a_loadable_course_and_show_draws_it(tmp_path):
     out = tmp_path / "steps.npz"
     r = roughdog("terrain", "make", "steps", "--height-cm", 8, "--seed", 2, "-o", out)

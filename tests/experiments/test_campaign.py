@@ -24,7 +24,7 @@ from roughdog.experiments.metrics import mean_ci95
 from roughdog.experiments.report import summarize, text_table
 from roughdog.experiments.trial import TrialResult, course_identity
 from roughdog.sim.profiles import PROFILES
-from roughdog.terrain.courses import pool_labels
+from roughdog.terrain.courses import load_course, pool_labels
 
 SPEC = """
 name = "t"
@@ -455,6 +455,26 @@ def test_shapes_give_one_course_per_shape_and_the_first_keeps_its_identity():
     )
     assert course_identity(named.courses[0]) == course_identity(plain.courses[0])
     assert "shape" not in course_identity(plain.courses[0])  # hashes as before shapes existed
+
+
+def test_a_course_given_no_class_is_its_own_row_loaded_without_one():
+    spec = parse_spec(
+        "seeds = [0]\n[[courses]]\nterrain = 'gap'\nheight_cm = 4.2\nboard_seeds = 2\n"
+        "[[courses]]\nterrain = 'gap'\nheight_cm = 4.2\nboard_seeds = 2\nclassed = false\n"
+        "[configs.a]\nbehaviour = 'stand'\n"
+    )
+    classed, bare = spec.courses[0], spec.courses[2]
+    assert (classed.label, bare.label) == ("gap-A0-4.2cm", "gap-noclass-A0-4.2cm")
+    assert load_course(classed).terrain_id == "gap" and load_course(bare).terrain_id == ""
+    np.testing.assert_array_equal(load_course(classed).heights, load_course(bare).heights)
+    assert set(pool_labels(spec.courses).values()) == {"gap-Ax2-4.2cm", "gap-noclass-Ax2-4.2cm"}
+    assert "classed" not in course_identity(classed)  # hashes as before the option existed
+    assert course_identity(bare)["classed"] is False
+    with pytest.raises(RoughdogError, match="'classed' must be true or false, got 'no'"):
+        parse_spec(
+            "seeds = [0]\n[[courses]]\nterrain = 'gap'\nclassed = 'no'\n"
+            "[configs.a]\nbehaviour = 'stand'\n"
+        )
 
 
 @pytest.mark.parametrize(

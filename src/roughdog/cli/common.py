@@ -105,6 +105,13 @@ def add_course_args(p: argparse.ArgumentParser, *, optional: bool) -> None:
         help="the generator of a class's ground shape (see `roughdog terrain list`); "
         "default the class's first",
     )
+    p.add_argument(
+        "--no-class",
+        dest="classed",
+        action="store_false",
+        help="load the course with no terrain class (as a file without one): the gait "
+        "selector then judges it by its ground alone",
+    )
 
 
 def course_of(args):
@@ -114,5 +121,7 @@ def course_of(args):
         raise RoughdogError(f"{args.terrain}: course files must end in .npz")
     if args.shape is not None and args.terrain.endswith(".npz"):
         raise RoughdogError("--shape: a course file has no generator to choose")
-    spec = CourseSpec(args.terrain, args.height_cm, args.seed, args.family, args.shape)
+    spec = CourseSpec(
+        args.terrain, args.height_cm, args.seed, args.family, args.shape, args.classed
+    )
     return spec, load_course(spec)

@@ -13,6 +13,8 @@ its type and range when it is read (one-line RoughdogErrors naming the place). T
     family = "A"               # optional, "A" (development) or "B" (evaluation)
     shape = "boulders"         # optional: one of the class's generators (`roughdog terrain
                                # list`), default its first; or shapes = [...] or "all"
+    classed = false            # optional, default true: false loads the course with no
+                               # class, so the gait selector judges it by its ground alone
     [configs.ideal]
     behaviour = "stand"
     profile = "ideal"          # or a variant, e.g. {base = "hw", latency_cycles = 0}; any
@@ -122,7 +124,16 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
     """The courses one [[courses]] table names, each checked by loading it."""
     if not isinstance(table, dict):
         raise RoughdogError(f"{where}: expected a table, got {type(table).__name__}")
-    keys = {"terrain", "height_cm", "board_seed", "board_seeds", "family", "shape", "shapes"}
+    keys = {
+        "terrain",
+        "height_cm",
+        "board_seed",
+        "board_seeds",
+        "family",
+        "shape",
+        "shapes",
+        "classed",
+    }
     unknown = set(table) - keys
     if unknown:
         raise RoughdogError(f"{where}: unknown key(s) {_keys(unknown)}")
@@ -149,8 +160,13 @@ def _courses(table, where: str, base_dir: Path | None) -> list[CourseSpec]:
     family = table.get("family", "A")
     if family not in ("A", "B"):
         raise RoughdogError(f'{where}: \'family\' must be "A" or "B", got {show_value(family)}')
+    classed = table.get("classed", True)
+    if not isinstance(classed, bool):
+        raise RoughdogError(f"{where}: 'classed' must be true or false, got {show_value(classed)}")
     shapes = _shapes(table, terrain, where)
-    specs = [CourseSpec(terrain, height, b, family, shape) for shape in shapes for b in boards]
+    specs = [
+        CourseSpec(terrain, height, b, family, shape, classed) for shape in shapes for b in boards
+    ]
     for spec in specs:
         try:
             check_start(load_course(spec))  # fail now, not in a worker

@@ -114,8 +114,12 @@ def course_identity(spec) -> dict[str, Any]:
     doc = dataclasses.asdict(spec)
     if doc.get("shape") is None:  # a class's first shape: as before shapes were named
         doc.pop("shape", None)
+    if doc.get("classed", True):  # classed: as before courses could be loaded without
+        doc.pop("classed", None)
     if spec.is_file:
         doc = {"terrain": Path(spec.terrain).name, "sha256": _file_sha256(spec.terrain)}
+        if not spec.classed:
+            doc["classed"] = False
     return doc
 
 

@@ -23,6 +23,7 @@ class CourseSpec:
     board_seed: int = 0
     family: str = "A"
     shape: str | None = None
+    classed: bool = True  # False: loaded with no class, as a user's own file may be
 
     def __post_init__(self) -> None:
         # A class's first shape is the class as it was: one spec, one label, one identity.
@@ -32,8 +33,14 @@ class CourseSpec:
 
     @property
     def kind(self) -> str:
-        """The class, and the shape after it unless it is the class's first."""
-        return self.terrain if self.shape is None else f"{self.terrain}-{self.shape}"
+        """The class, and the shape after it unless it is the class's first ("-noclass"
+        after both for a course loaded with no class)."""
+        kind = self.terrain if self.shape is None else f"{self.terrain}-{self.shape}"
+        return kind + self._no_class
+
+    @property
+    def _no_class(self) -> str:
+        return "" if self.classed else "-noclass"
 
     @property
     def is_file(self) -> bool:
@@ -42,9 +49,9 @@ class CourseSpec:
     @property
     def label(self) -> str:
         if self.is_file:
-            return Path(self.terrain).stem
+            return Path(self.terrain).stem + self._no_class
         if self.terrain == "flat":  # height means nothing on flat ground
-            return f"flat-{self.family}{self.board_seed}"
+            return f"flat-{self.family}{self.board_seed}{self._no_class}"
         return f"{self.kind}-{self.family}{self.board_seed}-{self.height_cm:g}cm"
 
     def pool_label(self, n_boards: int) -> str:
@@ -66,11 +73,15 @@ def pool_labels(specs) -> dict[str, str]:
 def load_course(spec: CourseSpec) -> HeightMap:
     """The course a spec names; bad names or files raise RoughdogError."""
     if spec.is_file:
-        return load_npz(spec.terrain)
-    return make_course(
-        spec.terrain,
-        height_m=spec.height_cm / 100.0,
-        seed=spec.board_seed,
-        family=spec.family,
-        shape=spec.shape,
-    )
+        course = load_npz(spec.terrain)
+    else:
+        course = make_course(
+            spec.terrain,
+            height_m=spec.height_cm / 100.0,
+            seed=spec.board_seed,
+            family=spec.family,
+            shape=spec.shape,
+        )
+    if spec.classed:
+        return course
+    return dataclasses.replace(course, terrain_id="", name=f"{course.name}-noclass")
