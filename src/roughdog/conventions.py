@@ -35,6 +35,12 @@ class Leg(enum.IntEnum):
         return 1.0 if self.is_front else -1.0
 
 
+def mirrored(legs) -> tuple[int, ...]:
+    """Legs (indices) left for right: FL <-> FR, BL <-> BR (a script written for one side,
+    made for the other)."""
+    return tuple(int(k) ^ 1 for k in legs)
+
+
 LEGS: tuple[Leg, ...] = tuple(Leg)
 WALK_CYCLE: tuple[Leg, ...] = (Leg.BR, Leg.FR, Leg.BL, Leg.FL)
 TROT_PAIRS: tuple[tuple[Leg, Leg], ...] = ((Leg.FL, Leg.BR), (Leg.FR, Leg.BL))

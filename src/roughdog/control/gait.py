@@ -11,11 +11,10 @@ height map (among them the paper's height differential of the legs), and the sel
 where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where a
 trot stopping now would stand; an edge of 2 cm or more across the path in that stretch (a
 gap, a wall, a step: `planning.obstacles`, `Obstacle.spans`), ground the model was never shown,
-means the walk. A trot that stops
-after a failure hands over to the walk, which then keeps going for `walk_after_failure_m` before
-the trot is tried again. Each switch starts the next gait from the four-foot stance the last one
-left (a trot whose pair boundaries find no four feet down is first brought to rest); every
-switch is in the telemetry (`gaits`).
+means the walk. A trot that stops after a failure hands over to the walk, which then keeps
+going for `walk_after_failure_m` before the trot is tried again. Each switch starts the next
+gait from the four-foot stance the last one left (a trot whose pair boundaries find no four
+feet down is first brought to rest); every switch is in the telemetry (`gaits`).
 """
 
 from __future__ import annotations

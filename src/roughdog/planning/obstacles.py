@@ -51,7 +51,7 @@ class Obstacle:
     origin_xy: np.ndarray  # (2,) where s = 0
     direction: np.ndarray  # (2,) unit, the direction s runs in
     lines_m: tuple[float, ...]
-    spans: bool = True  # across the path on every line (module docstring)
+    spans: bool  # across the path on every line (module docstring)
 
     @property
     def rise_m(self) -> float:

@@ -26,6 +26,7 @@ from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
 from roughdog.control.maneuvers.selection import ahead_of_front_feet
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
+from roughdog.conventions import mirrored
 from roughdog.planning.obstacles import find_obstacle
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W, leg_constants
@@ -94,11 +95,6 @@ class BackClimbConfig:
     }
 
 
-def _mirrored(legs) -> tuple[int, ...]:
-    """A leg order left for right (FL <-> FR, BL <-> BR)."""
-    return tuple(k ^ 1 for k in legs)
-
-
 class BackClimb(ScriptedManeuver, Driven):
     """Up (or down) a step, one foot at a time, the body kept clear of the edge."""
 
@@ -146,7 +142,7 @@ class BackClimb(ScriptedManeuver, Driven):
         ]
         # Over the edge the right feet lead, as written; where the edge is the nearer on
         # the left line (a slanted step), the script is mirrored and the left feet lead.
-        flip = _mirrored if ob.yaw_rad < 0.0 else tuple
+        flip = mirrored if ob.yaw_rad < 0.0 else tuple
         try:
             for stage, goal in enumerate(targets):
                 if goal is not None:

@@ -27,6 +27,7 @@ import numpy as np
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, ScriptState, keyframe
 from roughdog.control.support import triangle_margin_m
+from roughdog.conventions import mirrored
 from roughdog.planning.obstacles import Obstacle, obstacle_ahead
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_B, leg_constants
@@ -236,7 +237,7 @@ class GapCross(ScriptedManeuver, Driven):
         mirrored) where the lip slants away on the left (`o.yaw_rad` > 0)."""
         c = self.config
         side = -1.0 if o.yaw_rad > 0.0 else 1.0  # +1: as written, left leading; -1: mirrored
-        fl, fr, bl, br = (FL, FR, BL, BR) if side > 0 else (FR, FL, BR, BL)
+        fl, fr, bl, br = (FL, FR, BL, BR) if side > 0 else mirrored((FL, FR, BL, BR))
         m = c.lip_margin_m / np.cos(o.yaw_rad)
         lat = SIDE * c.foot_y_m
         near = o.near_s_at(lat) - m  # the last foothold before the gap on each foot's line
