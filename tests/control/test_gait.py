@@ -56,6 +56,8 @@ def test_the_rules_walk_where_the_class_says_and_trot_on_smooth_ground():
     flat = make_course("flat", height_m=0.05, seed=0, family="A")
     assert GaitSelector(GaitConfig(), rocks).choose(stance_at(rocks, 0.25), current=None) == "walk"
     assert GaitSelector(GaitConfig(), flat).choose(stance_at(flat, 1.0), current=None) == "trot"
+    steps = make_course("steps", height_m=0.108, seed=0, family="A")  # walked even where flat
+    assert GaitSelector(GaitConfig(), steps).choose(stance_at(steps, 0.25), current=None) == "walk"
 
 
 def test_a_course_with_no_class_is_judged_by_its_ground_alone():
@@ -68,21 +70,51 @@ def test_a_course_with_no_class_is_judged_by_its_ground_alone():
     assert selector.choose(stance_at(mixed, rocks), current="trot") == "walk"
 
 
-def test_with_no_class_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step():
+@pytest.mark.parametrize(
+    "terrain, height, classed",
+    [
+        ("gap", 0.042, False),
+        ("barrier", 0.108, False),
+        ("scaled_steps", 0.078, False),
+        ("gap", 0.042, True),  # judged classes: flat floor but for the obstacle
+        ("barrier", 0.108, True),
+    ],
+)
+def test_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step(terrain, height, classed):
     """The trot's model knows rough ground, not gaps, walls and steps: on flat floor that the
     model would trot, a gap, a wall or a block's 2-3 cm step within two strides and a
-    stopping distance (0.35 m) of the front feet means the walk; farther off, the trot."""
-    for terrain, height in (("gap", 0.042), ("barrier", 0.108), ("scaled_steps", 0.078)):
-        course = dataclasses.replace(
-            make_course(terrain, height_m=height, seed=0, family="A"), terrain_id=""
-        )
-        x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.015)])
-        selector = GaitSelector(GaitConfig(), course)
-        front_x = home_offsets_B()[0, 0]
-        near = stance_at(course, x_edge - front_x - 0.3)  # the front feet 30 cm short
-        far = stance_at(course, x_edge - front_x - 0.45)
-        assert selector.choose(near, current="trot") == "walk", terrain
-        assert selector.choose(far, current="trot") == "trot", terrain
+    stopping distance (0.35 m) of the front feet means the walk; farther off, the trot. So on
+    a course of no class, and on the gap and barrier classes, whose boards are flat floor but
+    for the obstacle."""
+    course = make_course(terrain, height_m=height, seed=0, family="A")
+    if not classed:
+        course = dataclasses.replace(course, terrain_id="")
+    x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.015)])
+    selector = GaitSelector(GaitConfig(), course)
+    front_x = home_offsets_B()[0, 0]
+    near = stance_at(course, x_edge - front_x - 0.3)  # the front feet 30 cm short
+    far = stance_at(course, x_edge - front_x - 0.45)
+    assert selector.choose(near, current="trot") == "walk"
+    assert selector.choose(far, current="trot") == "trot"
+
+
+def test_the_walk_takes_over_from_a_trot_brought_to_rest_on_a_square_stance():
+    """On a barrier board the selector trots the flat approach, then, short of the wall, the
+    trot squares its stance and stands before the walk starts from it."""
+    course = make_course("barrier", height_m=0.108, seed=1, family="A")
+    selector = GaitSelector(GaitConfig(), course)
+    sim = Simulator(course, profile="hw", seed=0)
+    est = sim.estimate()
+    selector.reset(est)
+    while selector.state.gait != "walk" and selector.state.t_s < 8.0:
+        est = sim.cycle(selector(est))
+    assert [g for _, g in selector.state.gaits] == ["trot", "walk"]
+    assert selector.state.finished[0].time_by_phase_s["stopped"] > 0.0  # it stood first
+    feet = est.p_W_feet[:, :2]
+    off = feet - feet.mean(axis=0) - home_offsets_B()[:, :2]
+    assert np.abs(off).max() < 0.012, off
+    x_wall = float(course.x_m[np.argmax(course.heights.max(axis=0) > 0.05)])
+    assert 0.2 < x_wall - feet[:2, 0].max() < 0.4  # short of the wall, by the rule's 35 cm
 
 
 def test_where_the_rules_walk_the_run_is_the_walks_own():

@@ -187,6 +187,30 @@ def test_brought_to_rest_it_stands_on_four_feet_without_counting_a_failure():
     assert np.linalg.norm(est.v_WB[:2]) < 0.05 and est.p_WB[0] - x_asked < 0.12
 
 
+def test_brought_to_rest_at_a_pair_steps_start_it_stands_square():
+    """The pair about to move lands on its home spots about the other pair's centre, so the
+    stance it stands on is the home rectangle, not one pair half a stride ahead."""
+    ctrl = TrotController(TrotConfig(), FLAT)
+    sim = Simulator(FLAT, profile="hw", seed=0)
+    est = sim.estimate()
+    ctrl.reset(est)
+    for _ in range(150):  # 1.5 s of trotting
+        est = sim.cycle(ctrl(est))
+    s = ctrl.state
+    while not (s.step.kind == "trot" and s.t_step == 0.0):
+        est = sim.cycle(ctrl(est))
+    skew = s.stance_W[:, :2] - s.stance_W[:, :2].mean(axis=0) - home_offsets_B()[:, :2]
+    ctrl.come_to_rest(s, est)
+    for _ in range(80):  # the squaring pair step, the stop, a little standing
+        est = sim.cycle(ctrl(est))
+    assert s.phase is TrotPhase.STOPPED and s.squared and s.stops == 0
+    assert est.contact.all() and ctrl.at_rest(s) and ctrl.can_hand_over(s, est)
+    feet = est.p_W_feet[:, :2]
+    off = feet - feet.mean(axis=0) - home_offsets_B()[:, :2]
+    assert np.abs(skew[:, 0]).max() > 0.02  # a pair was well ahead before
+    assert np.abs(off).max() < 0.012, off
+
+
 def test_it_can_hand_over_only_at_a_pair_boundary_on_four_feet():
     ctrl = TrotController(TrotConfig(), FLAT)
     sim = Simulator(FLAT, profile="ideal", seed=0)

@@ -55,6 +55,9 @@ class GaitRules:
     # Classes the trot is used on: those whose every development board it crossed at 7.8 and
     # 10.8 cm (experiments/gait_dev.toml); every other known class walks.
     trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch")
+    # Classes whose boards are flat floor but for one obstacle: there the ground decides, as on
+    # a course of no class, while the class still names the obstacle's maneuver.
+    judged_classes: tuple[str, ...] = ("gap", "barrier")
     ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
     stopping_m: float = 0.15  # ... and the ground read again this much further on, where a
     # trot coming to rest would stand
@@ -95,7 +98,7 @@ class GaitConfig:
         out = {
             f.name: (getattr(rules, f.name), GaitRules.RANGES.get(f.name))
             for f in dataclasses.fields(GaitRules)
-            if f.name != "trot_classes"
+            if f.name not in ("trot_classes", "judged_classes")
         }
         man = ManeuverRules()
         for f in dataclasses.fields(ManeuverRules):
@@ -246,7 +249,8 @@ class GaitSelector(Driven):
         """The gait for the next strides from this stance (`current`: the one under way)."""
         rules = self.config.rules
         terrain = self.course.terrain_id
-        if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
+        if terrain in TERRAIN_CLASSES and terrain not in rules.judged_classes:
+            # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
         look_m = 2.0 * rules.ahead_m + rules.stopping_m
         ob = ahead_of_front_feet(self.course, p_W_feet, look_m, TROT_EDGES)
@@ -290,6 +294,11 @@ class GaitSelector(Driven):
                 moved = np.linalg.norm(estimate.p_W_feet[:, :2].mean(axis=0) - state.failed_at_xy)
                 if moved < rules.walk_after_failure_m:
                     wanted = "walk"
+        if wanted == "walk" and state.gait == "trot" and not failed:
+            trot = self.behaviours["trot"]
+            if not trot.at_rest(inner):  # square the stance and stand first
+                trot.come_to_rest(inner, estimate)
+                return
         if wanted != state.gait:
             self._switch(state, estimate, wanted)
 
@@ -314,10 +323,12 @@ class GaitSelector(Driven):
         return True
 
     def _switch(self, state: GaitState, estimate: StateEstimate, wanted: str) -> None:
+        came_from, inner = state.gait, state.inner
         state.finished.append(self.behaviours[state.gait].telemetry_of(state.inner))
         state.gait, state.segment_start_s = wanted, state.t_s
         behaviour = self.behaviours[wanted]
-        if wanted == "walk":  # from another's stance: lift first the back leg that leaves
+        if wanted == "walk" and not (came_from == "trot" and inner.squared):
+            # from another's stance: lift first the back leg that leaves the roomier triangle
             state.inner = behaviour.start(estimate, lift_first=roomier_back_leg(estimate))
         else:
             state.inner = behaviour.start(estimate)

@@ -22,7 +22,7 @@ from roughdog.control.telemetry import CycleRecord, Telemetry, account
 from roughdog.control.trot.config import TrotConfig
 from roughdog.control.trot.planner import TrotPlanner
 from roughdog.control.trot.state import TrotPhase, TrotState
-from roughdog.conventions import CONTROL_DT_S
+from roughdog.conventions import CONTROL_DT_S, TROT_PAIRS
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
@@ -32,6 +32,8 @@ from roughdog.terrain import HeightMap
 TOUCHDOWN_FORCE_N = 1.0  # contact force that counts as a touchdown ...
 TOUCHDOWN_AFTER = 0.6  # ... once this share of the swing is over
 STOPPED_TICK_S = 0.1  # a stopped trot stands in holds this long
+SQUARING_STEPS = 2  # pair steps that square the stance: each pair onto its home spots about
+# the other's centre (after one, the pair that stood may still stand 2-3 cm long or short)
 _PHASE_OF_KIND = {
     "start": TrotPhase.START,
     "stop": TrotPhase.STOP,
@@ -205,6 +207,16 @@ class TrotController(Driven):
             s.pair_index += 1
             s.pair_steps += 1
             s.ramp_k += 1
+            if s.squaring_left:  # squaring the stance: the other pair, then come to rest
+                s.squaring_left -= 1
+                if s.squaring_left:
+                    pair = tuple(int(g) for g in TROT_PAIRS[s.pair_index % 2])
+                    s.begin(self.planner.square_step(s.stance_W, pair, end_pose, st.cadence))
+                    s.footholds_W.extend(s.step.targets_W)
+                else:
+                    s.squared = True
+                    s.begin(self.planner.still("stop", s.stance_W, end_pose, cfg.stop_s, v0=v0))
+                return
         if st.kind in ("stop", "stopped"):
             s.stopped_s += st.duration_s if st.kind == "stopped" else 0.0
             if cfg.resume_s <= 0.0 or s.stopped_s < cfg.resume_s:
@@ -216,6 +228,7 @@ class TrotController(Driven):
     def _begin_pair(
         self, s: TrotState, body_from: tuple[np.ndarray, np.ndarray], v0: np.ndarray | None
     ) -> None:
+        s.squared = False
         n = self.config.ramp_steps
         ramp = 1.0 if s.ramp_k >= n else (s.ramp_k + 1) / (n + 1)
         previous = s.cadences[-1] if s.ramp_k > 0 and s.cadences else None
@@ -229,11 +242,27 @@ class TrotController(Driven):
         s.cadences.append(nxt.cadence)
 
     def come_to_rest(self, state: TrotState, estimate: StateEstimate) -> None:
-        """Stop on four feet now, not for a failure (none is counted, no hand-over is asked
-        for): a gait selector that wants another gait where the trot's pair boundaries seldom
-        find four feet down waits for it to stand (`can_hand_over`)."""
-        if state.step.kind not in ("stop", "stopped"):
-            self._rest(state, estimate)
+        """Stop on four feet, not for a failure (none is counted, no hand-over is asked for),
+        so that a gait selector hands the next gait a square stance (`can_hand_over` once it
+        stands): at a pair step's start the pair lands on its home spots about the other
+        pair's centre (`TrotPlanner.square_step`), then the other pair about its, then the
+        body comes to rest; mid-step the feet in the air are put down where they are."""
+        st = state.step
+        if st.kind in ("stop", "stopped") or state.squaring_left:
+            return
+        if st.kind == "trot" and state.t_step == 0.0 and not state.touched:
+            square = self.planner.square_step(
+                state.stance_W, st.legs, st.body.pose(0.0), st.cadence
+            )
+            state.footholds_W[len(state.footholds_W) - len(st.legs) :] = list(square.targets_W)
+            state.begin(square)
+            state.squaring_left = SQUARING_STEPS
+            return
+        self._rest(state, estimate)
+
+    def at_rest(self, state: TrotState) -> bool:
+        """Standing on four feet after a stop."""
+        return state.phase is TrotPhase.STOPPED
 
     def _stop(self, s: TrotState, est: StateEstimate, reason: str) -> None:
         """Come to rest after a failure, and ask to hand over."""

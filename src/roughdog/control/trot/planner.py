@@ -131,6 +131,47 @@ class TrotPlanner(FollowsRoute):
             "trot", legs, stance_W.copy(), targets, arcs, body, cad.swing_s, cad.step_s, cad
         )
 
+    def square_step(
+        self,
+        stance_W: np.ndarray,
+        legs: tuple[int, ...],
+        body_from: tuple[np.ndarray, np.ndarray],
+        previous: cadence.Cadence | None,
+    ) -> TrotStep:
+        """A pair step that squares the stance: `legs` land at their home spots about the
+        other pair's centre (route heading), so a trot coming to rest leaves the rectangle a
+        walk starts from, not one pair half a stride ahead of the other."""
+        cfg = self.config
+        cad = previous or cadence.choose(cfg, 0.0, 1.0, 0.0)
+        others = [g for g in range(4) if g not in legs]
+        centre = stance_W[others, :2].mean(axis=0)
+        s0, _ = self.route.nearest(centre)
+        yaw = self.route.heading_at(s0)
+        c, s = np.cos(yaw), np.sin(yaw)
+        rot = np.array([[c, -s], [s, c]])
+        targets = np.array([self.on_ground(centre + rot @ self._home_xy[g]) for g in legs])
+        reach = np.array([0.0, 0.0, cfg.reach_down_m])
+        arcs = tuple(
+            arc_over(
+                self.course,
+                stance_W[leg],
+                target - reach,
+                cad.swing_s,
+                height_m=cfg.swing_height_m,
+                clearance_m=cfg.clearance_m,
+                max_height_m=cfg.max_swing_height_m,
+                foot_radius_m=self.params.foot_radius_m,
+            )
+            for leg, target in zip(legs, targets)
+        )
+        after = stance_W.copy()
+        after[list(legs)] = targets
+        p1, R1 = self.pose_over(after)
+        body = BodyLine(*body_from, p1, R1, cad.step_s)
+        return TrotStep(
+            "trot", tuple(legs), stance_W.copy(), targets, arcs, body, cad.swing_s, cad.step_s, cad
+        )
+
     def still(
         self,
         kind: str,

@@ -70,6 +70,8 @@ class TrotState:
     # should hand over to the walk
     stopped_for: str = ""  # why the trot stopped (empty while it trots)
     stopped_s: float = 0.0  # how long it has stood after a stop
+    squaring_left: int = 0  # pair steps left that square the stance before it comes to rest
+    squared: bool = False  # at rest on the square stance they left
     # The run's account, read through the controller's telemetry.
     stops: int = 0  # failures it stopped for
     steps: int = 0  # footsteps taken (two per pair step)
