@@ -71,24 +71,17 @@ def test_a_course_with_no_class_is_judged_by_its_ground_alone():
 
 
 @pytest.mark.parametrize(
-    "terrain, height, classed",
-    [
-        ("gap", 0.042, False),
-        ("barrier", 0.108, False),
-        ("scaled_steps", 0.078, False),
-        ("gap", 0.042, True),  # judged classes: flat floor but for the obstacle
-        ("barrier", 0.108, True),
-    ],
+    "terrain, height", [("gap", 0.042), ("barrier", 0.108), ("scaled_steps", 0.078)]
 )
-def test_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step(terrain, height, classed):
+def test_with_no_class_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step(
+    terrain, height
+):
     """The trot's model knows rough ground, not gaps, walls and steps: on flat floor that the
     model would trot, a gap, a wall or a block's 2-3 cm step within two strides and a
-    stopping distance (0.35 m) of the front feet means the walk; farther off, the trot. So on
-    a course of no class, and on the gap and barrier classes, whose boards are flat floor but
-    for the obstacle."""
-    course = make_course(terrain, height_m=height, seed=0, family="A")
-    if not classed:
-        course = dataclasses.replace(course, terrain_id="")
+    stopping distance (0.35 m) of the front feet means the walk; farther off, the trot."""
+    course = dataclasses.replace(
+        make_course(terrain, height_m=height, seed=0, family="A"), terrain_id=""
+    )
     x_edge = float(course.x_m[np.argmax(np.abs(course.heights).max(axis=0) > 0.015)])
     selector = GaitSelector(GaitConfig(), course)
     front_x = home_offsets_B()[0, 0]
@@ -99,9 +92,11 @@ def test_the_trot_gives_way_to_the_walk_before_a_gap_a_wall_or_a_step(terrain, h
 
 
 def test_the_walk_takes_over_from_a_trot_brought_to_rest_on_a_square_stance():
-    """On a barrier board the selector trots the flat approach, then, short of the wall, the
-    trot squares its stance and stands before the walk starts from it."""
-    course = make_course("barrier", height_m=0.108, seed=1, family="A")
+    """On a barrier board of no class the selector trots the flat approach, then, short of the
+    wall, the trot squares its stance and stands before the walk starts from it."""
+    course = dataclasses.replace(
+        make_course("barrier", height_m=0.108, seed=1, family="A"), terrain_id=""
+    )
     selector = GaitSelector(GaitConfig(), course)
     sim = Simulator(course, profile="hw", seed=0)
     est = sim.estimate()

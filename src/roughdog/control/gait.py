@@ -2,19 +2,21 @@
 
 At each step boundary of the gait under way (its `can_hand_over`), a course of a known class
 trots if the class is one the trot is trusted on (`trot_classes`, those it crossed on every
-development board) and walks otherwise. On a course with no class (or one the rules do not know)
-the ground under the present footholds and the next two strides decides, the paper's
+development board) and walks otherwise. On a course with no class (or one the rules do not
+know) the ground under the present footholds and the next two strides decides, the paper's
 "preliminary result" of a learned selector: a model fitted to where the trot failed
 (`planning.gait_model`: the shipped one unless `gait_model` names another file; `roughdog
 learn-gait` retrains it) gives the chance that the trot fails there from four features of the
 height map (among them the paper's height differential of the legs), and the selector trots
-where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where a
-trot stopping now would stand; an edge of 2 cm or more across the path in that stretch (a
+where that is at most `max_trot_risk` (once walking, below `resume_trot_risk`), here and where
+a trot stopping now would stand; an edge of 2 cm or more across the path in that stretch (a
 gap, a wall, a step: `planning.obstacles`, `Obstacle.spans`), ground the model was never shown,
 means the walk. A trot that stops after a failure hands over to the walk, which then keeps
 going for `walk_after_failure_m` before the trot is tried again. Each switch starts the next
-gait from the four-foot stance the last one left (a trot whose pair boundaries find no four
-feet down is first brought to rest); every switch is in the telemetry (`gaits`).
+gait from the four-foot stance the last one left; a trot that gives way to the walk is first
+brought to rest on a square stance (`TrotController.come_to_rest`), so the walk starts from its
+own rectangle, not from one diagonal pair half a stride ahead of the other. Every switch is in
+the telemetry (`gaits`).
 """
 
 from __future__ import annotations
@@ -55,9 +57,6 @@ class GaitRules:
     # Classes the trot is used on: those whose every development board it crossed at 7.8 and
     # 10.8 cm (experiments/gait_dev.toml); every other known class walks.
     trot_classes: tuple[str, ...] = ("flat", "slope", "side_slope", "v_ditch")
-    # Classes whose boards are flat floor but for one obstacle: there the ground decides, as on
-    # a course of no class, while the class still names the obstacle's maneuver.
-    judged_classes: tuple[str, ...] = ("gap", "barrier")
     ahead_m: float = 0.1  # the two strides read ahead of the feet, this far apart
     stopping_m: float = 0.15  # ... and the ground read again this much further on, where a
     # trot coming to rest would stand
@@ -98,7 +97,7 @@ class GaitConfig:
         out = {
             f.name: (getattr(rules, f.name), GaitRules.RANGES.get(f.name))
             for f in dataclasses.fields(GaitRules)
-            if f.name not in ("trot_classes", "judged_classes")
+            if f.name != "trot_classes"
         }
         man = ManeuverRules()
         for f in dataclasses.fields(ManeuverRules):
@@ -249,8 +248,7 @@ class GaitSelector(Driven):
         """The gait for the next strides from this stance (`current`: the one under way)."""
         rules = self.config.rules
         terrain = self.course.terrain_id
-        if terrain in TERRAIN_CLASSES and terrain not in rules.judged_classes:
-            # the paper's rule: the terrain's class decides
+        if terrain in TERRAIN_CLASSES:  # the paper's rule: the terrain's class decides
             return "trot" if terrain in rules.trot_classes else "walk"
         look_m = 2.0 * rules.ahead_m + rules.stopping_m
         ob = ahead_of_front_feet(self.course, p_W_feet, look_m, TROT_EDGES)
