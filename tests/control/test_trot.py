@@ -170,13 +170,19 @@ def test_a_failing_trot_stops_on_four_feet_and_asks_to_hand_over():
     assert ctrl.telemetry().stopped_for == s.stopped_for
 
 
-def test_brought_to_rest_it_stands_on_four_feet_without_counting_a_failure():
+def _trotting_on_flat(seconds: float):
+    """(controller, simulator, estimate) after `seconds` of trotting on flat ground (`hw`)."""
     ctrl = TrotController(TrotConfig(), FLAT)
     sim = Simulator(FLAT, profile="hw", seed=0)
     est = sim.estimate()
     ctrl.reset(est)
-    for _ in range(150):  # 1.5 s of trotting
+    for _ in range(round(seconds * 100)):
         est = sim.cycle(ctrl(est))
+    return ctrl, sim, est
+
+
+def test_brought_to_rest_it_stands_on_four_feet_without_counting_a_failure():
+    ctrl, sim, est = _trotting_on_flat(1.5)
     x_asked = est.p_WB[0]
     ctrl.come_to_rest(ctrl.state, est)
     for _ in range(60):  # its stop (0.4 s) and a little standing
@@ -190,12 +196,7 @@ def test_brought_to_rest_it_stands_on_four_feet_without_counting_a_failure():
 def test_brought_to_rest_at_a_pair_steps_start_it_stands_square():
     """The pair about to move lands on its home spots about the other pair's centre, so the
     stance it stands on is the home rectangle, not one pair half a stride ahead."""
-    ctrl = TrotController(TrotConfig(), FLAT)
-    sim = Simulator(FLAT, profile="hw", seed=0)
-    est = sim.estimate()
-    ctrl.reset(est)
-    for _ in range(150):  # 1.5 s of trotting
-        est = sim.cycle(ctrl(est))
+    ctrl, sim, est = _trotting_on_flat(1.5)
     s = ctrl.state
     while not (s.step.kind == "trot" and s.t_step == 0.0):
         est = sim.cycle(ctrl(est))

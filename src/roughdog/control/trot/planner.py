@@ -109,27 +109,8 @@ class TrotPlanner(FollowsRoute):
         legs = tuple(int(g) for g in res.legs)
         targets = res.p_W_targets.copy()
         targets[:, 2] -= cfg.preload_m
-        reach = np.array([0.0, 0.0, cfg.reach_down_m])
-        arcs = tuple(
-            arc_over(
-                self.course,
-                stance_W[leg],
-                target - reach,
-                cad.swing_s,
-                height_m=cfg.swing_height_m + (0.5 * rough if rough > cfg.smooth_height_m else 0),
-                clearance_m=cfg.clearance_m,
-                max_height_m=cfg.max_swing_height_m,
-                foot_radius_m=self.params.foot_radius_m,
-            )
-            for leg, target in zip(legs, targets)
-        )
-        after = stance_W.copy()
-        after[list(legs)] = targets
-        p1, R1 = self.pose_over(after)
-        body = BodyLine(*body_from, p1, R1, cad.step_s)
-        return TrotStep(
-            "trot", legs, stance_W.copy(), targets, arcs, body, cad.swing_s, cad.step_s, cad
-        )
+        height_m = cfg.swing_height_m + (0.5 * rough if rough > cfg.smooth_height_m else 0)
+        return self._pair(stance_W, legs, targets, body_from, cad, height_m)
 
     def square_step(
         self,
@@ -150,6 +131,19 @@ class TrotPlanner(FollowsRoute):
         c, s = np.cos(yaw), np.sin(yaw)
         rot = np.array([[c, -s], [s, c]])
         targets = np.array([self.on_ground(centre + rot @ self._home_xy[g]) for g in legs])
+        return self._pair(stance_W, tuple(legs), targets, body_from, cad, cfg.swing_height_m)
+
+    def _pair(
+        self,
+        stance_W: np.ndarray,
+        legs: tuple[int, ...],
+        targets: np.ndarray,
+        body_from: tuple[np.ndarray, np.ndarray],
+        cad: cadence.Cadence,
+        height_m: float,
+    ) -> TrotStep:
+        """The pair step that moves `legs` onto `targets` (foot centres, pressed in) at `cad`."""
+        cfg = self.config
         reach = np.array([0.0, 0.0, cfg.reach_down_m])
         arcs = tuple(
             arc_over(
@@ -157,7 +151,7 @@ class TrotPlanner(FollowsRoute):
                 stance_W[leg],
                 target - reach,
                 cad.swing_s,
-                height_m=cfg.swing_height_m,
+                height_m=height_m,
                 clearance_m=cfg.clearance_m,
                 max_height_m=cfg.max_swing_height_m,
                 foot_radius_m=self.params.foot_radius_m,
@@ -169,7 +163,7 @@ class TrotPlanner(FollowsRoute):
         p1, R1 = self.pose_over(after)
         body = BodyLine(*body_from, p1, R1, cad.step_s)
         return TrotStep(
-            "trot", tuple(legs), stance_W.copy(), targets, arcs, body, cad.swing_s, cad.step_s, cad
+            "trot", legs, stance_W.copy(), targets, arcs, body, cad.swing_s, cad.step_s, cad
         )
 
     def still(
