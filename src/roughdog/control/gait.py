@@ -321,11 +321,11 @@ class GaitSelector(Driven):
         return True
 
     def _switch(self, state: GaitState, estimate: StateEstimate, wanted: str) -> None:
-        came_from, inner = state.gait, state.inner
+        squared = state.gait == "trot" and state.inner.squared  # the walk's own stance
         state.finished.append(self.behaviours[state.gait].telemetry_of(state.inner))
         state.gait, state.segment_start_s = wanted, state.t_s
         behaviour = self.behaviours[wanted]
-        if wanted == "walk" and not (came_from == "trot" and inner.squared):
+        if wanted == "walk" and not squared:
             # from another's stance: lift first the back leg that leaves the roomier triangle
             state.inner = behaviour.start(estimate, lift_first=roomier_back_leg(estimate))
         else:

@@ -25,6 +25,7 @@ from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RouteConfig, RoutePlanner
 from roughdog.planning.stance import home_offsets_B
 from roughdog.robot.params import LITTLEDOG, LittleDogParams
+from roughdog.robot.transforms import Rz
 from roughdog.terrain import HeightMap
 
 HOLD_S = 0.2  # stand this long before retrying when no pair step is feasible
@@ -117,21 +118,17 @@ class TrotPlanner(FollowsRoute):
         stance_W: np.ndarray,
         legs: tuple[int, ...],
         body_from: tuple[np.ndarray, np.ndarray],
-        previous: cadence.Cadence | None,
+        cad: cadence.Cadence,
     ) -> TrotStep:
-        """A pair step that squares the stance: `legs` land at their home spots about the
-        other pair's centre (route heading), so a trot coming to rest leaves the rectangle a
-        walk starts from, not one pair half a stride ahead of the other."""
-        cfg = self.config
-        cad = previous or cadence.choose(cfg, 0.0, 1.0, 0.0)
+        """A pair step at `cad` that squares the stance: `legs` land at their home spots about
+        the other pair's centre (route heading), so a trot coming to rest leaves the rectangle
+        a walk starts from, not one pair half a stride ahead of the other."""
         others = [g for g in range(4) if g not in legs]
         centre = stance_W[others, :2].mean(axis=0)
         s0, _ = self.route.nearest(centre)
-        yaw = self.route.heading_at(s0)
-        c, s = np.cos(yaw), np.sin(yaw)
-        rot = np.array([[c, -s], [s, c]])
+        rot = Rz(self.route.heading_at(s0))[:2, :2]
         targets = np.array([self.on_ground(centre + rot @ self._home_xy[g]) for g in legs])
-        return self._pair(stance_W, tuple(legs), targets, body_from, cad, cfg.swing_height_m)
+        return self._pair(stance_W, legs, targets, body_from, cad, self.config.swing_height_m)
 
     def _pair(
         self,
