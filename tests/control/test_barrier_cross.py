@@ -96,6 +96,30 @@ def test_the_trunk_rests_on_the_top_only_in_frames_that_declare_it(scripted):
             assert s - hx < float(np.max(ob.far_s_m)) and s + hx > float(np.min(ob.near_s_m))
 
 
+def test_on_a_coarse_map_every_rest_bears_on_the_top_not_on_a_face_or_the_floor():
+    """At 1 cm a cell the 3 cm wall's top is 2 cm wide and its faces slope over a cell each;
+    the slide on past the top once rested the trunk's rear end low on the far face, the body
+    planned 5.6 cm above the floor (family A boards at 1 cm: 3 of 8 crossed, 6 with this)."""
+    course = make_course("barrier", height_m=H_M, seed=1, family="B", resolution_m=0.01)
+    course = start_before(course, feet_clear_m=0.05)
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    maneuver = BarrierCross(BarrierCrossConfig(), course)
+    frames = maneuver.script(est)
+    assert not isinstance(frames, str), frames
+    top = maneuver.obstacle.top_z_m
+    hx, hy, hz = maneuver.params.body_box_half_m
+    gx, gy = np.meshgrid(np.linspace(-hx, hx, 49), np.linspace(-hy, hy, 5))
+    p_B = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
+    pressing = [f for f in frames if f.rest and _trunk_gap_m(maneuver, f) < 0.0]
+    assert len(pressing) >= 5
+    for f in pressing:
+        p_W = p_B @ rpy_to_R(*f.rpy).T + f.p_WB
+        ground = course.height(p_W[:, 0], p_W[:, 1])
+        k = int(np.argmin(p_W[:, 2] - ground))
+        assert ground[k] >= top - maneuver.config.rest_on_m - 1e-9, f.label
+        assert f.p_WB[2] > top, f.label
+
+
 def test_after_the_lift_off_the_trunk_end_stays_well_past_the_barrier(scripted):
     """The feet step on short and the body lags its plan by 2-3 cm: from the last rest on,
     wherever the trunk is low enough to touch the top, its end is kept `trunk_pass_m -

@@ -58,6 +58,8 @@ class BarrierCrossConfig:
     trunk_pass_m: float = 0.04  # the trunk's end past the far face before the body lowers
     rest_press_m: float = 0.004  # a resting trunk's bottom set this far into the top
     rest_lift_m: float = 0.008  # ... and lifted this far above it to move on
+    rest_on_m: float = 0.01  # a resting trunk bears on the terrain this near the top ...
+    rest_shift_max_m: float = 0.05  # ... moved up to this far along the course to do so
     foot_clear_m: float = 0.02  # a crossing foot's bottom above the barrier's top
     lift_m: float = 0.03  # a step's rise off the ground, and its last descent
     front_wait_m: float = 0.05  # the front feet come up this far before the near face
@@ -93,6 +95,8 @@ class BarrierCrossConfig:
         "trunk_pass_m": (0.0, 0.1),
         "rest_press_m": (0.0, 0.02),
         "rest_lift_m": (0.0, 0.05),
+        "rest_on_m": (0.0, 0.2),
+        "rest_shift_max_m": (0.0, 0.2),
         "foot_clear_m": (0.005, 0.08),
         "lift_m": (0.005, 0.1),
         "front_wait_m": (0.02, 0.15),

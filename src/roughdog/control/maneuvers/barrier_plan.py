@@ -281,9 +281,20 @@ class BarrierPlan:
 
     def rest_pose(self, s_m: float, pitch: float) -> tuple[np.ndarray, float]:
         """The body at `s_m` along the course, pitched, with the trunk's bottom pressed
-        `rest_press_m` into the top under it: (p_WB, pitch)."""
+        `rest_press_m` into the top under it: (p_WB, pitch). Where the trunk there would
+        bear on the barrier's face or the floor, not on its top (the top narrower than the
+        faces' feet, as on a coarse map), the body goes to the nearest place within
+        `rest_shift_max_m` where it bears within `rest_on_m` of the top."""
+        c, R = self.c, self.R(pitch)
+        for ds in np.arange(0.0, c.rest_shift_max_m + 1e-9, 0.0025):
+            for s in (s_m - ds, s_m + ds) if ds else (s_m,):
+                p = np.array([*self._at(s), 0.0])
+                clear, ground = self._resting_on(p, R)
+                if ground >= self.ob.top_z_m - c.rest_on_m:
+                    p[2] = -clear - c.rest_press_m
+                    return p, pitch
         p = np.array([*self._at(s_m), 0.0])
-        p[2] = -self.trunk_clearance(p, self.R(pitch)) - self.c.rest_press_m
+        p[2] = -self.trunk_clearance(p, R) - c.rest_press_m
         return p, pitch
 
     def move(self, legs, targets, pose, clear_z, label: str) -> bool:
@@ -427,14 +438,26 @@ class BarrierPlan:
             slack = min(slack, triangle_margin_m(cog_xy, tri) - c.cog_margin_m)
         return slack
 
+    def _resting_on(self, p_WB, R) -> tuple[float, float]:
+        """The trunk box's least clearance above the terrain under it, and the terrain's
+        height where it is least (what a lowered trunk comes to bear on), m."""
+        p_W = self._trunk_bottom_W(p_WB, R)
+        ground = self.course.height(p_W[:, 0], p_W[:, 1])
+        k = int(np.argmin(p_W[:, 2] - ground))
+        return float(p_W[k, 2] - ground[k]), float(ground[k])
+
+    def _trunk_bottom_W(self, p_WB, R) -> np.ndarray:
+        """(125, 3) points on the trunk box's bottom, W."""
+        hx, hy, hz = self.params.body_box_half_m
+        gx, gy = np.meshgrid(np.linspace(-hx, hx, 25), np.linspace(-hy, hy, 5))
+        p_B = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
+        return p_B @ R.T + p_WB
+
     def trunk_clearance(self, p_WB, R, around_m: float = 0.0) -> float:
         """The trunk box's bottom above the terrain under it (least, m); `around_m`: above
         the highest terrain within that distance of each point (so that a face just ahead
         of the nose counts)."""
-        hx, hy, hz = self.params.body_box_half_m
-        gx, gy = np.meshgrid(np.linspace(-hx, hx, 25), np.linspace(-hy, hy, 5))
-        p_B = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, -hz)])
-        p_W = p_B @ R.T + p_WB
+        p_W = self._trunk_bottom_W(p_WB, R)
         if around_m > 0.0:
             H = dilated_heights(self.course, around_m)
             ground = H[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
