@@ -286,15 +286,17 @@ class BarrierPlan:
         faces' feet, as on a coarse map), the body goes to the nearest place within
         `rest_shift_max_m` where it bears within `rest_on_m` of the top."""
         c, R = self.c, self.R(pitch)
-        for ds in np.arange(0.0, c.rest_shift_max_m + 1e-9, 0.0025):
-            for s in (s_m - ds, s_m + ds) if ds else (s_m,):
-                p = np.array([*self._at(s), 0.0])
-                clear, ground = self._resting_on(p, R)
-                if ground >= self.ob.top_z_m - c.rest_on_m:
-                    p[2] = -clear - c.rest_press_m
-                    return p, pitch
-        p = np.array([*self._at(s_m), 0.0])
-        p[2] = -self.trunk_clearance(p, R) - c.rest_press_m
+        shifts = np.arange(0.0025, c.rest_shift_max_m + 1e-9, 0.0025)
+        first = None
+        for s in (s_m, *(s_m + sign * d for d in shifts for sign in (-1.0, 1.0))):
+            p = np.array([*self._at(s), 0.0])
+            clear, ground = self._resting_on(p, R)
+            first = first or (p, clear)
+            if ground >= self.ob.top_z_m - c.rest_on_m:
+                break
+        else:  # nowhere near: as asked
+            p, clear = first
+        p[2] = -clear - c.rest_press_m
         return p, pitch
 
     def move(self, legs, targets, pose, clear_z, label: str) -> bool:
@@ -457,13 +459,11 @@ class BarrierPlan:
         """The trunk box's bottom above the terrain under it (least, m); `around_m`: above
         the highest terrain within that distance of each point (so that a face just ahead
         of the nose counts)."""
+        if around_m <= 0.0:
+            return self._resting_on(p_WB, R)[0]
         p_W = self._trunk_bottom_W(p_WB, R)
-        if around_m > 0.0:
-            H = dilated_heights(self.course, around_m)
-            ground = H[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]
-        else:
-            ground = self.course.height(p_W[:, 0], p_W[:, 1])
-        return float(np.min(p_W[:, 2] - ground))
+        H = dilated_heights(self.course, around_m)
+        return float(np.min(p_W[:, 2] - H[self.course.nearest_cell(p_W[:, 0], p_W[:, 1])]))
 
 
 __all__ = ["HOME_X_M", "HOME_Y_M", "LEG_NAMES", "BarrierPlan"]
