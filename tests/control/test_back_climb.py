@@ -8,13 +8,16 @@ import numpy as np
 import pytest
 
 from roughdog.control.maneuvers.back_climb import BackClimb, BackClimbConfig
-from roughdog.control.support import triangle_margin_m
+from roughdog.control.maneuvers.keyframes import along
+from roughdog.control.support import polygon_margin_m, triangle_margin_m
 from roughdog.planning.obstacles import find_obstacle, start_before
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W
 from roughdog.robot.transforms import rpy_to_R
 from roughdog.sim.simulator import Simulator
 from roughdog.terrain.generators import make_course
+
+_DISC = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [0.7, 0.7], [-0.7, 0.7]])
 
 
 def before_tallest(course, *, feet_clear_m: float = 0.04):
@@ -153,12 +156,57 @@ def test_climbs_an_8_cm_block_in_simulation():
     assert np.all(s >= climb._ob.near_s_at(climb._lat) + edge_m - 1e-3), s
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="no script at 9-10.8 cm: with the second back foot on the floor, no body pose "
-    "clears its knee of the riser and keeps every foot in reach and the COG over the rest",
-)
-def test_climbs_a_tall_block():
+def test_climbs_a_tall_block_resting_on_the_nose():
+    """10.8 cm: no feet-only script exists, so the back feet cross with the nose resting on
+    the top; the robot ends level with all four feet on the block."""
     climb, rollout = _climb(0.108)
     assert rollout.outcome.name == "DONE" and not climb.state.stopped_for
-    assert np.all(rollout.p_W_feet[-1][:, 2] > climb._ob.far_z_m)
+    top_z = climb._ob.far_z_m + climb.params.foot_radius_m
+    assert np.allclose(rollout.p_W_feet[-1][:, 2], top_z, atol=0.005)
+    labels = [f.label for f in climb.state.frames]
+    assert "BR over the edge (resting)" in labels and "BL over the edge (resting)" in labels
+
+
+def test_a_nose_rest_bears_on_the_top_and_holds_the_cog_over_its_support():
+    course, climb, frames = _scripted(0.108)
+    assert not isinstance(frames, str), frames
+    ob, c = climb._ob, climb.config
+    resting = [f for f in frames if f.rest]
+    assert resting and all(f.rest_xy is not None for f in resting)
+    for f in resting:  # it bears on the block's top, past the edge
+        s, _ = ob.frame(f.rest_xy)
+        assert np.all(s > np.max(ob.near_s_m))
+        np.testing.assert_allclose(course.height(*f.rest_xy.T), ob.far_z_m, atol=1e-9)
+        if f.swing:  # the COG over the other feet and where the trunk bears
+            R = rpy_to_R(*f.rpy)
+            before = frames[frames.index(f) - 1].p_W_feet
+            q, ok = feet_ik_W(f.p_WB, R, before)
+            assert ok.all(), f.label
+            cog = (f.p_WB + R @ cog_B(q))[:2]
+            hold = np.delete(before, f.swing, axis=0)[:, :2]
+            m = polygon_margin_m(cog, np.vstack([hold, f.rest_xy]))
+            assert m >= c.rest_margin_m - 0.003, f.label
+
+
+def test_the_back_feet_ways_over_the_edge_clear_the_block_and_stay_in_reach():
+    """Oracle: the height map under the foot's sphere, and the IK, along the whole way as it
+    is followed (waypoints and the segments between them), not only at the planned cells."""
+    course, climb, frames = _scripted(0.108)
+    assert not isinstance(frames, str), frames
+    r = climb.params.foot_radius_m
+    ways = [f for f in frames if f.path is not None]
+    assert len(ways) == 2
+    for f in ways:
+        R = rpy_to_R(*f.rpy)
+        leg = f.swing[0]
+        for u in np.linspace(0.0, 1.0, 400)[1:-1]:
+            p = along(f.path, u)
+            ground = max(course.height(p[0] + dx, p[1] + dy) for dx, dy in _DISC * r)
+            assert p[2] - r >= ground - 1e-3, (f.label, u)
+            feet = f.p_W_feet.copy()
+            feet[leg] = p
+            assert feet_ik_W(f.p_WB, R, feet)[1][leg], (f.label, u)
+        s0, _ = climb._ob.frame(f.path[0, :2])
+        s1, _ = climb._ob.frame(f.path[-1, :2])
+        edge = np.max(climb._ob.near_s_m)
+        assert s0 < edge < s1  # from the floor before the riser onto the top

@@ -34,3 +34,25 @@ def test_a_lighter_weight_takes_a_smaller_share():
     assert all(a > b for a, b in zip(shares, shares[1:]))
     mask = vertical_force_shares(FEET, np.array([True, True, True, True]), cog, W_N)
     np.testing.assert_allclose(mask, vertical_force_shares(FEET, np.ones(4), cog, W_N))
+
+
+def test_a_resting_trunk_takes_its_share_and_the_feet_the_rest():
+    """With the trunk bearing at two points ahead of the feet (a nose resting on a step),
+    the feet's forces and the rest's balance the weight at the COG (oracle: the rest's force
+    is what the feet leave, and its moment closes the balance)."""
+    cog = np.array([0.13, 0.0])  # ahead of the front feet: the feet alone cannot hold it
+    rest = np.array([[0.22, 0.03], [0.22, -0.03]])
+    stance = np.array([1.0, 1.0, 1.0, 0.0])
+    f = vertical_force_shares(FEET, stance, cog, W_N, rest)
+    assert (f >= 0).all() and f[3] == 0.0
+    left = W_N - f.sum()
+    assert 0.0 < left < W_N
+    # the rest's two forces: whatever closes both moments, shared by its two points
+    m = _moments(f, cog)
+    f_rest = np.linalg.lstsq((rest - cog).T, -m, rcond=None)[0]
+    assert f_rest.sum() == pytest.approx(left, rel=1e-6)
+    assert (f_rest > 0).all()
+    np.testing.assert_allclose(
+        vertical_force_shares(FEET, stance, cog, W_N),
+        vertical_force_shares(FEET, stance, cog, W_N, None),
+    )

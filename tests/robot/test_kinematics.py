@@ -19,6 +19,7 @@ from roughdog.robot.kinematics import (
     foot_position_B,
     leg_constants,
     leg_ik_B,
+    leg_ik_rows_B,
     lower_leg_rotations_B,
 )
 from roughdog.robot.params import LITTLEDOG as P
@@ -151,6 +152,21 @@ def test_ik_inverts_fk_in_the_knee_branch():
             res = leg_ik_B(p[int(leg)], leg)
             assert res.ok and res.reason == "ok"
             np.testing.assert_allclose(res.q, q_ik[int(leg)], atol=1e-12)
+
+
+def test_many_rows_of_one_leg_solve_as_the_single_leg_ik():
+    rng = np.random.default_rng(4)
+    qs = _branch_samples(rng, 60)
+    for leg in LEGS:
+        i = int(leg)
+        p = np.array([feet_positions_B(q)[i] for q in qs])
+        p = np.vstack([p, P.p_B_hip(leg) + np.array([0.0, 0.02, -0.25])])  # one out of reach
+        q_rows, ok = leg_ik_rows_B(p, i)
+        for row, q_row, good in zip(p, q_rows, ok):
+            res = leg_ik_B(row, leg)
+            assert good == res.ok
+            np.testing.assert_allclose(q_row, res.q, atol=1e-12)
+        assert ok[:-1].all() and not ok[-1]
 
 
 def test_ik_world_frame_and_home_branch():

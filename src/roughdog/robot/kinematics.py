@@ -268,6 +268,17 @@ def leg_ik_B(p_B_foot: np.ndarray, leg: Leg, params: LittleDogParams = LITTLEDOG
     return IkResult(q[0], False, _reason(r[0], i, c))
 
 
+def leg_ik_rows_B(
+    p_B_feet: np.ndarray, leg: int, params: LittleDogParams = LITTLEDOG
+) -> tuple[np.ndarray, np.ndarray]:
+    """IK of one leg for many foot centres (n, 3) in B: (q (n, 3), ok (n,))."""
+    c = leg_constants(params)
+    i = int(leg)
+    return _ik_rows(
+        np.atleast_2d(np.asarray(p_B_feet, dtype=float)) - c.p_B_hip[i], c, slice(i, i + 1)
+    )
+
+
 def _reason(r: np.ndarray, i: int, c: LegConstants) -> str:
     parts = []
     wz2 = r[1] ** 2 + r[2] ** 2 - c.dy2[i]
@@ -310,4 +321,5 @@ __all__ = [
     "foot_position_B",
     "leg_constants",
     "leg_ik_B",
+    "leg_ik_rows_B",
 ]

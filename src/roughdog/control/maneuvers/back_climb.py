@@ -11,8 +11,10 @@ referee counts any trunk contact as a fall) and every foot, stance or at a swing
 within the leg's reach. Before each swing the body moves the COG the least way into the other
 three feet's support triangle, `cog_margin_m` inside it. The front feet lead well onto the
 top (`lead_m`) while the back feet cross, so that the second back foot lifts over a long
-triangle. Blocks up to 8.5 cm are climbed; above that no pose holds the COG over the three feet
-on top while the second back foot's knee (the hind knees point forward) clears the riser.
+triangle. Blocks up to 8.5 cm are climbed so; above that no pose holds the COG over the three
+feet on top while the second back foot's knee (the hind knees point forward) clears the riser,
+and the back feet cross instead with the trunk's nose resting on the top (`nose_rest`, as the
+paper's climb balances partly on the body): 9-10.8 cm.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import numpy as np
 
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
+from roughdog.control.maneuvers.nose_rest import bearing, plan_nose_rest
 from roughdog.control.maneuvers.selection import ahead_of_front_feet
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
 from roughdog.conventions import mirrored
@@ -37,6 +40,7 @@ TRUNK_HALF_M = (0.12, 0.045, 0.035)  # the referee's trunk box, about the body o
 SWING_ORDER = (3, 1, 2, 0)  # BR, FR, BL, FL: the walk's cycle
 _AROUND = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=float)
 BACK_ORDER = (1, 3, 0, 2)  # FR, BR, FL, BL: stepping backwards
+LEG_NAMES = ("FL", "FR", "BL", "BR")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,6 +71,14 @@ class BackClimbConfig:
     bend_weight: float = 1.0  # ... with this weight against the height's and pitch's
     shin_tries: int = 300  # the best poses tried for the shins' clearance
     cog_margin_m: float = 0.025  # the COG this far inside each swing's support triangle
+    # Where the feet alone cannot bring the back feet up (9-10.8 cm), the nose rests on the
+    # top (`nose_rest`): pressed this far in, ...
+    rest_press_m: float = 0.004
+    rest_land_m: float = 0.025  # ... the back feet landing this far past the edge, ...
+    rest_margin_m: float = 0.015  # ... the COG this far inside the feet and the nose's contact
+    rest_lift_m: float = 0.015  # ... a front foot's rise stepping on along the top
+    rest_shift_s: float = 1.5  # onto the nose, and off it
+    rest_swing_s: float = 2.0  # a back foot's way over the edge
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "shift_s": (0.1, 5.0),
@@ -92,6 +104,12 @@ class BackClimbConfig:
         "leg_m": (0.06, 0.17),
         "bend_weight": (0.0, 10.0),
         "cog_margin_m": (0.0, 0.05),
+        "rest_press_m": (0.0, 0.02),
+        "rest_land_m": (0.015, 0.1),
+        "rest_margin_m": (0.0, 0.05),
+        "rest_lift_m": (0.005, 0.05),
+        "rest_shift_s": (0.1, 5.0),
+        "rest_swing_s": (0.1, 5.0),
     }
 
 
@@ -143,8 +161,11 @@ class BackClimb(ScriptedManeuver, Driven):
         # Over the edge the right feet lead, as written; where the edge is the nearer on
         # the left line (a slanted step), the script is mirrored and the left feet lead.
         flip = mirrored if ob.yaw_rad < 0.0 else tuple
+        saved = None
         try:
             for stage, goal in enumerate(targets):
+                if stage == 2 and ob.rise_m > 0.0:  # where the nose rest would begin
+                    saved = (list(frames), s.copy())
                 if goal is not None:
                     back = np.sum(goal - s) < 0  # backwards: the front legs lead
                     while np.max(np.abs(goal - s)) > c.min_step_m:
@@ -159,11 +180,153 @@ class BackClimb(ScriptedManeuver, Driven):
                     s[leg] = edge[leg] + c.edge_m
                     frames += self._step(frames, estimate, s, leg, "over the edge")
         except ValueError as e:
-            return f"{ob.describe()}: {e}"
+            if saved is None:
+                return f"{ob.describe()}: {e}"
+            frames, s = saved
+            try:
+                frames += self._nose_rest(frames, estimate, s, flip)
+            except ValueError as rest:
+                return f"{ob.describe()}: {e}; resting on the nose: {rest}"
         feet = self._feet(s)
         body = feet.mean(axis=0) + np.array([0.0, 0.0, c.height_m])
         frames.append(keyframe(c.level_s, body, [0.0, 0.0, self._yaw], feet, label="level"))
         return frames
+
+    def _nose_rest(self, frames, estimate, s, flip) -> list[Keyframe]:
+        """The back feet up with the nose resting on the top (`nose_rest`), from the front
+        feet just past the edge; `s` is moved on to where the feet end."""
+        c = self.config
+        order, front_order = flip((3, 2)), flip((1, 0))
+        plan = plan_nose_rest(
+            self.course, self._ob, self._lat, s[:2].copy(), order, front_order, c, self.params
+        )
+        if isinstance(plan, str):
+            raise ValueError(plan)
+        out: list[Keyframe] = []
+        for leg in flip(SWING_ORDER):  # the back feet to their places before crossing
+            if leg >= 2:
+                while abs(plan.s_back_floor[leg - 2] - s[leg]) > c.min_step_m:
+                    s[leg] += np.clip(plan.s_back_floor[leg - 2] - s[leg], -c.stride_m, c.stride_m)
+                    out += self._step(frames + out, estimate, s, leg)
+        pose = plan.cross
+        rest = dict(rest=True, rest_xy=bearing(pose))
+        out.append(
+            keyframe(
+                c.rest_shift_s, pose.p_WB, pose.rpy, self._feet(s), label="onto the nose", **rest
+            )
+        )
+        for leg in order:
+            s[leg] = plan.s_back_top[leg - 2]
+            name = f"{LEG_NAMES[leg]} over the edge (resting)"
+            out.append(
+                keyframe(
+                    c.rest_swing_s,
+                    pose.p_WB,
+                    pose.rpy,
+                    self._feet(s),
+                    swing=(leg,),
+                    path=plan.paths[leg],
+                    label=name,
+                    **rest,
+                )
+            )
+        for leg, s_to, step_pose in plan.front_steps:
+            if step_pose is not pose:
+                pose = step_pose
+                feet = self._feet(s)
+                rest["rest_xy"] = bearing(pose)
+                out.append(
+                    keyframe(c.rest_shift_s, pose.p_WB, pose.rpy, feet, label="slide", **rest)
+                )
+            s[leg] = s_to
+            feet = self._feet(s)
+            out.append(
+                keyframe(
+                    c.swing_s,
+                    pose.p_WB,
+                    pose.rpy,
+                    feet,
+                    swing=(leg,),
+                    clear_z_m=float(feet[leg, 2]) + c.rest_lift_m,
+                    label=f"{LEG_NAMES[leg]} step on (resting)",
+                    **rest,
+                )
+            )
+        body = feet.mean(axis=0) + np.array([0.0, 0.0, c.height_m])
+        frames.append(keyframe(c.level_s, body, [0.0, 0.0, self._yaw], feet, label="level"))
+        return frames
+
+    def _nose_rest(self, frames, estimate, s, flip) -> list[Keyframe]:
+        """The back feet up with the nose resting on the top (`nose_rest`), from the front
+        feet just past the edge; `s` is moved on to where the feet end."""
+        c = self.config
+        order, front_order = flip((3, 2)), flip((1, 0))
+        plan = plan_nose_rest(
+            self.course, self._ob, self._lat, s[:2].copy(), order, front_order, c, self.params
+        )
+        if isinstance(plan, str):
+            raise ValueError(plan)
+        out: list[Keyframe] = []
+        for leg in flip(SWING_ORDER):  # the back feet to their places before crossing
+            if leg >= 2:
+                while abs(plan.s_back_floor[leg - 2] - s[leg]) > c.min_step_m:
+                    s[leg] += np.clip(plan.s_back_floor[leg - 2] - s[leg], -c.stride_m, c.stride_m)
+                    out += self._step(frames + out, estimate, s, leg)
+        pose = plan.cross
+        rest = dict(rest=True, rest_xy=bearing(pose))
+        out.append(
+            keyframe(
+                c.rest_shift_s, pose.p_WB, pose.rpy, self._feet(s), label="onto the nose", **rest
+            )
+        )
+        for leg in order:
+            s[leg] = plan.s_back_top[leg - 2]
+            name = f"{LEG_NAMES[leg]} over the edge (resting)"
+            out.append(
+                keyframe(
+                    c.rest_swing_s,
+                    pose.p_WB,
+                    pose.rpy,
+                    self._feet(s),
+                    swing=(leg,),
+                    path=plan.paths[leg],
+                    label=name,
+                    **rest,
+                )
+            )
+        for leg, s_to, step_pose in plan.front_steps:
+            if step_pose is not pose:
+                pose = step_pose
+                feet = self._feet(s)
+                rest["rest_xy"] = bearing(pose)
+                out.append(
+                    keyframe(c.rest_shift_s, pose.p_WB, pose.rpy, feet, label="slide", **rest)
+                )
+            s[leg] = s_to
+            feet = self._feet(s)
+            out.append(
+                keyframe(
+                    c.swing_s,
+                    pose.p_WB,
+                    pose.rpy,
+                    feet,
+                    swing=(leg,),
+                    clear_z_m=float(feet[leg, 2]) + c.rest_lift_m,
+                    label=f"{LEG_NAMES[leg]} step on (resting)",
+                    **rest,
+                )
+            )
+        feet = self._feet(s)
+        body = feet.mean(axis=0) + np.array([0.0, 0.0, c.height_m])
+        out.append(
+            keyframe(c.rest_shift_s, body, [0.0, 0.0, self._yaw], feet, label="off the nose")
+        )
+        for leg in front_order:  # what the rests left of the front feet's way on
+            goal = self._ob.near_s_at(self._lat[leg]) + c.rest_land_m + c.spread_m
+            while goal - s[leg] > c.min_step_m:
+                s[leg] += min(goal - s[leg], c.stride_m)
+                out += self._step(frames + out, estimate, s, leg, "step on")
+        return out
 
     @property
     def _yaw(self) -> float:

@@ -43,6 +43,8 @@ class Keyframe:
     gravity_ff: bool = True  # carry the weight on the stance legs with gravity torques
     rest: bool = False  # the trunk rests on the terrain at this frame (into and out of it too)
     path: np.ndarray | None = None  # (k, 3) the one swinging foot's waypoints, start to end
+    rest_xy: np.ndarray | None = None  # (k, 2) where a resting trunk bears: with gravity_ff
+    # the stance legs carry only their share of the weight (else the legs sag or lift it off)
 
 
 def keyframe(
@@ -57,6 +59,7 @@ def keyframe(
     gravity_ff: bool = True,
     rest: bool = False,
     path=None,
+    rest_xy=None,
 ) -> Keyframe:
     """A key frame from anything array-like (copied, as floats)."""
     return Keyframe(
@@ -70,6 +73,7 @@ def keyframe(
         gravity_ff,
         rest,
         None if path is None else np.array(path, dtype=float).reshape(-1, 3),
+        None if rest_xy is None else np.array(rest_xy, dtype=float).reshape(-1, 2),
     )
 
 
@@ -220,7 +224,7 @@ class ScriptedManeuver:
         stance = np.ones(4, dtype=bool)
         stance[list(frame.swing)] = False
         cog_W = p_WB + R_WB @ cog_B(q)
-        tau = gravity_torques(q, R_WB, feet, stance, cog_W, self.params)
+        tau = gravity_torques(q, R_WB, feet, stance, cog_W, self.params, frame.rest_xy)
         return JointCommand(q_des=q, tau_ff=tau, trunk_rest=rest)
 
     def can_hand_over(self, state: ScriptState, estimate: StateEstimate) -> bool:
