@@ -26,10 +26,10 @@ import numpy as np
 
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
-from roughdog.control.maneuvers.nose_rest import bearing, plan_nose_rest
+from roughdog.control.maneuvers.nose_rest import AROUND, bearing, plan_nose_rest
 from roughdog.control.maneuvers.selection import ahead_of_front_feet
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
-from roughdog.conventions import mirrored
+from roughdog.conventions import Leg, mirrored
 from roughdog.planning.obstacles import find_obstacle
 from roughdog.robot.cog import cog_B
 from roughdog.robot.kinematics import feet_ik_W, leg_constants
@@ -38,9 +38,7 @@ from roughdog.robot.transforms import rpy_to_R
 
 TRUNK_HALF_M = (0.12, 0.045, 0.035)  # the referee's trunk box, about the body origin
 SWING_ORDER = (3, 1, 2, 0)  # BR, FR, BL, FL: the walk's cycle
-_AROUND = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=float)
 BACK_ORDER = (1, 3, 0, 2)  # FR, BR, FL, BL: stepping backwards
-LEG_NAMES = ("FL", "FR", "BL", "BR")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -217,7 +215,7 @@ class BackClimb(ScriptedManeuver, Driven):
         )
         for leg in order:
             s[leg] = plan.s_back_top[leg - 2]
-            name = f"{LEG_NAMES[leg]} over the edge (resting)"
+            name = f"{Leg(leg).name} over the edge (resting)"
             out.append(
                 keyframe(
                     c.rest_swing_s,
@@ -248,7 +246,7 @@ class BackClimb(ScriptedManeuver, Driven):
                     feet,
                     swing=(leg,),
                     clear_z_m=float(feet[leg, 2]) + c.rest_lift_m,
-                    label=f"{LEG_NAMES[leg]} step on (resting)",
+                    label=f"{Leg(leg).name} step on (resting)",
                     **rest,
                 )
             )
@@ -294,7 +292,7 @@ class BackClimb(ScriptedManeuver, Driven):
             stances.append(foot.copy())
             stances[-1][leg, 2] = z
         p_WB, rpy = self._pose(stances, tri, inset)
-        label = f"{'FL FR BL BR'.split()[leg]} {what}"
+        label = f"{Leg(leg).name} {what}"
         return [
             keyframe(c.shift_s, p_WB, rpy, before, label=f"shift for {label}"),
             keyframe(c.swing_s, p_WB, rpy, after, swing=(leg,), clear_z_m=clear_z, label=label),
@@ -385,7 +383,7 @@ class BackClimb(ScriptedManeuver, Driven):
         pts = (knee + f * (feet - knee)).reshape(-1, 3)
         r = self.params.shin_capsule_radius_m + 0.004
         ground = np.max(  # the highest ground within the capsule's radius (a riser's face)
-            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in _AROUND * r], axis=0
+            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in AROUND * r], axis=0
         )
         return bool(np.all(pts[:, 2] - ground >= r))
 

@@ -37,7 +37,7 @@ if TYPE_CHECKING:
     from roughdog.terrain.heightmap import HeightMap
 
 _BELLY_X, _BELLY_Y = np.meshgrid(np.linspace(-1.0, 1.0, 49), [-1.0, 0.0, 1.0])
-_AROUND = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=float)
+AROUND = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]], dtype=float)  # a disc's probes
 PITCHES_RAD = np.arange(-0.3, 0.301, 0.025)  # the rest poses searched (> 0: nose down)
 AHEAD_M = np.arange(-0.03, 0.15, 0.005)  # ... the body this far past the edge
 FLOOR_M = np.arange(0.05, 0.121, 0.01)  # the back feet this far short of it before crossing
@@ -60,7 +60,8 @@ def rest_pose(
     rpy = np.array([0.0, pitch_rad, yaw_rad])
     R = rpy_to_R(*rpy)
     hx, hy, hz = box_half_m
-    pts_B = np.column_stack([hx * _BELLY_X.ravel(), hy * _BELLY_Y.ravel(), -hz * np.ones(147)])
+    x, y = hx * _BELLY_X.ravel(), hy * _BELLY_Y.ravel()
+    pts_B = np.column_stack([x, y, np.full(x.size, -hz)])
     pts = np.array([*p_xy, 0.0]) + pts_B @ R.T
     gap = pts[:, 2] - np.asarray(course.height(pts[:, 0], pts[:, 1]))
     z = -float(np.min(gap)) - press_m
@@ -105,7 +106,7 @@ class LegCheck:
 
     def _clear(self, pts: np.ndarray, rad: float) -> np.ndarray:
         ground = np.max(
-            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in _AROUND * rad],
+            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in AROUND * rad],
             axis=0,
         )
         return pts[:, 2] - ground >= rad
@@ -176,7 +177,6 @@ class NoseRestPlan:
     s_back_top: np.ndarray  # (2,) ... after
     paths: dict  # leg -> (k, 3) way over the edge
     front_steps: list  # (leg, s along its line, RestPose) in turn
-    margin_m: float  # the least COG margin over the swings
 
 
 def plan_nose_rest(
@@ -215,25 +215,24 @@ def plan_nose_rest(
             xy = ob.point(float(np.mean(edge)) + ds, centre)
             pose = rest_pose(course, xy, pitch, yaw, params.body_box_half_m, c.rest_press_m)
             rests.append((pose, LegCheck(course, pose, params, c.reach_margin_m)))
+    F1 = [foot(k, s_front[k]) for k in (0, 1)]
     top = [foot(k, edge[k] + c.rest_land_m) for k in (2, 3)]
+    corner = [foot(k, edge[k] + r) + np.array([0.0, 0.0, 0.005]) for k in (2, 3)]
+    # where a back foot may stand before crossing, nearest the edge first
+    floor_cands = [np.array([foot(k, edge[k] - b) for b in FLOOR_M]) for k in (2, 3)]
     first, second = order
     crossing = []
     for pose, chk in rests:
-        if not all(chk.ok(k, foot(k, s_front[k]), on_ground=True)[0] for k in (0, 1)):
+        if not all(chk.ok(k, F1[k], on_ground=True)[0] for k in (0, 1)):
             continue
         if not all(chk.ok(k, top[k - 2], on_ground=True)[0] for k in (2, 3)):
             continue
-        corner = [foot(k, edge[k] + r) + np.array([0.0, 0.0, 0.005]) for k in (2, 3)]
         if not all(chk.ok(k, corner[k - 2])[0] for k in (2, 3)):  # over the edge, at least
             continue
-        floors = []
-        for k in (2, 3):  # where a back foot may stand before crossing, nearest the edge first
-            cand = np.array([foot(k, edge[k] - b) for b in FLOOR_M])
-            floors.append(cand[chk.ok(k, cand, on_ground=True)])
+        floors = [cand[chk.ok(k, cand, on_ground=True)] for k, cand in zip((2, 3), floor_cands)]
         if not all(len(f) for f in floors):
             continue
         floor = [f[0] for f in floors]
-        F1 = [foot(k, s_front[k]) for k in (0, 1)]
         half = [top[k - 2] if k == first else floor[k - 2] for k in (2, 3)]
         m = min(margin(pose, [*F1, *floor], first), margin(pose, [*F1, *half], second))
         if m >= c.rest_margin_m:
@@ -247,7 +246,7 @@ def plan_nose_rest(
     s_on = edge[:2] + c.rest_land_m + c.spread_m
     s = np.array(s_front, dtype=float)
     lift = np.array([0.0, 0.0, c.rest_lift_m])
-    steps, m_steps = [], np.inf
+    steps = []
     for _ in range(3):
         for leg in front_order:
             before = [foot(k, s[k]) for k in (0, 1)] + top
@@ -275,9 +274,8 @@ def plan_nose_rest(
                 continue
             s[leg] = best[2]
             steps.append((leg, best[2], best[3]))
-            m_steps = min(m_steps, best[1])
     crossing.sort(key=lambda t: -t[0])
-    for m, pose, floors, chk in crossing:
+    for _, pose, floors, chk in crossing:
         paths, floor = {}, []
         for k in (2, 3):
             found = swing_path(chk, k, ob, float(lat[k]), floors[k - 2], top[k - 2])
@@ -288,11 +286,12 @@ def plan_nose_rest(
         if len(paths) == 2:
             s_floor = np.array([float(ob.frame(p[:2])[0]) for p in floor])
             s_top = edge[2:] + c.rest_land_m
-            return NoseRestPlan(pose, s_floor, s_top, paths, steps, float(min(m, m_steps)))
+            return NoseRestPlan(pose, s_floor, s_top, paths, steps)
     return "no nose rest gives the back feet a way over the edge"
 
 
 __all__ = [
+    "AROUND",
     "LegCheck",
     "bearing",
     "NoseRestPlan",
