@@ -210,3 +210,29 @@ def test_the_back_feet_ways_over_the_edge_clear_the_block_and_stay_in_reach():
         s1, _ = climb._ob.frame(f.path[-1, :2])
         edge = np.max(climb._ob.near_s_m)
         assert s0 < edge < s1  # from the floor before the riser onto the top
+
+
+@pytest.mark.parametrize("height_m", [0.085, 0.108])
+def test_the_trunk_keeps_its_belly_and_its_faces_off_the_block(height_m):
+    """Oracle: the trunk box of every key frame on the feet alone, sampled densely on its
+    belly and on its front and back faces against the height map: the belly clears the
+    ground, and no face point has ground within the face clearance before or behind it at
+    its own height (a nose pitched down ahead of a riser meets it with its front face)."""
+    course, climb, frames = _scripted(height_m)
+    assert not isinstance(frames, str), frames
+    c, (hx, hy, hz) = climb.config, climb.params.body_box_half_m
+    u = np.array([*climb._ob.direction, 0.0])
+    xs, ys, zs = np.linspace(-hx, hx, 41), np.linspace(-hy, hy, 5), np.linspace(-hz, hz, 15)
+    belly = np.array([(x, y, -hz) for x in xs for y in ys])
+    faces = np.array([(side * hx, y, z) for side in (-1, 1) for y in ys for z in zs])
+    for f in frames:
+        if f.rest:
+            continue
+        R = rpy_to_R(*f.rpy)
+        pts = f.p_WB + belly @ R.T
+        gap = pts[:, 2] - course.height(pts[:, 0], pts[:, 1])
+        assert np.min(gap) >= c.trunk_clear_m - 0.004, f.label
+        pts = f.p_WB + faces @ R.T
+        for d in np.linspace(-c.face_clear_m, c.face_clear_m, 7):
+            near = pts + d * u
+            assert np.all(near[:, 2] >= course.height(near[:, 0], near[:, 1])), (f.label, d)

@@ -6,10 +6,10 @@ at a time (the back-leg climb), and levels the body at the nominal height over t
 on the far level. The same script run on a step down lowers the robot off a block.
 
 Each key frame's body height and pitch are chosen on a grid: nearest the feet's own plane at
-the nominal height such that the trunk's belly clears the height map everywhere under it (the
-referee counts any trunk contact as a fall) and every foot, stance or at a swing's top, lies
-within the leg's reach. Before each swing the body moves the COG the least way into the other
-three feet's support triangle, `cog_margin_m` inside it. The front feet lead well onto the
+the nominal height such that the trunk's belly and its front and back faces clear the height
+map (the referee counts any trunk contact as a fall) and every foot, stance or at a swing's
+top, lies within the leg's reach. Before each swing the body moves the COG the least way into
+the other three feet's support triangle, `cog_margin_m` inside it. The front feet lead well onto the
 top (`lead_m`) while the back feet cross, so that the second back foot lifts over a long
 triangle. Blocks up to 8.5 cm are climbed so; above that no pose holds the COG over the three
 feet on top while the second back foot's knee (the hind knees point forward) clears the riser,
@@ -36,9 +36,23 @@ from roughdog.robot.kinematics import feet_ik_W, leg_constants
 from roughdog.robot.state import StateEstimate
 from roughdog.robot.transforms import rpy_to_R
 
-TRUNK_HALF_M = (0.12, 0.045, 0.035)  # the referee's trunk box, about the body origin
 SWING_ORDER = (3, 1, 2, 0)  # BR, FR, BL, FL: the walk's cycle
 BACK_ORDER = (1, 3, 0, 2)  # FR, BR, FL, BL: stepping backwards
+
+
+def trunk_outline_B(half_m, face_m: float) -> np.ndarray:
+    """Points of the trunk box's belly and its front and back faces (body frame, three lines
+    along it), the faces moved `face_m` out: where it must clear the ground. A nose pitched
+    down ahead of a riser meets the riser with its front face, not its belly."""
+    hx, hy, hz = half_m
+    belly = [(x, y, -hz) for x in np.linspace(-hx, hx, 17) for y in (-hy, 0.0, hy)]
+    faces = [
+        (side * (hx + face_m), y, z)
+        for side in (-1.0, 1.0)
+        for z in np.linspace(-hz, hz, 5)
+        for y in (-hy, 0.0, hy)
+    ]
+    return np.array(belly + faces)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,7 +75,8 @@ class BackClimbConfig:
     spread_m: float = 0.134  # front to back foot centres (the home stance's)
     half_width_m: float = 0.074  # foot lines either side of the centre line
     clear_m: float = 0.025  # a swing's travel height above the higher foothold
-    trunk_clear_m: float = 0.02  # the trunk's belly this far above the ground
+    trunk_clear_m: float = 0.02  # the trunk's belly this far above the ground, ...
+    face_clear_m: float = 0.015  # ... its front and back faces this far off it, every way
     reach_margin_m: float = 0.006  # hip to foot this far inside the leg's reach
     height_m: float = 0.12  # the nominal body height over the mean foot centre
     max_pitch_rad: float = 0.5
@@ -96,6 +111,7 @@ class BackClimbConfig:
         "half_width_m": (0.04, 0.1),
         "clear_m": (0.0, 0.08),
         "trunk_clear_m": (0.0, 0.08),
+        "face_clear_m": (0.0, 0.05),
         "reach_margin_m": (0.0, 0.05),
         "height_m": (0.08, 0.16),
         "max_pitch_rad": (0.0, 0.8),
@@ -165,7 +181,7 @@ class BackClimb(ScriptedManeuver, Driven):
                 if stage == 2 and ob.rise_m > 0.0:  # where the nose rest would begin
                     saved = (list(frames), s.copy())
                 if goal is not None:
-                    back = np.sum(goal - s) < 0  # backwards: the front legs lead
+                    back = np.any(goal[:2] - s[:2] < -c.min_step_m)  # the front legs lead
                     while np.max(np.abs(goal - s)) > c.min_step_m:
                         for leg in flip(BACK_ORDER if back else SWING_ORDER):
                             step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
@@ -340,12 +356,13 @@ class BackClimb(ScriptedManeuver, Driven):
             )
         cy, sy = np.cos(self._yaw), np.sin(self._yaw)
         cp, sp = np.cos(P)[:, None], np.sin(P)[:, None]
-        hx, hy, hz = TRUNK_HALF_M  # the trunk's belly, sampled
-        bx, by = (a.ravel() for a in np.meshgrid(np.linspace(-hx, hx, 17), [-hy, 0.0, hy]))
-        wx, wz = cp * bx - sp * hz, -sp * bx - cp * hz  # pitched, in the yawed frame
+        hz = self.params.body_box_half_m[2]
+        bx, by, bz = trunk_outline_B(self.params.body_box_half_m, c.face_clear_m).T
+        wx, wz = cp * bx + sp * bz, -sp * bx + cp * bz  # pitched, in the yawed frame
         px, py = X[:, None] + cy * wx - sy * by, Y[:, None] + sy * wx + cy * by
         ground = np.asarray(self.course.height(px.ravel(), py.ravel())).reshape(px.shape)
-        ok &= np.min(Z[:, None] + wz - ground, axis=1) >= c.trunk_clear_m
+        need = np.where(bz > -hz, c.face_clear_m, c.trunk_clear_m)  # the faces' sides too
+        ok &= np.all(Z[:, None] + wz - ground >= need, axis=1)
         lc = leg_constants(self.params)
         hip = lc.p_B_hip
         bend = np.zeros(D.shape)
