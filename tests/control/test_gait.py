@@ -199,13 +199,15 @@ def test_from_a_trot_stance_the_walk_first_lifts_the_back_leg_with_the_roomier_t
 
 
 def test_a_maneuver_stopped_resting_or_refused_ends_the_run_and_one_on_its_feet_walks_on():
-    from roughdog.planning.obstacles import start_before
+    from roughdog.planning.obstacles import find_obstacle, start_before
 
     course = start_before(
         make_course("barrier", height_m=0.108, seed=0, family="A"), feet_clear_m=0.05
     )
     est = Simulator(course, profile="hw", seed=0).estimate()
     frames = GaitSelector(GaitConfig(), course).behaviours["barrier_cross"].script(est)
+    wall = find_obstacle(course, course.start[:2], look_m=1.0)  # handed over for, so passed by
+    past_s_m = float(course.direction @ wall.point(float(np.max(wall.far_s_m)), 0.0)) + 0.01
     resting = 1 + next(i for i, f in enumerate(frames) if f.rest)
     on_feet = 1 + next(i for i, f in enumerate(frames) if not f.rest)
     for held, ends in ((resting, True), (on_feet, False), (0, True)):
@@ -214,7 +216,7 @@ def test_a_maneuver_stopped_resting_or_refused_ends_the_run_and_one_on_its_feet_
         inner = selector.behaviours["barrier_cross"].start(est)
         inner.frames, inner.k, inner.finished = inner.frames[:held], held, True  # 0: refused
         inner.stopped_for = "barrier_cross: the BL foot did not land past the barrier"
-        state.gait, state.inner = "barrier_cross", inner
+        state.gait, state.inner, state.handled_s_m = "barrier_cross", inner, past_s_m
         selector.state = state
         state, _ = selector.step(state, est)
         if ends:
@@ -222,3 +224,19 @@ def test_a_maneuver_stopped_resting_or_refused_ends_the_run_and_one_on_its_feet_
             assert selector.telemetry().stopped_for.startswith("barrier_cross: the BL foot")
         else:
             assert state.gait == "walk" and not selector.done
+
+
+def test_a_maneuver_over_hands_straight_to_the_next_obstacles_maneuver(on_the_middle_block):
+    """Off the middle block of scaled steps (the back climb over) the floor before the tallest
+    block lies 4 cm ahead: the gap cross takes over at once, before the walk's first step
+    could put the front feet down on that floor."""
+    course, handled_s_m = on_the_middle_block
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    selector = GaitSelector(GaitConfig(), course)
+    state = selector.start(est)
+    inner = selector.behaviours["back_climb"].start(est)  # no step ahead: no script ...
+    inner.stopped_for, inner.finished = "", True  # ... but as if one had run through
+    state.gait, state.inner, state.handled_s_m = "back_climb", inner, handled_s_m + 0.01
+    selector.state = state
+    state, _ = selector.step(state, est)
+    assert state.gait == "gap_cross" and not selector.done

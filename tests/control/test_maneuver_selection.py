@@ -84,3 +84,8 @@ def test_on_a_course_of_no_class_rocks_and_logs_call_for_no_maneuver():
                 assert maneuver_for(c, shifted, ManeuverRules()) is None, (terrain, seed, dx)
     wall = start_before(make_course("barrier", height_m=0.108, seed=0, family="A"))
     assert _choice(dataclasses.replace(wall, terrain_id="")) == "barrier_cross"
+
+
+def test_the_floor_between_two_blocks_calls_for_the_gap_cross(on_the_middle_block):
+    course, _ = on_the_middle_block
+    assert _choice(course) == "gap_cross"

@@ -119,3 +119,38 @@ def test_a_post_a_log_a_row_of_rocks_and_a_rough_top_do_not_span_the_path():
     assert post.kind == "barrier" and not post.spans
     assert log.kind in ("barrier", "step_up") and not log.spans
     assert ridges.kind == "step_up" and not ridges.spans
+
+
+def test_a_floor_too_short_for_the_stance_between_blocks_reads_as_a_gap():
+    """From a 7 cm block: 12 cm of floor before a 10.8 cm block is a gap (the feet cross
+    it, landing 3.8 cm higher); 30 cm of floor, or a block no higher than 4 cm beyond, is a
+    step down; a drop too shallow for an edge is no obstacle at all."""
+
+    def block(floor_m, far_m):
+        return _shaped(lambda d: np.where(d < 0.0, 0.07, np.where(d < floor_m, 0.0, far_m)))
+
+    def ahead(course):  # from the block's top
+        return find_obstacle(course, np.array([0.85, 0.0]), look_m=0.3)
+
+    trench = ahead(block(0.12, 0.108))
+    assert trench.kind == "gap" and trench.spans
+    assert trench.width_m == pytest.approx(0.12, abs=0.011)
+    assert trench.rise_m == pytest.approx(0.038, abs=1e-6)
+    r = 0.08  # the same trench before a round log: no level top beyond it, so it does not span
+    log = _shaped(
+        lambda d: np.where(d < 0.0, 0.07, np.sqrt(np.clip(r**2 - (d - 0.2) ** 2, 0, None)))
+    )
+    before_log = ahead(log)
+    assert before_log.kind == "gap" and not before_log.spans
+    assert ahead(block(0.30, 0.108)).kind == "step_down"
+    assert ahead(block(0.12, 0.04)).kind == "step_down"
+    shallow = _shaped(lambda d: np.where(d < 0.0, 0.04, np.where(d < 0.12, 0.0, 0.108)))
+    assert ahead(shallow).kind == "step_up"  # the drop is under an edge's 5 cm
+    # the boards' own: between the middle and the tallest block of every scaled-steps board
+    for seed in range(4):
+        c = make_course("scaled_steps", height_m=0.108, seed=seed, family="A")
+        kinds, xy = [], c.start[:2]
+        while (ob := find_obstacle(c, xy, look_m=5.0)) is not None:
+            kinds.append(ob.kind)
+            xy = ob.point(float(np.max(ob.far_s_m)) + 0.02, 0.0)
+        assert kinds[-3:] == ["step_up", "gap", "step_down"], kinds

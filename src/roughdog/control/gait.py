@@ -207,7 +207,8 @@ class GaitSelector(Driven):
             if current.over(state.inner) and not (
                 self._refused(state) or self._stopped_resting(state)
             ):
-                self._switch(state, estimate, "walk")  # over: walk on
+                if not self._maybe_maneuver(state, estimate):  # the next obstacle's, or
+                    self._switch(state, estimate, "walk")  # walk on
         elif state.t_s > 0.0 and current.can_hand_over(state.inner, estimate):
             if not self._maybe_maneuver(state, estimate):
                 self._maybe_switch(state, estimate)

@@ -4,12 +4,13 @@ a gap, with its edges on each foot line, so that a maneuver can place its feet b
 Heights are sampled along the course's direction (start -> goal) on three lines: the body's
 centre line and the left and right foot lines. An edge is a change of at least `min_rise_m`
 within `edge_run_m`. The first edge ahead decides the kind: a drop of more than a leg's reach
-that comes back up is a gap; a rise that falls back within `barrier_max_m` is a barrier; any
-other rise is a step up, any other drop a step down. A slanted obstacle's edges differ from
-line to line; `yaw_rad` is the slant of the near edge from straight across. An obstacle
-`spans` the path when every line finds the same kind on one straight edge, a barrier reaches
-its full height at once, and the ground past a barrier or a step's top stays level: a wall,
-trench or step, not a rock, a row of rocks or a log.
+that comes back up is a gap, and so is a trench (a drop whose floor, too short for the
+stance, comes back up to about its level within `trench_max_m`); a rise that falls back
+within `barrier_max_m` is a barrier; any other rise is a step up, any other drop a step down.
+A slanted obstacle's edges differ from line to line; `yaw_rad` is the slant of the near edge
+from straight across. An obstacle `spans` the path when every line finds the same kind on one
+straight edge, a barrier reaches its full height at once, and the ground past a barrier or a
+step's top stays level: a wall, trench or step, not a rock, a row of rocks or a log.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ class ObstacleConfig:
     barrier_max_m: float = 0.15  # a rise that falls back within this is a barrier
     gap_depth_m: float = 0.1  # a drop this deep that comes back up is a gap
     gap_max_m: float = 0.35  # ... if it comes back up within this
+    trench_max_m: float = 0.15  # a shallower drop (an edge's) that comes back up to its level
+    # within this is a gap too: its floor is too short for the stance, so the feet cross it
     lines_m: tuple[float, ...] = (0.0, 0.074, -0.074)  # centre, left, right (lateral, m)
     settle_m: float = 0.04  # the far side's level is read this far past its edge
     straight_m: float = 0.015  # spans: the centre's near edge this near the sides' mean,
@@ -125,6 +128,9 @@ def _line_edges(h: np.ndarray, ds: float, c: ObstacleConfig):
             back = np.flatnonzero(after[deep[0] :] > level - c.gap_depth_m)
             if back.size and (deep[0] + back[0]) * ds <= c.gap_max_m:
                 return "gap", i_edge, i_edge + int(deep[0] + back[0])
+        back = np.flatnonzero(after[: int(c.trench_max_m / ds)] > level - 0.5 * c.min_rise_m)
+        if back.size:  # a trench
+            return "gap", i_edge, i_edge + int(back[0])
         return "step_down", i_edge, i_edge
     down = np.flatnonzero(after < level + 0.5 * c.min_rise_m)
     if down.size and down[0] * ds <= c.barrier_max_m:
@@ -135,8 +141,8 @@ def _line_edges(h: np.ndarray, ds: float, c: ObstacleConfig):
 def _spans(kind, found, near, i_near: int, near_z: float, top: float, ds, c) -> bool:
     """Every line found `kind`, the near edges lie on one straight line, a barrier reaches
     90 % of its height within half an edge run (a wall, not a log's round flank), and the
-    ground past a barrier or a step's top, from `settle_m` on, stays within `level_m` for
-    `tread_m` on every line (a floor or a tread, not rocks)."""
+    ground past a barrier, a step's top or a trench, from `settle_m` on, stays within
+    `level_m` for `tread_m` on every line (a floor or a tread, not rocks or a log)."""
     if not all(edges is not None and edges[0] == kind for edges, _ in found):
         return False
     if abs(near[0] - np.mean(near[1:])) > c.straight_m:
@@ -145,7 +151,10 @@ def _spans(kind, found, near, i_near: int, near_z: float, top: float, ds, c) -> 
         h0, n = found[0][1], max(1, int(round(0.5 * c.edge_run_m / ds)))
         if float(np.max(h0[i_near : i_near + n + 1])) < near_z + 0.9 * (top - near_z):
             return False
-    if kind in ("barrier", "step_up"):
+    trench = kind == "gap" and all(
+        float(np.min(h[edges[1] : edges[2] + 1])) > near_z - c.gap_depth_m for edges, h in found
+    )
+    if kind in ("barrier", "step_up") or trench:
         skip, tread = int(round(c.settle_m / ds)), int(round(c.tread_m / ds))
         beyond = [h[min(edges[2] + skip, h.size - 1) :][:tread] for edges, h in found]
         return all(float(np.ptp(b)) <= c.level_m for b in beyond)

@@ -28,7 +28,7 @@ CLASS_OBSTACLES: dict[str, tuple[str, ...]] = {
     "gap": ("gap",),
     "barrier": ("barrier",),
     "steps": ("step_up",),
-    "scaled_steps": ("step_up",),
+    "scaled_steps": ("step_up", "gap"),  # the floor between two blocks reads as a gap
 }
 ANY_OBSTACLE = ("gap", "barrier", "step_up")  # a course with no class
 FRONT = [int(Leg.FL), int(Leg.FR)]
