@@ -3,8 +3,7 @@
 From a four-foot stance in front of a step the script walks the feet up to the edge, puts the
 front feet over it one at a time, brings the back feet up to the riser and then over it one
 at a time (the back-leg climb), and levels the body at the nominal height over the four feet
-on the far level. Down a step, the climb up it from below is turned about and run backwards
-(`turned`): the robot steps along the top to where that climb ends, then undoes it.
+on the far level. The same script run on a step down lowers the robot off a block.
 
 Each key frame's body height and pitch are chosen on a grid: nearest the feet's own plane at
 the nominal height such that the trunk's belly and its front and back faces clear the height
@@ -29,7 +28,6 @@ from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
 from roughdog.control.maneuvers.nose_rest import AROUND, bearing, plan_nose_rest
 from roughdog.control.maneuvers.selection import ahead_of_front_feet
-from roughdog.control.maneuvers.turned import TurnedAbout, run_backwards
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
 from roughdog.conventions import Leg, mirrored
 from roughdog.planning.obstacles import find_obstacle
@@ -147,8 +145,6 @@ class BackClimb(ScriptedManeuver, Driven):
             return f"{ob.describe()} is {100 * lead:.0f} cm ahead, beyond {100 * c.look_m:.0f} cm"
         if not c.min_rise_m <= abs(ob.rise_m) <= c.max_rise_m:
             return f"{ob.describe()}: only {100 * c.min_rise_m:.0f}-{100 * c.max_rise_m:.1f} cm"
-        if ob.rise_m < 0.0:
-            return self._down(estimate, ob)
         centre = float(np.mean(lat0))
         lat = centre + c.half_width_m * np.array([1.0, -1.0, 1.0, -1.0])
         edge = ob.near_s_at(lat)  # the edge on each foot's line
@@ -182,10 +178,17 @@ class BackClimb(ScriptedManeuver, Driven):
         saved = None
         try:
             for stage, goal in enumerate(targets):
-                if stage == 2:  # where the nose rest would begin
+                if stage == 2 and ob.rise_m > 0.0:  # where the nose rest would begin
                     saved = (list(frames), s.copy())
                 if goal is not None:
-                    frames += self._walk_to(frames, estimate, s, lat0, goal, flip)
+                    back = np.any(goal[:2] - s[:2] < -c.min_step_m)  # the front legs lead
+                    while np.max(np.abs(goal - s)) > c.min_step_m:
+                        for leg in flip(BACK_ORDER if back else SWING_ORDER):
+                            step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
+                            if abs(step) > c.min_step_m or abs(lat0[leg] - lat[leg]) > 0.01:
+                                s[leg] += step
+                                lat0[leg] = lat[leg]
+                                frames += self._step(frames, estimate, s, leg)
                     continue
                 for leg in flip((1, 0) if stage == 1 else (3, 2)):
                     s[leg] = edge[leg] + c.edge_m
@@ -203,55 +206,6 @@ class BackClimb(ScriptedManeuver, Driven):
         frames.append(keyframe(c.level_s, body, [0.0, 0.0, self._yaw], feet, label="level"))
         return frames
 
-    def _walk_to(self, frames, estimate, s, lat0, goal, flip=tuple) -> list[Keyframe]:
-        """Steps (at most `stride_m` each, in the walk's cycle, or the front feet first where
-        one must step back) until the feet stand at `goal` on their lines; `s` and `lat0`
-        (each foot's distance along the course and its line's offset) are moved on."""
-        c, out = self.config, []
-        back = np.any(goal[:2] - s[:2] < -c.min_step_m)
-        while np.max(np.abs(goal - s)) > c.min_step_m:
-            for leg in flip(BACK_ORDER if back else SWING_ORDER):
-                step = np.clip(goal[leg] - s[leg], -c.stride_m, c.stride_m)
-                if abs(step) > c.min_step_m or abs(lat0[leg] - self._lat[leg]) > 0.01:
-                    s[leg] += step
-                    lat0[leg] = self._lat[leg]
-                    out += self._step(frames + out, estimate, s, leg)
-        return out
-
-    def _down(self, estimate, ob) -> list[Keyframe] | str:
-        """Down the step `ob`: the climb up it from the floor below (its front feet where the
-        back feet end, `approach_m` past the riser), turned about and run
-        backwards, after steps along the top to where that climb ends."""
-        c = self.config
-        feet0 = np.asarray(estimate.p_W_feet, dtype=float)
-        s, lat0 = ob.frame(feet0[:, :2])
-        self._ob = ob
-        self._lat = float(np.mean(lat0)) + c.half_width_m * np.array([1.0, -1.0, 1.0, -1.0])
-        edge = ob.near_s_at(self._lat)
-        s_end = edge + c.approach_m + np.where(np.arange(4) < 2, c.spread_m, 0.0)
-        end = self._feet(s_end)
-        turn = TurnedAbout(self.course)
-        below = dataclasses.replace(estimate, p_W_feet=turn.feet(end))
-        up = BackClimb(c, turn.course, params=self.params).script(below)
-        if isinstance(up, str):
-            return f"as the climb up it from below: {up}"
-        first = keyframe(0.0, end.mean(axis=0) + [0.0, 0.0, c.height_m], [0, 0, self._yaw], end)
-        down = run_backwards(first, [turn.frame(k) for k in up])
-        for i in range(1, len(down)):  # off a rest: slide on it to the new pose's x, y first
-            if down[i - 1].rest and not down[i].rest:
-                rest = down[i - 1]
-                xy = np.array([*down[i].p_WB[:2], rest.p_WB[2]])
-                slide = dataclasses.replace(
-                    rest, duration_s=c.rest_shift_s, p_WB=xy, swing=(), path=None, label="slide on"
-                )
-                down.insert(i, slide)
-                break
-        return self._walk_to([], estimate, s.copy(), lat0.copy(), self._s(down[0])) + down
-
-    def _s(self, frame: Keyframe) -> np.ndarray:
-        """A frame's feet as distances along their lines."""
-        return np.asarray(self._ob.frame(frame.p_W_feet[:, :2])[0], dtype=float).copy()
-
     def _nose_rest(self, frames, estimate, s, flip) -> list[Keyframe]:
         """The back feet up with the nose resting on the top (`nose_rest`), from the front
         feet just past the edge; `s` is moved on to where the feet end."""
@@ -262,22 +216,12 @@ class BackClimb(ScriptedManeuver, Driven):
         )
         if isinstance(plan, str):
             raise ValueError(plan)
-        # The back feet to their places before crossing: in the walk's order, else the other
-        # (a first foot placed near the riser can leave the second too short a triangle).
-        for back in (flip((3, 2)), flip((2, 3))):
-            out: list[Keyframe] = []
-            placed = s.copy()
-            try:
-                for leg in back:
-                    while abs(plan.s_back_floor[leg - 2] - placed[leg]) > c.min_step_m:
-                        to = plan.s_back_floor[leg - 2] - placed[leg]
-                        placed[leg] += np.clip(to, -c.stride_m, c.stride_m)
-                        out += self._step(frames + out, estimate, placed, leg)
-                break
-            except ValueError:
-                if back == flip((2, 3)):
-                    raise
-        s[:] = placed
+        out: list[Keyframe] = []
+        for leg in flip(SWING_ORDER):  # the back feet to their places before crossing
+            if leg >= 2:
+                while abs(plan.s_back_floor[leg - 2] - s[leg]) > c.min_step_m:
+                    s[leg] += np.clip(plan.s_back_floor[leg - 2] - s[leg], -c.stride_m, c.stride_m)
+                    out += self._step(frames + out, estimate, s, leg)
         pose = plan.cross
         rest = dict(rest=True, rest_xy=bearing(pose))
         out.append(
