@@ -26,7 +26,7 @@ import numpy as np
 
 from roughdog.control.base import Driven
 from roughdog.control.maneuvers.keyframes import Keyframe, ScriptedManeuver, keyframe
-from roughdog.control.maneuvers.nose_rest import AROUND, bearing, plan_nose_rest
+from roughdog.control.maneuvers.nose_rest import bearing, clear_of, plan_nose_rest
 from roughdog.control.maneuvers.selection import ahead_of_front_feet
 from roughdog.control.support import incenter, project_into_polygon, triangle_margin_m
 from roughdog.conventions import Leg, mirrored
@@ -398,11 +398,7 @@ class BackClimb(ScriptedManeuver, Driven):
         knee = p_WB + knee_B @ R.T
         f = np.array([0.0, 0.25, 0.5])[:, None, None]  # the knee's half of the lower leg
         pts = (knee + f * (feet - knee)).reshape(-1, 3)
-        r = self.params.shin_capsule_radius_m + 0.004
-        ground = np.max(  # the highest ground within the capsule's radius (a riser's face)
-            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in AROUND * r], axis=0
-        )
-        return bool(np.all(pts[:, 2] - ground >= r))
+        return bool(np.all(clear_of(self.course, pts, self.params.shin_capsule_radius_m + 0.004)))
 
 
 __all__ = ["BackClimb", "BackClimbConfig"]

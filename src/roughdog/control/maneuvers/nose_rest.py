@@ -94,22 +94,24 @@ class LegCheck:
         r = np.linalg.norm(p_B - lc.p_B_hip[leg], axis=1)
         good &= (r >= lc.r_min[leg] + self.margin) & (r <= lc.r_max[leg] - self.margin)
         if not on_ground:
-            good &= self._clear(feet_W, self.params.foot_radius_m + 0.002)
+            good &= clear_of(self.course, feet_W, self.params.foot_radius_m + 0.002)
         n = len(feet_W)
         stack = np.zeros((n, 4, 3))
         stack[:, leg] = p_B
         knee = self.p + knees_B(stack, self.params)[:, leg] @ self.R.T
         rad = self.params.shin_capsule_radius_m + 0.004
         for f in (0.0, 0.25, 0.5):  # the knee's half of the lower leg
-            good &= self._clear(knee + f * (feet_W - knee), rad)
+            good &= clear_of(self.course, knee + f * (feet_W - knee), rad)
         return good
 
-    def _clear(self, pts: np.ndarray, rad: float) -> np.ndarray:
-        ground = np.max(
-            [self.course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in AROUND * rad],
-            axis=0,
-        )
-        return pts[:, 2] - ground >= rad
+
+def clear_of(course: HeightMap, pts: np.ndarray, rad_m: float) -> np.ndarray:
+    """(n,) whether points (n, 3) stand `rad_m` above the highest terrain within `rad_m` of
+    them (a sphere's, or a capsule's, clearance, a riser's face included)."""
+    ground = np.max(
+        [course.height(pts[:, 0] + dx, pts[:, 1] + dy) for dx, dy in AROUND * rad_m], axis=0
+    )
+    return pts[:, 2] - ground >= rad_m
 
 
 def swing_path(
@@ -291,8 +293,8 @@ def plan_nose_rest(
 
 
 __all__ = [
-    "AROUND",
     "LegCheck",
+    "clear_of",
     "bearing",
     "NoseRestPlan",
     "RestPose",
