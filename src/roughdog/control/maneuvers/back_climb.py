@@ -3,7 +3,8 @@
 From a four-foot stance in front of a step the script walks the feet up to the edge, puts the
 front feet over it one at a time, brings the back feet up to the riser and then over it one
 at a time (the back-leg climb), and levels the body at the nominal height over the four feet
-on the far level. The same script run on a step down lowers the robot off a block.
+on the far level. The same script runs on a step down, but it finds no pose there from 7 cm
+on (the front knees point back, into the riser), and no maneuver is chosen for a step down.
 
 Each key frame's body height and pitch are chosen on a grid: nearest the feet's own plane at
 the nominal height such that the trunk's belly and its front and back faces clear the height
