@@ -35,9 +35,33 @@ def test_options_name_the_rules_the_walk_and_the_trot_apart():
     assert flat["trot_step_s"] == 0.3 and flat["alpha"] == 0.4 and flat["max_trot_risk"] == 0.2
 
 
+def test_each_maneuver_takes_its_options_by_its_name_and_they_identify_the_trial():
+    """A maneuver's setting reaches the maneuver the selector hands over to, and a campaign
+    trial run with it is not taken for one run with the default (its identity differs)."""
+    options = {"barrier_cross_shift_s": 1.2, "gap_cross_reach_s": 1.0, "back_climb_swing_s": 0.9}
+    cfg = make_behaviour_config("auto", options)
+    assert (cfg.barrier_cross.shift_s, cfg.gap_cross.reach_s, cfg.back_climb.swing_s) == (
+        1.2,
+        1.0,
+        0.9,
+    )
+    assert cfg.walk == WalkConfig() and cfg.rules == GaitConfig().rules
+    course = make_course("barrier", height_m=0.108, seed=0, family="A")
+    selector = GaitSelector(cfg, course)
+    assert selector.behaviours["barrier_cross"].config.shift_s == 1.2
+    assert selector.behaviours["gap_cross"].config.reach_s == 1.0
+    assert selector.behaviours["back_climb"].config.swing_s == 0.9
+    plain = TrialConfig("a", "auto", "hw").resolved()["config"]
+    tuned = TrialConfig("a", "auto", "hw", options=(("barrier_cross_shift_s", 1.2),)).resolved()
+    assert plain["barrier_cross_shift_s"] == 1.5 and tuned["config"]["barrier_cross_shift_s"] == 1.2
+    assert {k for k in plain if plain[k] != tuned["config"][k]} == {"barrier_cross_shift_s"}
+
+
 @pytest.mark.parametrize(
     "options, words",
     [
+        ({"barrier_cross_shift_s": 0.0}, "barrier_cross_shift_s"),
+        ({"gap_cross_nonsense": 1.0}, "unknown option"),
         ({"trot_nonsense": 1.0}, "unknown option"),
         ({"max_trot_risk": -1.0}, "max_trot_risk"),
         ({"max_trot_risk": 0.01, "resume_trot_risk": 0.02}, "resume_trot_risk"),

@@ -28,6 +28,9 @@ import numpy as np
 
 from roughdog import RoughdogError
 from roughdog.control.base import Driven
+from roughdog.control.maneuvers.back_climb import BackClimb, BackClimbConfig
+from roughdog.control.maneuvers.barrier_cross import BarrierCross, BarrierCrossConfig
+from roughdog.control.maneuvers.gap_cross import GapCross, GapCrossConfig
 from roughdog.control.maneuvers.selection import ManeuverRules, ahead_of_front_feet, maneuver_for
 from roughdog.control.support import polygon_margin_m
 from roughdog.control.telemetry import CycleRecord, Telemetry, merged
@@ -48,6 +51,11 @@ TROT_EDGES = ObstacleConfig(min_rise_m=0.02)  # an edge the trot is not trusted 
 GAITS = ("walk", "trot")  # the selector's gaits; its other behaviours are maneuvers
 TROT_PREFIX = "trot_"  # the trot's options, as the selector's config names them
 SHARED = ("costs", "route")  # options the walk and the trot take together
+MANEUVERS = {  # the maneuvers the selector hands over to: name (its options' prefix) -> class
+    "back_climb": BackClimb,
+    "gap_cross": GapCross,
+    "barrier_cross": BarrierCross,
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,15 +88,19 @@ class GaitRules:
 
 @dataclasses.dataclass(frozen=True)
 class GaitConfig:
-    """The selector: its rules, the walk and the trot it switches between. Flat option names:
-    the rules' fields, the walk's options as the walk names them, the trot's with a `trot_`
-    prefix; `costs` and `route` go to both gaits unless `trot_costs` / `trot_route` say
-    otherwise."""
+    """The selector: its rules, the walk and the trot it switches between, and the maneuvers
+    it hands over to. Flat option names: the rules' fields, the walk's options as the walk
+    names them, the trot's with a `trot_` prefix, each maneuver's with its name as a prefix
+    (`barrier_cross_shift_s`); `costs` and `route` go to both gaits unless `trot_costs` /
+    `trot_route` say otherwise."""
 
     rules: GaitRules = GaitRules()
     walk: WalkConfig = WalkConfig()
     trot: TrotConfig = TrotConfig()
     maneuver: ManeuverRules = ManeuverRules()
+    back_climb: BackClimbConfig = BackClimbConfig()
+    gap_cross: GapCrossConfig = GapCrossConfig()
+    barrier_cross: BarrierCrossConfig = BarrierCrossConfig()
 
     @classmethod
     def options(cls) -> dict[str, tuple[Any, tuple[float, float] | None]]:
@@ -106,6 +118,9 @@ class GaitConfig:
         trot = TrotConfig()
         for f in dataclasses.fields(TrotConfig):
             out[TROT_PREFIX + f.name] = (getattr(trot, f.name), TrotConfig.RANGES.get(f.name))
+        for name, own in cls().maneuver_configs().items():
+            for f in dataclasses.fields(own):
+                out[f"{name}_{f.name}"] = (getattr(own, f.name), own.RANGES.get(f.name))
         return out
 
     @classmethod
@@ -116,10 +131,16 @@ class GaitConfig:
         man_names = {f.name for f in dataclasses.fields(ManeuverRules)}
         man = {k: v for k, v in options.items() if k in man_names}
         trot = {k[len(TROT_PREFIX) :]: v for k, v in options.items() if k.startswith(TROT_PREFIX)}
+        maneuvers, taken = {}, set()
+        for name, own in cls().maneuver_configs().items():
+            names = {f"{name}_{f.name}": f.name for f in dataclasses.fields(own)}
+            mine = {names[k]: v for k, v in options.items() if k in names}
+            taken |= {k for k in options if k in names}
+            maneuvers[name] = dataclasses.replace(own, **mine)
         walk = {
             k: v
             for k, v in options.items()
-            if k not in rules and k not in man and not k.startswith(TROT_PREFIX)
+            if k not in rules and k not in man and k not in taken and not k.startswith(TROT_PREFIX)
         }
         for name in SHARED:
             if name in walk:
@@ -129,6 +150,7 @@ class GaitConfig:
             WalkConfig.of(**walk),
             dataclasses.replace(TrotConfig(), **trot),
             dataclasses.replace(ManeuverRules(), **man),
+            **maneuvers,
         )
 
     def flat(self) -> dict[str, Any]:
@@ -137,7 +159,13 @@ class GaitConfig:
         out.update(self.walk.flat())
         out.update({TROT_PREFIX + k: v for k, v in dataclasses.asdict(self.trot).items()})
         out.update(dataclasses.asdict(self.maneuver))
+        for name, own in self.maneuver_configs().items():
+            out.update({f"{name}_{k}": v for k, v in dataclasses.asdict(own).items()})
         return out
+
+    def maneuver_configs(self) -> dict[str, Any]:
+        """Each maneuver's config by the maneuver's name."""
+        return {name: getattr(self, name) for name in MANEUVERS}
 
     def validate(self) -> None:
         r = self.rules
@@ -177,7 +205,7 @@ class GaitSelector(Driven):
         self.behaviours = {
             "walk": WalkController(config.walk, course, params=params),
             "trot": TrotController(config.trot, course, params=params),
-            **make_maneuvers(course, params),
+            **make_maneuvers(config, course, params),
         }
         self._home_xy = home_offsets_B(params)[:, :2]
         self.model = GaitModel.load(config.rules.gait_model or SHIPPED)
@@ -339,17 +367,13 @@ def _walk_stopped(state: GaitState) -> bool:
     return state.gait == "walk" and bool(state.inner.stopped_for)
 
 
-def make_maneuvers(course: HeightMap, params: LittleDogParams) -> dict[str, Any]:
-    """The maneuvers the selector hands over to, each with its default config (the front-leg
-    jump is not one: `maneuvers.selection` says why)."""
-    from roughdog.control.maneuvers import back_climb, barrier_cross, gap_cross
-
+def make_maneuvers(
+    config: GaitConfig, course: HeightMap, params: LittleDogParams
+) -> dict[str, Any]:
+    """The maneuvers the selector hands over to, each with its config in `config` (the
+    front-leg jump is not one: `maneuvers.selection` says why)."""
     return {
-        "back_climb": back_climb.BackClimb(back_climb.BackClimbConfig(), course, params=params),
-        "gap_cross": gap_cross.GapCross(gap_cross.GapCrossConfig(), course, params=params),
-        "barrier_cross": barrier_cross.BarrierCross(
-            barrier_cross.BarrierCrossConfig(), course, params=params
-        ),
+        name: cls(getattr(config, name), course, params=params) for name, cls in MANEUVERS.items()
     }
 
 
