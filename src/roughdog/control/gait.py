@@ -134,9 +134,9 @@ class GaitConfig:
         maneuvers, taken = {}, set()
         for name, own in cls().maneuver_configs().items():
             names = {f"{name}_{f.name}": f.name for f in dataclasses.fields(own)}
-            mine = {names[k]: v for k, v in options.items() if k in names}
-            taken |= {k for k in options if k in names}
-            maneuvers[name] = dataclasses.replace(own, **mine)
+            mine = names.keys() & options.keys()
+            taken |= mine
+            maneuvers[name] = dataclasses.replace(own, **{names[k]: options[k] for k in mine})
         walk = {
             k: v
             for k, v in options.items()
@@ -372,9 +372,8 @@ def make_maneuvers(
 ) -> dict[str, Any]:
     """The maneuvers the selector hands over to, each with its config in `config` (the
     front-leg jump is not one: `maneuvers.selection` says why)."""
-    return {
-        name: cls(getattr(config, name), course, params=params) for name, cls in MANEUVERS.items()
-    }
+    own = config.maneuver_configs()
+    return {name: cls(own[name], course, params=params) for name, cls in MANEUVERS.items()}
 
 
 def roomier_back_leg(estimate: StateEstimate) -> int:
