@@ -1,12 +1,14 @@
 """The body pose the footstep search assumes: raised where its trunk would pass too close
-over the terrain, within its cap; and the trunk's clearance it is raised by."""
+over the terrain, within its cap; the trunk's clearance it is raised by; and the knees that
+the body, moving on over a planted foot, brings onto a wall."""
 
 import dataclasses
 
 import numpy as np
 import pytest
 
-from roughdog.planning.feasibility import stance_checker
+from roughdog.conventions import Leg
+from roughdog.planning.feasibility import knees_B, stance_checker, to_body, to_world
 from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.route import Route
 from roughdog.planning.stance import home_feet_W
@@ -61,3 +63,45 @@ def test_the_trunk_gap_is_the_lowest_bottom_point_over_the_dilated_terrain():
     assert checker.trunk_gap_m(wall, p, R)[0] == pytest.approx(0.12 - hz - WALL_Z, abs=1e-9)
     away = np.array([[0.40, 0.0, 0.12]])  # the wall 9 cm beyond the trunk's nose
     assert checker.trunk_gap_m(wall, away, R)[0] == pytest.approx(0.12 - hz, abs=1e-9)
+
+
+def test_a_back_knee_that_the_body_moving_on_brings_onto_a_wall_is_a_collision():
+    # Back feet 4.7 cm before a 7.8 cm wall: clear in the pose over their stance, but the hind
+    # knees point forward, and with the body 5 cm further on they come over the wall.
+    wall = _with_wall()
+    feet = _stance(wall, 0.62)[None]
+    checker = stance_checker()
+    p, R = _planner(wall).body_poses(feet, 0.0)
+    on = p + np.array([0.05, 0.0, 0.0])
+    back = [2, 3]
+    assert not checker.legs_collide_B(wall, p, R, to_body(p, R, feet), legs=back)[0]
+    assert checker.legs_collide_B(wall, on, R, to_body(on, R, feet), legs=back)[0]
+    knee_W = to_world(on, R, knees_B(to_body(on, R, feet)))[0, 2]
+    assert WALL_X0 <= knee_W[0] < WALL_X1 + LITTLEDOG.shin_capsule_radius_m
+    assert knee_W[2] < WALL_Z + LITTLEDOG.shin_capsule_radius_m
+    assert not checker.legs_collide_B(FLAT, on, R, to_body(on, R, feet), legs=back)[0]
+
+
+def test_the_stance_travel_check_takes_only_footholds_whose_knee_the_body_brings_onto_a_wall():
+    wall = _with_wall()
+    feet = _stance(wall, 0.52)  # BL's box runs 1-4 cm to 8 cm short of the wall
+    plain = _planner(wall).evaluate(feet, Leg.BL)
+    travel = _planner(wall, stance_travel_m=0.1).evaluate(feet, Leg.BL)
+    np.testing.assert_array_equal(travel.p_W, plain.p_W)
+    lost = plain.feasible & ~travel.feasible
+    assert lost.any() and not (travel.feasible & ~plain.feasible).any()
+    # What was lost: each, with the body over the stance after the step moved on 10 cm,
+    # has BL's knee or shin on the wall.
+    stances = np.repeat(feet[None], int(lost.sum()), axis=0)
+    stances[:, int(Leg.BL)] = plain.p_W[lost]
+    p, R = _planner(wall).body_poses(stances, 0.0)
+    on = p + np.array([0.1, 0.0, 0.0])
+    assert (
+        stance_checker()
+        .legs_collide_B(wall, on, R, to_body(on, R, stances), legs=[int(Leg.BL)])
+        .all()
+    )
+    flat = _planner(FLAT, stance_travel_m=0.1).evaluate(_stance(FLAT, 0.52), Leg.BL)
+    np.testing.assert_array_equal(
+        flat.feasible, _planner(FLAT).evaluate(_stance(FLAT, 0.52), Leg.BL).feasible
+    )

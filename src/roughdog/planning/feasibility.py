@@ -145,18 +145,30 @@ class StanceChecker:
     ) -> np.ndarray:
         """`collides` with the feet (N, 4, 3) already in B. The trunk's bottom must clear the
         terrain below it; the knees and shin capsules the highest terrain within their radius."""
-        knees = knees_B(p_B_feet, self.params)
-        n = len(p_B_feet)
         body_gap = self._trunk_gaps(hm, p_WB, R_WB)
-        f = self._fractions[None, :, None, None]
-        shin_B = knees[:, None] + f * (p_B_feet - knees)[:, None]  # (N, F, 4, 3)
-        legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)
-        legs = to_world(p_WB, R_WB, legs_B)
-        H = dilated_heights(hm, self.params.shin_capsule_radius_m)
-        leg_gap = legs[..., 2] - _nearest_height(hm, H, legs[..., 0], legs[..., 1])
-        return (body_gap < self.spec.margin_m).any(axis=1) | (leg_gap < self._leg_clear_m).any(
-            axis=1
+        return (body_gap < self.spec.margin_m).any(axis=1) | self.legs_collide_B(
+            hm, p_WB, R_WB, p_B_feet
         )
+
+    def legs_collide_B(
+        self,
+        hm: HeightMap,
+        p_WB: np.ndarray,
+        R_WB: np.ndarray,
+        p_B_feet: np.ndarray,
+        legs: slice | list = slice(None),
+    ) -> np.ndarray:
+        """(N,) whether the knees or shin capsules of `legs` come within the margin of the
+        highest terrain within their radius, the feet (N, 4, 3) in B."""
+        knees = knees_B(p_B_feet, self.params)[:, legs]
+        n = len(p_B_feet)
+        f = self._fractions[None, :, None, None]
+        shin_B = knees[:, None] + f * (p_B_feet[:, legs] - knees)[:, None]  # (N, F, k, 3)
+        legs_B = np.concatenate([knees[:, None], shin_B], axis=1).reshape(n, -1, 3)
+        points = to_world(p_WB, R_WB, legs_B)
+        H = dilated_heights(hm, self.params.shin_capsule_radius_m)
+        gap = points[..., 2] - _nearest_height(hm, H, points[..., 0], points[..., 1])
+        return (gap < self._leg_clear_m).any(axis=1)
 
     def trunk_gap_m(self, hm: HeightMap, p_WB: np.ndarray, R_WB: np.ndarray) -> np.ndarray:
         """(N,) how far the trunk's bottom clears the terrain below it (the highest within

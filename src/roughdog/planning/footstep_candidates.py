@@ -11,6 +11,9 @@ One step for leg L from stance p_W_feet (4, 3):
   pose, checked there; at the root it is the robot's present stance, taken as it is.
   `reach_from_start` adds that the candidate lie in the moving leg's workspace of the start
   pose too (stricter: it blocks tall steps that the COG planner handles by moving the body).
+  `stance_travel_m` checks the moving leg's knee and shin once more with that end pose moved
+  on along the route: the foot stands while the body walks past it, and a hind knee, which
+  points forward, sweeps into a wall or a rock just ahead of its foot.
   The cost is w . phi (`footstep_cost`). The search over these boxes is in `footsteps`.
 
 The search box is not given in the paper: +-4 cm fore-aft, +-3 cm lateral at 5 mm (the height
@@ -55,6 +58,9 @@ class FootstepConfig:
     # terrain below by `trunk_clearance_m` (a barrier, a tall boulder between the feet).
     max_trunk_lift_m: float = 0.03
     trunk_clearance_m: float = 0.025
+    # The moving leg's knee and shin are checked again with the body this much further on
+    # along the route (where it goes while the foot stands; 0: not)
+    stance_travel_m: float = 0.0
     stance: StanceConfig = StanceConfig()
     collision: CollisionSpec = CollisionSpec()
     # Trot (paper sec. 3.4): smaller d_body and box, greedy one step, both feet of a pair.
@@ -253,7 +259,14 @@ class CandidateScorer:
             p0, R0 = self.body_poses(feet_before[None], yaw0)
             p_B0 = (stances[:, moving] - p0[0]) @ R0[0]
             ok &= chk.in_workspace_B(p_B0, cfg.workspace_tol_m, legs=moving).all(axis=1)
-        return ok, chk.collides_B(self.course, p1, R1, p_B)
+        collides = chk.collides_B(self.course, p1, R1, p_B)
+        if cfg.stance_travel_m > 0.0:
+            ahead = cfg.stance_travel_m * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+            p2 = p1 + ahead
+            collides |= chk.legs_collide_B(
+                self.course, p2, R1, to_body(p2, R1, stances), legs=moving
+            )
+        return ok, collides
 
 
 __all__ = ["CandidateScorer", "Candidates", "FootstepConfig", "box_offsets", "next_leg"]

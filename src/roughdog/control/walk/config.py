@@ -41,6 +41,11 @@ class FootstepSettings:
     # fraction of the feet plane's tilt (planning.stance).
     body_height_m: float = StanceConfig.body_height_m
     tilt_gain: float = StanceConfig.tilt_gain
+    stance_travel_m: float = 0.1  # the stepping leg's knee and shin clear the terrain with
+    # the body this much further on, too (where it goes while the foot stands; a stride is
+    # about 13 cm): a back foot planted just before a wall or a rock no longer leaves its
+    # knee, which points forward, to strike it as the body moves on
+    # (docs/results/phase2-development.md, "The knees where the body goes")
     trunk_clearance_radius_m: float = CollisionSpec.body_radius_m  # the default-pose
     # collision check: the trunk's bottom clears the highest terrain within this radius of
     # its points (0: the terrain under them)
@@ -60,6 +65,7 @@ class FootstepSettings:
         "body_height_m": (0.05, 0.3),
         "tilt_gain": (0.0, 1.0),
         "trunk_clearance_radius_m": (0.0, 0.1),
+        "stance_travel_m": (0.0, 0.2),
     }
 
 
@@ -227,6 +233,7 @@ class WalkConfig:
             slope_radius_m=f.foothold_slope_radius_m,
             max_trunk_lift_m=f.max_trunk_lift_m,
             trunk_clearance_m=f.trunk_clearance_m,
+            stance_travel_m=f.stance_travel_m,
             stance=stance,
             collision=CollisionSpec(body_radius_m=f.trunk_clearance_radius_m),
         )
