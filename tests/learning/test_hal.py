@@ -13,7 +13,7 @@ from roughdog.conventions import WALK_CYCLE
 from roughdog.learning.demos import Demonstrations, FootstepAdvice, RouteAdvice
 from roughdog.learning.hal import advised_course, expert_path, learn_costs
 from roughdog.planning.footstep_cost import CostWeights
-from roughdog.planning.footsteps import FootstepPlanner
+from roughdog.planning.footsteps import FootstepConfig, FootstepPlanner
 from roughdog.planning.route import Route
 from roughdog.planning.route_planner import RoutePlanner
 from roughdog.planning.stance import home_feet_W
@@ -35,7 +35,10 @@ def synthetic_demos(n_steps=20):
     """Footstep advice: the cheapest reachable candidate under TRUE_W at stances of a
     kinematic walk; route advice: the route planner's path under TRUE_W."""
     course = load_course(SPEC)
-    fp = FootstepPlanner(course, Route.straight(course), weights=TRUE_W)
+    # The walk being taught decides which candidates are feasible; its pace is the planner's
+    # default, shorter one, so that the 70 stances stay on the board.
+    config = dataclasses.replace(WALK, d_body_m=FootstepConfig().d_body_m)
+    fp = FootstepPlanner(course, Route.straight(course), config=config, weights=TRUE_W)
     feet = home_feet_W(course.start[:2], 0.0, 0.0)
     feet[:, 2] = course.height(feet[:, 0], feet[:, 1]) + fp.params.foot_radius_m
     advice = []
