@@ -282,3 +282,30 @@ def test_a_back_foot_left_wide_that_cannot_reach_across_is_planned_again_on_its_
     over = next(f for f in as_left if f.label == "BR over")
     walk_lateral = float(ob.frame(est.p_W_feet[3, :2])[1])
     assert float(ob.frame(over.p_W_feet[3, :2])[1]) == pytest.approx(walk_lateral, abs=1e-9)
+
+
+def test_a_foot_left_under_the_trunk_side_closes_up_onto_its_home_line():
+    """A front foot the walk left 3 cm in would rise into the resting trunk's side: it
+    crosses on its home line about the body's. A foot left where it was keeps its line."""
+    from roughdog.control.maneuvers.barrier_plan import HOME_Y_M
+
+    course = _course()
+    est = Simulator(course, profile="hw", seed=0).estimate()
+    feet = est.p_W_feet.copy()
+    feet[1, 1] += 0.03  # FR 3 cm in
+    narrow = dataclasses.replace(est, p_W_feet=feet)
+    maneuver = BarrierCross(BarrierCrossConfig(), course)
+    frames = maneuver.script(narrow)
+    assert not isinstance(frames, str), frames
+    ob = maneuver.obstacle
+    body_lateral = float(ob.frame(feet[:, :2].mean(axis=0))[1])
+    over = next(f for f in frames if f.label == "fronts over")
+    lateral = ob.frame(over.p_W_feet[:, :2])[1]
+    assert lateral[1] == pytest.approx(body_lateral - HOME_Y_M, abs=1e-9)
+    assert lateral[0] == pytest.approx(float(ob.frame(feet[0, :2])[1]), abs=1e-9)
+    side = BarrierCrossConfig().side_clear_m
+    hy = maneuver.params.body_box_half_m[1] + maneuver.params.foot_radius_m
+    for f in frames:  # from the trunk's rest on, no foot under the trunk's side
+        if f.rest:
+            off = np.abs(ob.frame(f.p_W_feet[:, :2])[1] - body_lateral)
+            assert np.all(off >= hy + side - 1e-9), f.label

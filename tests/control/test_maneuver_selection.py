@@ -28,8 +28,9 @@ def test_each_obstacle_its_maneuver():
     assert _choice(gap) == "gap_cross"
     assert _choice(wall) == "barrier_cross"
     assert _choice(wall, maneuvers=False) is None
-    low = start_before(make_course("barrier", height_m=0.04, seed=0, family="A"))
-    assert _choice(low) is None  # the walk steps over it
+    for h_m, name in ((0.04, None), (0.064, None), (0.078, "barrier_cross")):
+        wall = start_before(make_course("barrier", height_m=h_m, seed=0, family="A"))
+        assert _choice(wall) == name, h_m  # the walk steps over the low ones
 
 
 def test_a_tall_step_up_calls_for_the_back_climb_and_a_low_one_for_none():

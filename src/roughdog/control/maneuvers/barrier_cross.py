@@ -61,6 +61,7 @@ class BarrierCrossConfig:
     rest_on_m: float = 0.01  # a resting trunk bears on the terrain this near the top ...
     rest_shift_max_m: float = 0.05  # ... moved up to this far along the course to do so
     foot_clear_m: float = 0.02  # a crossing foot's bottom above the barrier's top
+    side_clear_m: float = 0.01  # a foot's side outside the trunk's, or onto its home line
     lift_m: float = 0.03  # a step's rise off the ground, and its last descent
     front_wait_m: float = 0.05  # the front feet come up this far before the near face
     close_step_m: float = 0.04  # ... in steps no longer than this
@@ -98,6 +99,7 @@ class BarrierCrossConfig:
         "rest_on_m": (0.0, 0.2),
         "rest_shift_max_m": (0.0, 0.2),
         "foot_clear_m": (0.005, 0.08),
+        "side_clear_m": (0.0, 0.03),
         "lift_m": (0.005, 0.1),
         "front_wait_m": (0.02, 0.15),
         "close_step_m": (0.01, 0.15),

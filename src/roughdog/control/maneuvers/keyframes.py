@@ -118,6 +118,7 @@ class ScriptState:
     touchdowns: list = dataclasses.field(default_factory=list)  # where swung feet landed
     time_by_phase_s: dict = dataclasses.field(default_factory=dict)
     extra: dict = dataclasses.field(default_factory=dict)  # a maneuver's own record
+    q_last: np.ndarray | None = None  # (4, 3) the last set-points commanded
 
     @property
     def label(self) -> str:
@@ -185,12 +186,13 @@ class ScriptedManeuver:
         label = state.label
         state.time_by_phase_s[label] = state.time_by_phase_s.get(label, 0.0) + CONTROL_DT_S
         if state.finished or not state.frames:
-            return state, self.command(state.frames[-1] if state.frames else state.start, None, 1.0)
+            last = state.frames[-1] if state.frames else state.start
+            return state, self.continuous(state, self.command(last, None, 1.0))
         state.t_phase_s += CONTROL_DT_S
         frame = state.frames[state.k]
         before = state.frames[state.k - 1] if state.k else state.start
         s = min(state.t_phase_s / frame.duration_s, 1.0) if frame.duration_s > 0 else 1.0
-        command = self.command(frame, before, s)
+        command = self.continuous(state, self.command(frame, before, s))
         if s >= 1.0:
             for leg in frame.swing:
                 state.steps += 1
@@ -199,6 +201,19 @@ class ScriptedManeuver:
             state.t_phase_s = 0.0
             state.finished = state.k >= len(state.frames)
         return state, command
+
+    def continuous(self, state: ScriptState, command: JointCommand) -> JointCommand:
+        """`command`, with a joint whose set-point would jump more than half a turn from the
+        last one held at the limit beside the last: past its limit the IK finds a hip angle
+        a turn away, which the servo would reach only by swinging the leg round."""
+        q, last = command.q_des, state.q_last
+        if last is not None and np.any(np.abs(q - last) > np.pi):
+            lo, hi = self.params.q_min_all, self.params.q_max_all
+            side = np.where(last - lo < hi - last, lo, hi)
+            q = np.where(np.abs(q - last) > np.pi, side, q)
+            command = dataclasses.replace(command, q_des=q)
+        state.q_last = q.copy()
+        return command
 
     def command(self, frame: Keyframe, before: Keyframe | None, s: float) -> JointCommand:
         """The set-points at fraction `s` of the phase from `before` to `frame`."""

@@ -40,7 +40,8 @@ class ManeuverRules:
 
     maneuvers: bool = True  # False: the walk and the trot only
     trigger_m: float = 0.12  # an obstacle whose near edge is this close to the front feet
-    barrier_min_m: float = 0.06  # barriers at least this tall are crossed by the maneuver
+    barrier_min_m: float = 0.07  # barriers at least this tall are crossed by the maneuver;
+    # the walk steps over lower ones (6.4 cm: the cross 0 of 16, the walk 11; barrier_threshold)
     step_min_m: float = 0.06  # steps up at least this tall are climbed by the back climb
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
