@@ -59,14 +59,14 @@ class BarrierPlan:
         s, lat = ob.frame(self.feet[:, :2])
         self.l_feet = lat  # each foot keeps its line
         self.l_body = float(lat.mean())
-        home_l = self.l_body + np.array([1.0, -1.0, 1.0, -1.0]) * HOME_Y_M
+        self.l_home = self.l_body + np.array([1.0, -1.0, 1.0, -1.0]) * HOME_Y_M
         if square:  # turned to a slanted barrier: every foot closes up onto its home line
-            self.l_feet = home_l
+            self.l_feet = self.l_home
         # A foot the walk left under the trunk's side would rise into the resting trunk:
         # it closes up onto its home line instead.
         side_m = self.params.body_box_half_m[1] + self.params.foot_radius_m
         under = np.abs(self.l_feet - self.l_body) < side_m + maneuver.config.side_clear_m
-        self.l_feet = np.where(under, home_l, self.l_feet)
+        self.l_feet = np.where(under, self.l_home, self.l_feet)
         trunk_l = self.l_body + np.array([-1.0, 1.0]) * self.params.body_box_half_m[1]
         self.far_max = float(np.max(ob.far_s_at(trunk_l)))
         self.z_foot = float(self.feet[:, 2].mean())
@@ -277,7 +277,7 @@ class BarrierPlan:
         """With `home_lines`, `leg`'s steps from now on keep to its home line about the
         body's (a back foot the walk left 1 cm wide of it cannot reach across)."""
         if self.home_lines:
-            self.l_feet[leg] = self.l_body + (HOME_Y_M if leg in (0, 2) else -HOME_Y_M)
+            self.l_feet[leg] = self.l_home[leg]
 
     def _at(self, s_m: float) -> np.ndarray:
         return self.ob.point(s_m, self.l_body)

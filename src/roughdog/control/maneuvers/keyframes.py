@@ -207,10 +207,10 @@ class ScriptedManeuver:
         last one held at the limit beside the last: past its limit the IK finds a hip angle
         a turn away, which the servo would reach only by swinging the leg round."""
         q, last = command.q_des, state.q_last
-        if last is not None and np.any(np.abs(q - last) > np.pi):
+        jump = None if last is None else np.abs(q - last) > np.pi
+        if jump is not None and jump.any():
             lo, hi = self.params.q_min_all, self.params.q_max_all
-            side = np.where(last - lo < hi - last, lo, hi)
-            q = np.where(np.abs(q - last) > np.pi, side, q)
+            q = np.where(jump, np.where(last - lo < hi - last, lo, hi), q)
             command = dataclasses.replace(command, q_des=q)
         state.q_last = q.copy()
         return command
